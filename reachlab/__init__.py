@@ -16,7 +16,8 @@ from .body.model import Body, build_body
 from .body.targets import TARGETS, movement_duration_s, target_position
 from .dynamics.inverse import InverseDynamicsResult, differentiate, inverse_dynamics
 from .errors import ReachlabError
-from .simulation.simulate import SimulationOptions, SimulationResult, simulate
+from .settings import SimulationSettings
+from .simulation.simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 
@@ -33,5 +34,5 @@ def __getattr__(name):  # rl.stats, rl.ingest … imported on first use (keeps `
 __all__ = [
     "Subject", "Body", "build_body", "inverse_dynamics", "InverseDynamicsResult", "differentiate",
     "target_position", "movement_duration_s", "TARGETS", "DOF_NAMES", "JOINTS", "ReachlabError",
-    "simulate", "SimulationResult", "SimulationOptions", "__version__",
+    "simulate", "SimulationResult", "SimulationSettings", "__version__",
 ]

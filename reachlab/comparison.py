@@ -21,36 +21,35 @@ import pandas as pd
 from .body.anthropometry import Subject
 from .body.targets import TARGETS, target_position
 from .errors import ParameterError
-from .simulation.runner import RunSpec, metrics_table, run_specs
-from .simulation.simulate import SimulationOptions
+from .settings import FORMULATIONS, TARGET_PLANES, SimulationSettings
+from .simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
 
 PAPER_STRATEGIES = ("error", "power", "com", "power+com")
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")
 CURVES = ("hand_dist", "hand_speed", "hand_acc_mag", "hand_jerk_mag", "hand_pos", "com_disp")
-TABLE_NAMES = ("table2", "table3", "table4", "ranking", "curves", "diagnostics")
+TABLE_NAMES = ("claims", "table2", "table3", "table4", "ranking", "lambda0", "robustness", "curves", "diagnostics")
+#: the (formulation, target plane) variants under which the paper's claims are always checked
+CLAIM_VARIANTS = tuple((f, p) for f in FORMULATIONS for p in TARGET_PLANES)
 
 
 @dataclass(frozen=True)
 class CompareSettings:
-    """Inputs of one comparison."""
+    """Inputs of one comparison: what to compare, against what, and the one simulation settings."""
 
     costs: tuple = ()
     reference: str = "paper"
     correction: str = "none"
     alpha: float = 0.05
-    lambda0: object = "paper"
-    jacobian: str = "analytic"
-    formulation: str = "paper"
     subject: Subject = PAPER_SUBJECT
-    initial_posture: str = "zero"
-    options: SimulationOptions = field(default_factory=SimulationOptions)
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
     equivalence_margins: dict | None = None
     metrics: tuple = ("com_ap_mm", "com_ml_mm", "total_energy_J")
+    claim_variants: tuple = CLAIM_VARIANTS
 
 
 @dataclass(frozen=True, eq=False)
 class ComparisonResult:
-    """Everything ``reachlab compare`` computed."""
+    """Everything ``reachlab compare`` computed (``records``: this configuration's start-0 runs)."""
 
     records: pd.DataFrame
     sim: pd.DataFrame
@@ -60,6 +59,7 @@ class ComparisonResult:
     tables: dict
     paths: dict
     experiment: dict = field(default_factory=dict)  # target -> trial tables (onset → contact), if read
+    all_records: pd.DataFrame | None = None         # every run: all starts and the claim variants
 
     def winners(self) -> pd.DataFrame:
         """Per metric: the cost whose simulated values sit closest to the experiment (mean |t|)."""
@@ -80,22 +80,43 @@ def strategies(extra=()) -> tuple:
     return tuple(out)
 
 
-def initial_postures(spec: str, targets) -> dict:
-    """Per-target initial posture: ``zero`` (neutral, None) or the mean onset posture of an ingest output."""
+def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dict:
+    """Per-target start posture (rad tuple, or None = neutral) for ``initial_posture = spec``.
+
+    ``zero``: neutral; a directory: the mean onset posture of that ingest output's trials;
+    ``auto``: the mean onset posture of ``reference`` when it is an ingest output (as the paper:
+    "the mean values from neutral standing posture derived from experimental data"), else
+    neutral.  ``subject`` restricts the mean to one subject's trials (personalised runs).
+    """
+    if spec == "auto":
+        spec = str(reference) if reference is not None and str(reference) != "paper" else "zero"
     if spec == "zero":
         return dict.fromkeys(targets)
     from .ingest import mean_initial_posture
 
-    return {t: tuple(float(v) for v in mean_initial_posture(Path(spec), target=t)) for t in targets}
+    return {t: tuple(float(v) for v in mean_initial_posture(Path(spec), target=t, subject=subject))
+            for t in targets}
+
+
+def _specs(settings: CompareSettings, sim: SimulationSettings, costs, q0) -> list[RunSpec]:
+    s = settings.subject
+    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, "jerk")]
 
 
 def comparison_specs(settings: CompareSettings) -> list[RunSpec]:
-    """Run specs: every target × (paper strategies + extra costs), plus min jerk (for figures)."""
-    s = settings.subject
-    q0 = initial_postures(settings.initial_posture, TARGETS)  # read once per target
-    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, settings.lambda0, settings.jacobian,
-                    settings.formulation if c != "jerk" else "paper", q0[t], settings.options)
-            for t in TARGETS for c in (*strategies(settings.costs), "jerk")]
+    """Start-0 run specs: every target × (paper strategies + extra costs), plus min jerk (for figures)."""
+    q0 = initial_postures(settings.simulation.initial_posture, TARGETS, reference=settings.reference)
+    return _specs(settings, settings.simulation, strategies(settings.costs), q0)
+
+
+def claim_specs(settings: CompareSettings) -> dict[tuple, list[RunSpec]]:
+    """Per claim variant (formulation, target plane): the paper's strategies + min jerk at start 0."""
+    q0 = initial_postures(settings.simulation.initial_posture, TARGETS, reference=settings.reference)
+    out = {}
+    for formulation, plane in settings.claim_variants:
+        sim = dataclasses.replace(settings.simulation, formulation=formulation, target_plane=plane)
+        out[(formulation, plane)] = _specs(settings, sim, PAPER_STRATEGIES, q0)
+    return out
 
 
 def experimental_trials_by_subject(processed_dir) -> dict[tuple, list[pd.DataFrame]]:
@@ -120,7 +141,8 @@ def experimental_trials(processed_dir) -> dict[str, list[pd.DataFrame]]:
     return out
 
 
-def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int = 101) -> pd.DataFrame:
+def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int = 101,
+                          plane: str = "protocol") -> pd.DataFrame:
     """RMSE, NRMSE and r of every simulated curve against the experimental mean curve."""
     from .figures.curves import available, experiment_summary, simulation_curve
     from .stats import compare_curves
@@ -129,10 +151,10 @@ def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int =
     for target, trials in experiment.items():
         if not trials:
             continue
-        tpos = target_position(body, target)
+        tpos = target_position(body, target, plane=plane)
         exp = {n: experiment_summary(trials, n, n_points=n_points, target_position=tpos) for n in CURVES}
         exp_curves = {n: (s.pct, s.mean) for n, s in exp.items()}
-        for rec in records[(records["target"] == target) & (records["error"].fillna("") == "")].itertuples():
+        for rec in records[(records["target"] == target) & succeeded(records)].itertuples():
             df = pd.read_parquet(Path(sim_dir) / rec.trajectory)
             names = [n for n in CURVES if available(df, n, target_position=tpos)]
             sim_curves = {n: simulation_curve(df, n, target_position=tpos) for n in names}
@@ -168,12 +190,15 @@ def build_tables(sim, records, comparisons, reference, curves, alpha) -> dict[st
 SETTINGS_FILE = "compare.json"
 
 
-def save_settings(settings: CompareSettings, path) -> Path:
+def save_settings(settings: CompareSettings, path, *, sim_dir=None) -> Path:
     """Write the settings of a comparison (``reachlab report`` re-reads them)."""
     from .io.atomic import write_text
 
     d = dataclasses.asdict(settings)
     d["reference"] = str(settings.reference)
+    d["simulation"] = settings.simulation.to_dict()
+    d["claim_variants"] = [list(v) for v in settings.claim_variants]
+    d["sim_dir"] = None if sim_dir is None else str(sim_dir)
     return write_text(path, json.dumps(d, indent=1, sort_keys=True, default=str))
 
 
@@ -184,29 +209,40 @@ def load_settings(path) -> CompareSettings:
         raise ParameterError(f"no comparison found: expected {path} (run 'reachlab compare' first)")
     try:
         d = json.loads(path.read_text())
+        d.pop("sim_dir", None)
         d["subject"] = Subject(**d["subject"])
-        d["options"] = SimulationOptions(**d["options"])
+        d["simulation"] = SimulationSettings.from_dict(d["simulation"])
         d["costs"] = tuple(d["costs"])
         d["metrics"] = tuple(d.get("metrics", CompareSettings.metrics))
+        d["claim_variants"] = tuple(tuple(v) for v in d.get("claim_variants", CLAIM_VARIANTS))
         return CompareSettings(**d)
-    except (ValueError, TypeError, KeyError) as exc:
+    except (ValueError, TypeError, KeyError, AttributeError) as exc:
         raise ParameterError(f"{path}: not a reachlab comparison settings file ({exc})") from None
 
 
-def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir="reports", sim_dir=None,
-                   jobs: int = 1, progress=None, require_cached: bool = False) -> ComparisonResult:
-    """Simulate, test, tabulate; tables go to ``out_dir/tables`` (CSV, Markdown, LaTeX).
+def recorded_sim_dir(path) -> Path | None:
+    """The simulation folder a saved comparison used (None if it used the default)."""
+    try:
+        value = json.loads(Path(path).read_text()).get("sim_dir")
+    except (OSError, ValueError, AttributeError):
+        return None
+    return Path(value) if value else None
 
-    ``require_cached``: use only simulations already on disk (error if one is missing).
-    """
-    from . import stats
-    from .body.model import build_body
+
+def _run_all(settings, sim_dir, jobs, progress, require_cached):
+    """Run (or reuse) this configuration's starts and the claim variants; returns (records, index map)."""
     from .simulation.runner import load_cached
 
-    out_dir = Path(out_dir)
-    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
-    reference = stats.load_reference(settings.reference, targets=TARGETS, metrics=tuple(settings.metrics))
-    specs = comparison_specs(settings)
+    own = with_starts(comparison_specs(settings))
+    variants = claim_specs(settings)
+    specs, where = list(own), {}
+    keys = {s.key(): i for i, s in enumerate(specs)}
+    for variant, vspecs in variants.items():
+        for spec in vspecs:
+            if spec.key() not in keys:
+                keys[spec.key()] = len(specs)
+                specs.append(spec)
+            where.setdefault(variant, []).append(keys[spec.key()])
     if require_cached:
         missing = [s.stem() for s in specs if load_cached(s, sim_dir) is None]
         if missing:
@@ -215,21 +251,45 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     records = run_specs(specs, sim_dir, jobs=jobs, progress=progress)
     if "error" not in records:
         records["error"] = ""
-    bad = records[records["error"].fillna("") != ""]
-    if len(bad) == len(records):
+    return records, own, where
+
+
+def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir="reports", sim_dir=None,
+                   jobs: int = 1, progress=None, require_cached: bool = False) -> ComparisonResult:
+    """Simulate, test, tabulate; tables go to ``out_dir/tables`` (CSV, Markdown, LaTeX).
+
+    Runs this configuration from ``settings.simulation.starts`` starts and the paper's
+    strategies under every claim variant (formulation × target plane), then writes Tables 2–4,
+    the ranking, the paper's claims, λ₀, the spread over starts, curve agreement and
+    diagnostics.  ``require_cached``: use only simulations already on disk (error if one is
+    missing).
+    """
+    from . import reproduction, stats
+    from .body.model import build_body
+
+    out_dir = Path(out_dir)
+    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
+    reference = stats.load_reference(settings.reference, targets=TARGETS, metrics=tuple(settings.metrics))
+    all_records, own_specs, variants = _run_all(settings, sim_dir, jobs, progress, require_cached)
+    own_all = all_records.iloc[:len(own_specs)].reset_index(drop=True)
+    bad = own_all[~succeeded(own_all)]
+    if len(bad) == len(own_all):
         raise ParameterError("compare: every simulation failed: " + "; ".join(bad["error"].unique()))
-    ok = records[(records["error"].fillna("") == "") & (records["cost"] != "jerk")]
+    records = own_all[own_all["start"].fillna(0).astype(int) == 0].reset_index(drop=True)
+    ok = records[succeeded(records) & (records["cost"] != "jerk")]
     sim = metrics_table(ok, extra=settings.metrics)
     comparisons = stats.compare_to_reference(sim, reference, metrics=tuple(settings.metrics),
                                              correction=settings.correction, alpha=settings.alpha,
                                              equivalence_margins=settings.equivalence_margins)
+    body = build_body(settings.subject)
     curves, experiment = None, {}
     if _is_dir_reference(settings.reference):
-        body = build_body(settings.subject)
         experiment = experimental_trials(settings.reference)
-        curves = curve_agreement_table(records, sim_dir, experiment, body)
+        curves = curve_agreement_table(records, sim_dir, experiment, body, plane=settings.simulation.target_plane)
     tables = build_tables(sim, records, comparisons, reference, curves, settings.alpha)
+    tables.update(reproduction.reproduction_tables(settings, all_records, variants, own_specs, own_all, reference,
+                                                   sim_dir, body))
     paths = {name: stats.write_table(df, out_dir / "tables", name, caption=df.attrs.get("caption"))
              for name, df in tables.items()}
-    save_settings(settings, out_dir / SETTINGS_FILE)
-    return ComparisonResult(records, sim, reference, comparisons, curves, tables, paths, experiment)
+    save_settings(settings, out_dir / SETTINGS_FILE, sim_dir=sim_dir if sim_dir != out_dir / "simulations" else None)
+    return ComparisonResult(records, sim, reference, comparisons, curves, tables, paths, experiment, all_records)

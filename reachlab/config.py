@@ -25,13 +25,12 @@ from pathlib import Path
 from typing import Any
 
 from .errors import ParameterError, ReachlabError
+from .settings import TARGET_PLANES, SimulationSettings, doc_field, simulation_settings
 
 LEGS = ("mean", "right", "left")
 
 
-def _f(default, doc: str, **meta):
-    """A dataclass field with a one-line ``doc`` (and optional ``example`` for unset values)."""
-    return field(default=default, metadata={"doc": doc, **meta})
+_f = doc_field
 
 
 @dataclass(frozen=True)
@@ -56,7 +55,8 @@ class IngestConfig:
     pattern: str = _f("*.txt", "glob pattern of the sensor-trial files in the input directory")
     subjects_file: str = _f("subjects.csv", "subjects table in the input directory")
     end_effector: str = _f("r_fingertip", "hand landmark: r_fingertip, r_met3 or r_wrist_jc")
-    target_plane: str = _f("midsagittal", "target plane: 'midsagittal' (y = 0) or 'shoulder'")
+    target_plane: str = _f("protocol", "target plane of the hand-to-target distance: 'protocol' (the right hand "
+                                       "in the protocol posture) or 'midsagittal' (projected to y = 0)")
 
     def __post_init__(self):
         _check_int(self, "window", 3)
@@ -81,8 +81,8 @@ class IngestConfig:
             v = getattr(self, name)
             if v is not None and not isinstance(v, str):
                 raise ParameterError(f"ingest.{name}: expected a string, got {v!r}")
-        if self.target_plane not in ("midsagittal", "shoulder"):
-            raise ParameterError(f"ingest.target_plane: expected 'midsagittal' or 'shoulder', "
+        if self.target_plane not in TARGET_PLANES:
+            raise ParameterError(f"ingest.target_plane: expected one of {', '.join(TARGET_PLANES)}, "
                                  f"got {self.target_plane!r}")
 
 
@@ -96,51 +96,27 @@ def _section_of(cfg) -> str:
     return next((k for k, cls in SECTIONS.items() if isinstance(cfg, cls)), type(cfg).__name__)
 
 
-def _sim_default(name):
-    from .simulation.simulate import SimulationOptions
-
-    return getattr(SimulationOptions, name)
-
-
 @dataclass(frozen=True)
-class SimulateConfig:
-    """Settings of ``reachlab simulate`` / ``compare`` simulations (section ``[simulate]``)."""
+class SimulateConfig(SimulationSettings):
+    """Section ``[simulate]``: the :class:`~reachlab.settings.SimulationSettings` plus the simulated subject."""
 
-    lambda0: str = _f("paper", "λ₀ of the cost terms: 'paper' (the paper's presets, read in SI) or 'auto' "
-                               "(1 / J of the min Error solution)")
-    jacobian: str = _f("analytic", "'analytic' (Pinocchio derivatives) or 'fd' (finite differences on the 1 ms "
-                                   "grid, the paper's method)")
-    formulation: str = _f("paper", "'paper' (Eq. 2 product form) or 'constrained' (min Σλ₀J s.t. error ≤ tol)")
-    initial_posture: str = _f("zero", "'zero' (neutral standing) or an ingest output directory (mean onset "
-                                      "posture of its trials)")
     mass_kg: float = _f(68.59, "simulated body mass, kg (the paper's mean subject)")
     height_m: float = _f(1.6912, "simulated stature, m")
     sex: str = _f("mixed", "'male', 'female' or 'mixed' (de Leva tables weighted 7:8 as in the paper)")
-    error_tol_m: float = _f(_sim_default("error_tol_m"), "final hand error counted as reaching the target, m "
-                                                         "(paper: 2 mm)")
-    xtol: float = _f(_sim_default("xtol"), "parameter-step tolerance of the optimiser (paper: 1e-6)")
-    ftol: float = _f(_sim_default("ftol"), "relative cost-change tolerance of the optimiser (paper: 1e-6)")
-    max_iter: int = _f(_sim_default("max_iter"), "iteration limit of the optimiser")
-    order: int = _f(_sim_default("order"), "polynomial order of the joint trajectories (≥ 6; 72 parameters at 6)")
-    n_nodes: int = _f(_sim_default("n_nodes"), "Gauss-Legendre nodes of the optimiser's cost integrals")
-    dt_s: float = _f(_sim_default("dt_s"), "reporting grid step of trajectories and metrics, s (paper: 1 ms)")
 
     def __post_init__(self):
-        for name, allowed in (("lambda0", ("paper", "auto")), ("jacobian", ("analytic", "fd")),
-                              ("formulation", ("paper", "constrained"))):
-            if getattr(self, name) not in allowed:
-                raise ParameterError(f"simulate.{name}: expected one of {allowed}, got {getattr(self, name)!r}")
-        _check_int(self, "max_iter", 1)
-        _check_int(self, "order", 6)
-        _check_int(self, "n_nodes", 4)
+        super().__post_init__()
+        for name in ("mass_kg", "height_m"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
+                raise ParameterError(f"simulate.{name}: expected a positive number, got {v!r}")
+        if self.sex not in ("male", "female", "mixed"):
+            raise ParameterError(f"simulate.sex: expected 'male', 'female' or 'mixed', got {self.sex!r}")
 
-    def options(self):
-        """The solver settings as :class:`reachlab.simulation.simulate.SimulationOptions`."""
-        from .simulation.simulate import SimulationOptions
-
-        return SimulationOptions(error_tol_m=float(self.error_tol_m), xtol=float(self.xtol), ftol=float(self.ftol),
-                                 max_iter=self.max_iter, order=self.order, n_nodes=self.n_nodes,
-                                 dt_s=float(self.dt_s))
+    @property
+    def settings(self) -> SimulationSettings:
+        """The simulation settings alone (no subject)."""
+        return simulation_settings(self)
 
 
 @dataclass(frozen=True)

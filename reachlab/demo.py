@@ -1,6 +1,7 @@
 """``reachlab demo``: the whole study in one command, on a synthetic cohort.
 
-Stages: synthetic 15-subject cohort → ingest → 12 simulations (+ min jerk) → statistics against
+Stages: synthetic 15-subject cohort → ingest → 12 simulations (+ min jerk) from 4 starts each, and
+the paper's strategies under both formulations and target planes for its claims → statistics against
 the ingested data and against the paper's published summary → figures → PDF.  Each stage is
 timed; the workspace is laid out like ``reachlab init`` makes it, so every later command can be
 re-run by hand.
@@ -11,6 +12,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+#: optimiser starts per run in the demo (start 0 the paper's, three perturbed by 1e-4 rad): the
+#: report then shows how far each Table 2–4 quantity moves with the start
+DEMO_STARTS = 4
 STAGES = ("synthetic cohort", "ingest", "simulations + statistics", "figures + PDF report")
 
 
@@ -30,6 +34,7 @@ def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0,
              on_stage=None) -> DemoResult:
     """Run the demo study in ``workspace``; ``on_stage(name, seconds)`` is called after each stage."""
     from .comparison import CompareSettings, run_comparison
+    from .settings import SimulationSettings
     from .ingest import ingest
     from .study import build_study_report
     from .synth import synth_cohort
@@ -49,6 +54,7 @@ def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0,
 
     stage(STAGES[0], lambda: synth_cohort(raw, subjects=subjects, seed=seed))
     report = stage(STAGES[1], lambda: ingest(raw, processed, jobs=jobs))
-    stage(STAGES[2], lambda: run_comparison(CompareSettings(reference=str(processed)), out_dir=reports, jobs=jobs))
+    settings = CompareSettings(reference=str(processed), simulation=SimulationSettings(starts=DEMO_STARTS))
+    stage(STAGES[2], lambda: run_comparison(settings, out_dir=reports, jobs=jobs))
     pdf = stage(STAGES[3], lambda: build_study_report(reports, processed_dir=processed))
     return DemoResult(ws, pdf, reports / "tables", reports / "figures", times, tuple(report.failed))

@@ -28,6 +28,8 @@ def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics
     from .stats import adjust_pvalues, paired_ttest
 
     sims = sweep[(sweep["error"].fillna("") == "")].copy()
+    if "start" in sims:  # each subject's start-0 solution (the paper's start)
+        sims = sims[sims["start"] == 0]
     sims["subject"] = sims["subject"].astype(str)
     obs = subject_means.assign(subject=subject_means["subject"].astype(str))
     rows = []
@@ -55,7 +57,8 @@ def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics
     return out
 
 
-def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, n_points: int = 101) -> pd.DataFrame:
+def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, n_points: int = 101,
+                plane: str = "protocol") -> pd.DataFrame:
     """Per subject × target × cost × curve: RMSE (SI) and NRMSE against the subject's mean curve."""
     from .body.anthropometry import Subject
     from .body.model import build_body
@@ -67,12 +70,13 @@ def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, 
     curves = curves or CURVES
     trials = experimental_trials_by_subject(processed_dir)
     rows = []
-    for rec in sweep[(sweep["error"].fillna("") == "") & (sweep["trajectory"] != "")].itertuples(index=False):
+    start0 = sweep["start"] == 0 if "start" in sweep else True
+    for rec in sweep[(sweep["error"].fillna("") == "") & (sweep["trajectory"] != "") & start0].itertuples(index=False):
         own = trials.get((str(rec.subject), rec.target), [])
         if not own:
             continue
         body = build_body(Subject(rec.mass_kg, rec.height_m, rec.sex))
-        tpos = target_position(body, rec.target)
+        tpos = target_position(body, rec.target, plane=plane)
         df = pd.read_parquet(Path(sim_dir) / rec.trajectory)
         exp = {n: experiment_summary(own, n, n_points=n_points, target_position=tpos) for n in curves}
         got = compare_curves({n: simulation_curve(df, n, target_position=tpos) for n in curves},
@@ -86,23 +90,30 @@ def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, 
 
 
 def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="reports", sim_dir=None, jobs=1,
-                     scheduler=None, lambda0="paper", formulation="paper", alpha=0.05, correction="none",
+                     scheduler=None, settings=None, alpha=0.05, correction="none",
                      progress=None) -> dict[str, pd.DataFrame]:
-    """Simulate every subject (paper strategies + ``costs``), test, and write the two tables."""
+    """Simulate every subject (paper strategies + ``costs``) with the one ``settings``, test, write the tables.
+
+    Each subject starts from their own mean measured onset posture when
+    ``settings.initial_posture`` is ``auto`` (see :func:`reachlab.sweep.subject_postures`).
+    """
     from .comparison import strategies
     from .ingest import load_subject_means
     from .io.subjects import read_subjects
+    from .settings import SimulationSettings
     from .stats import write_table
-    from .sweep import run_sweep, sweep_specs
+    from .sweep import run_sweep, subject_postures, sweep_specs
 
+    settings = settings or SimulationSettings()
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
     subjects = read_subjects(subjects_csv)
-    specs = sweep_specs(subjects, TARGETS, strategies(costs), lambda0=lambda0, formulation=formulation)
+    specs = sweep_specs(subjects, TARGETS, strategies(costs), settings=settings,
+                        postures=subject_postures(settings.initial_posture, processed_dir))
     sweep = run_sweep(specs, sim_dir, jobs=jobs, scheduler=scheduler, keep_trajectory=True, progress=progress)
     tables = {"personalised": paired_table(sweep, load_subject_means(processed_dir), alpha=alpha,
                                            correction=correction),
-              "personalised_curves": curve_table(sweep, sim_dir, processed_dir)}
+              "personalised_curves": curve_table(sweep, sim_dir, processed_dir, plane=settings.target_plane)}
     for name, df in tables.items():
         write_table(df, out_dir / "tables", name, caption=df.attrs.get("caption"))
     return tables

@@ -16,7 +16,7 @@ from pathlib import Path
 import pandas as pd
 
 from .body.targets import TARGETS, target_position
-from .comparison import SETTINGS_FILE, experimental_trials, load_settings, run_comparison
+from .comparison import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
 from .errors import ParameterError
 
 
@@ -42,7 +42,23 @@ def _study_curves(result, settings, sim_dir, body, processed):
         experiment = result.experiment  # already read by the comparison
     else:
         experiment = experimental_trials(processed)
-    return StudyCurves(experiment, sims, target_positions={t: target_position(body, t) for t in TARGETS})
+    plane = settings.simulation.target_plane
+    return StudyCurves(experiment, sims, target_positions={t: target_position(body, t, plane=plane) for t in TARGETS})
+
+
+def flagged_styles(records: pd.DataFrame):
+    """The figure styles with every strategy that did not converge somewhere marked in its legend label."""
+    from dataclasses import replace
+
+    from .figures import DEFAULT_STYLES
+
+    styles = DEFAULT_STYLES.copy()
+    ok = records[records["error"].fillna("") == ""] if "error" in records else records
+    bad = ok[(ok["cost"] != "jerk") & ~ok["converged"].fillna(False).astype(bool)]
+    for cost, g in bad.groupby("cost", sort=False):
+        style = styles.style(cost)
+        styles.register(cost, replace(style, label=f"{style.label} (not converged: {', '.join(g['target'])})"))
+    return styles
 
 
 def _flags(processed) -> tuple[bool, dict]:
@@ -59,6 +75,21 @@ def _flags(processed) -> tuple[bool, dict]:
     return bool(trials.get("synthetic", pd.Series(dtype=bool)).any()), inputs
 
 
+def _method_text(o) -> str:
+    if o.formulation == "constrained":
+        return ("SLSQP on min Σλ₀J s.t. ‖e_f‖ ≤ error tolerance and Table 1 ranges at every sample (KKT residual "
+                "reported); min Error by Levenberg-Marquardt on ‖e_f‖²")
+    damp = "σI (Eq. 7)" if o.damping == "identity" else "Marquardt diag(JᵀJ)"
+    return f"Levenberg-Marquardt on Eq. 2 (projected, active set), damping {damp}"
+
+
+def _posture_text(spec, settings) -> str:
+    if spec == "auto":
+        return ("auto: mean measured onset posture of the reference" if str(settings.reference) != "paper"
+                else "auto: neutral (no experimental data)")
+    return spec
+
+
 def methods_config(settings, result, processed, body) -> dict:
     """The configuration actually used, grouped for the report's Methods section."""
     import json
@@ -70,7 +101,7 @@ def methods_config(settings, result, processed, body) -> dict:
     manifest = Path(processed) / "manifest.json" if processed is not None else None
     if manifest is not None and manifest.exists():
         ingest_cfg = json.loads(manifest.read_text()).get("config", {}).get("ingest", {})
-    o = settings.options
+    o = settings.simulation
     lam = {}
     for rec in result.records.to_dict("records"):
         if isinstance(rec.get("lambda0"), dict) and rec["lambda0"]:
@@ -88,15 +119,16 @@ def methods_config(settings, result, processed, body) -> dict:
                                                                  "peak_fraction", "leg", "static_s")
                                      if k in ingest_cfg} or "no ingested data",
         "costs": ["error", "power", "com", "power+com", *settings.costs, "jerk"],
-        "lambda0": {"setting": settings.lambda0, **lam},
-        "optimiser": {"method": "Levenberg-Marquardt (projected, active set)", "jacobian": settings.jacobian,
-                      "formulation": settings.formulation, "polynomial_order": o.order,
-                      "quadrature_nodes": o.n_nodes, "reporting_grid_s": o.dt_s,
-                      "initial_posture": settings.initial_posture},
-        "tolerances": {"final_error_m": o.error_tol_m, "parameter": o.xtol, "cost": o.ftol,
+        "lambda0": {"setting": "rule (1/J of min Error)" if o.lambda0 in ("rule", "auto") else o.lambda0, **lam},
+        "optimiser": {"method": _method_text(o), "jacobian": o.jacobian, "formulation": o.formulation,
+                      "damping": o.damping, "polynomial_order": o.order, "quadrature_nodes": o.n_nodes,
+                      "reporting_grid_s": o.dt_s, "initial_posture": _posture_text(o.initial_posture, settings),
+                      "starts": o.starts, "start_noise_rad": o.start_noise_rad, "seed": o.seed},
+        "tolerances": {"final_error_m": o.error_tol_m, "parameter": o.xtol, "cost": o.ftol, "kkt": o.kkt_tol,
                        "max_iterations": o.max_iter},
-        "targets": {t: {"position_m": [round(float(v), 4) for v in target_position(body, t)],
-                        "duration_s": movement_duration_s(t)} for t in TARGETS},
+        "targets": {"plane": o.target_plane,
+                    **{t: {"position_m": [round(float(v), 4) for v in target_position(body, t, plane=o.target_plane)],
+                           "duration_s": movement_duration_s(t)} for t in TARGETS}},
         "statistics": {"reference": str(settings.reference), "correction": settings.correction,
                        "alpha": settings.alpha, "test": "two-sided one-sample t-test per target and metric"},
     }
@@ -116,8 +148,9 @@ def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None
         Path(settings.reference) if settings.reference != "paper" else None)
     if processed is not None and not (processed / "trials.parquet").exists():
         raise ParameterError(f"no processed data in {processed}: expected trials.parquet (run 'reachlab ingest')")
-    result = run_comparison(settings, out_dir=reports, require_cached=True)
-    tables = dict(result.tables)
+    sim_dir = recorded_sim_dir(reports / SETTINGS_FILE) or reports / "simulations"
+    result = run_comparison(settings, out_dir=reports, sim_dir=sim_dir, require_cached=True)
+    tables = {k: v for k, v in result.tables.items() if k != "starts"}  # the raw per-start table stays a CSV
     if settings.reference != "paper":
         tables.update(paper_tables(result, settings))
     for name in ("personalised", "personalised_curves"):  # written by 'reachlab compare --personalised'
@@ -127,13 +160,15 @@ def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None
             tables[name].attrs["caption"] = f"{name.replace('_', ' ').capitalize()} (from {csv.name})."
     tables.update(extra_tables or {})
     body = build_body(settings.subject)
-    study = _study_curves(result, settings, reports / "simulations", body, processed)
+    study = _study_curves(result, settings, sim_dir, body, processed)
     synthetic, inputs = _flags(processed)
     cfg = {**methods_config(settings, result, processed, body), **(config or {})}
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=settings.reference == "paper")
-    make_all_figures(study, reports / "figures")
-    figures = {f"figure{k}": (lambda fig, n=f"figure{k}": draw_figure(n, study, fig=fig)) for k in range(2, 7)}
+    styles = flagged_styles(result.records)
+    make_all_figures(study, reports / "figures", styles=styles)
+    figures = {f"figure{k}": (lambda fig, n=f"figure{k}": draw_figure(n, study, fig=fig, styles=styles))
+               for k in range(2, 7)}
     trajectories = list(study.simulations.values())
     inputs_ = ReportInputs(prov, tables=tables, study=study, self_checks=self_checks(body, trajectories),
                            figures=figures)

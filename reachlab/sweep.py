@@ -16,6 +16,7 @@ Metrics in the units their names carry; λ₀ in SI.
 """
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import os
 from pathlib import Path
@@ -26,8 +27,9 @@ import pandas as pd
 from .errors import ParameterError
 from .io.atomic import write_parquet
 from .simulation.plugins import resolve_cost
-from .simulation.runner import RunSpec, run_specs
-from .simulation.simulate import METRICS_COLUMNS, SimulationOptions
+from .settings import SimulationSettings
+from .simulation.runner import RunSpec, run_specs, with_starts
+from .simulation.simulate import METRICS_COLUMNS
 
 SWEEP_FILE = "sweep.parquet"
 
@@ -68,21 +70,51 @@ def _grid_points(cost: str, grid, default):
     return points
 
 
-def sweep_specs(subjects: pd.DataFrame, targets, costs, *, grid=None, lambda0="paper", formulation="paper",
-                jacobian="analytic", options: SimulationOptions = SimulationOptions()) -> list[RunSpec]:
-    """The cartesian product subjects × targets × costs × grid points as run specs."""
+def subject_postures(spec: str, processed_dir=None):
+    """``(subject, target) -> start posture`` for ``initial_posture = spec`` in personalised runs.
+
+    ``auto`` with an ingest output: each subject's own mean onset posture at that target (the
+    paper started from measured standing posture); ``auto`` without one, or ``zero``: neutral;
+    a directory: the subject's own mean there.
+    """
+    from .ingest import mean_initial_posture
+
+    source = processed_dir if spec == "auto" else (None if spec == "zero" else spec)
+    if source is None:
+        return lambda subject, target: None
+    cache: dict = {}
+
+    def posture(subject, target):
+        key = (str(subject), target)
+        if key not in cache:
+            q = mean_initial_posture(Path(source), target=target, subject=str(subject))
+            cache[key] = tuple(float(v) for v in q)
+        return cache[key]
+    return posture
+
+
+def sweep_specs(subjects: pd.DataFrame, targets, costs, *, grid=None,
+                settings: SimulationSettings = SimulationSettings(), postures=None) -> list[RunSpec]:
+    """The cartesian product subjects × targets × costs × grid points × starts as run specs.
+
+    ``postures(subject, target)`` gives each run's start posture (default neutral); the λ₀ of
+    terms without a grid is ``settings.lambda0``.
+    """
     grid = grid or {}
     unused = set(grid) - {t.name for c in costs for t in resolve_cost(c)[1]}
     if unused:
         raise ParameterError(f"--lambda0-grid: terms {sorted(unused)} are not in any cost of {list(costs)}")
+    postures = postures or (lambda subject, target: None)
     specs = []
     for row in subjects.itertuples(index=False):
         for target in targets:
+            q0 = postures(row.subject, target)
             for cost in costs:
-                for lam in _grid_points(cost, grid, lambda0):
-                    specs.append(RunSpec(float(row.mass_kg), float(row.height_m), str(row.sex), target, cost, lam,
-                                         jacobian, formulation, None, options, label=str(row.subject)))
-    return specs
+                for lam in _grid_points(cost, grid, settings.lambda0):
+                    run = settings if lam == settings.lambda0 else dataclasses.replace(settings, lambda0=lam)
+                    specs.append(RunSpec(float(row.mass_kg), float(row.height_m), str(row.sex), target, cost, run,
+                                         q0, label=str(row.subject)))
+    return with_starts(specs)
 
 
 def tidy(specs, records: pd.DataFrame) -> pd.DataFrame:
@@ -90,7 +122,9 @@ def tidy(specs, records: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for spec, rec in zip(specs, records.to_dict("records")):
         row = {"subject": spec.label, "sex": spec.sex, "mass_kg": spec.mass_kg, "height_m": spec.height_m,
-               "target": spec.target, "cost_spec": spec.cost, "jacobian": spec.jacobian}
+               "target": spec.target, "cost_spec": spec.cost, "start": spec.start,
+               "jacobian": spec.settings.jacobian, "damping": spec.settings.damping,
+               "target_plane": spec.settings.target_plane}
         row.update({c: rec.get(c, np.nan) for c in METRICS_COLUMNS if c != "target"})
         row["cost"] = rec.get("cost", spec.cost)
         row["formulation"] = rec.get("formulation", spec.formulation)

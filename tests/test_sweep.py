@@ -4,6 +4,7 @@ import pandas as pd
 import pytest
 
 from reachlab.errors import ReachlabError
+from reachlab.settings import SimulationSettings
 from reachlab.simulation import runner
 from reachlab.sweep import SWEEP_FILE, parse_grid, run_sweep, sweep_specs
 
@@ -71,7 +72,7 @@ def test_failing_task_is_reported_and_others_complete(tmp_path):
     plugin = tmp_path / "boom.py"
     plugin.write_text("class Boom:\n    name = 'boom'\n    kind = 'integral'\n"
                       "    def u(self, ev):\n        raise RuntimeError('boom at work')\n")
-    specs = sweep_specs(SUBJECTS, ["middle"], ["error", f"error+{plugin}:Boom"], lambda0=1.0)
+    specs = sweep_specs(SUBJECTS, ["middle"], ["error", f"error+{plugin}:Boom"], settings=SimulationSettings(lambda0=1.0))
     table = run_sweep(specs, tmp_path / "out", jobs=2)
     bad = table[table["error"] != ""]
     assert len(bad) == 2 and bad["error"].str.contains("boom at work").all()

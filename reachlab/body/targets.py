@@ -1,9 +1,12 @@
 """Reaching targets and movement durations (paper, "Experimental Protocols").
 
-The high, middle and low targets are the hand position in the posture "trunk flexed 15°, 30°,
-60° at the hip, shoulder flexed 90°, elbow extended, no other joint moving".  The targets
-stand in the mid-sagittal plane (y = 0) by default; ``plane="shoulder"`` keeps the right
-shoulder's sagittal plane instead.  Durations are the paper's 0.56, 0.575 and 0.68 s.
+The paper defines each target precisely: reachable "by flexing their trunk 15, 30, or 60
+degrees, with their shoulder flexed to 90-degrees and elbow extended without any motion from the
+other joints".  ``plane="protocol"`` (the default) puts the target where the right fingertip is
+in that posture (y ≈ −0.22 m, in front of the right shoulder); ``plane="midsagittal"`` projects
+that point to y = 0 (the paper also says the targets were "located in the mid-sagittal plane",
+which the protocol posture does not reach without other joints moving).  Durations are the
+paper's 0.56, 0.575 and 0.68 s.
 
 Units
 -----
@@ -14,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
+from ..settings import TARGET_PLANES
 from ..units import deg_to_rad
 
 TARGETS = ("high", "middle", "low")
@@ -43,16 +47,16 @@ def target_posture(body, target: str) -> np.ndarray:
     return q
 
 
-def target_position(body, target: str, /, *, plane: str = "midsagittal") -> np.ndarray:
+def target_position(body, target: str, /, *, plane: str = "protocol") -> np.ndarray:
     """World position ``(3,)`` (m) of ``target`` for ``body``.
 
-    ``plane``: ``"midsagittal"`` (y = 0, the protocol's default) or ``"shoulder"`` (keep the
-    y of the reaching shoulder).
+    ``plane``: ``"protocol"`` (the hand in the protocol posture, the default) or
+    ``"midsagittal"`` (that point projected to y = 0).
     """
     from ..dynamics.forward import landmark_positions
 
-    if plane not in ("midsagittal", "shoulder"):
-        raise ParameterError(f"plane: expected 'midsagittal' or 'shoulder', got {plane!r}")
+    if plane not in TARGET_PLANES:
+        raise ParameterError(f"plane: expected one of {', '.join(TARGET_PLANES)}, got {plane!r}")
     pos = landmark_positions(body, target_posture(body, target)[None], [body.end_effector])[0, 0]
     if plane == "midsagittal":
         pos = pos.copy()

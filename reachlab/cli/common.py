@@ -39,7 +39,9 @@ def subject_from_options(mass: float, height: float, sex: str):
 def simulate_settings(config_path, **given):
     """The ``[simulate]`` settings of ``config_path`` with the CLI options that were given on top.
 
-    Options left at ``None`` take the configuration's value (or its default).
+    Options left at ``None`` take the configuration's value (or its default).  The result is a
+    :class:`reachlab.config.SimulateConfig` (the one :class:`reachlab.settings.SimulationSettings`
+    plus the simulated subject); invalid values raise a ``ReachlabError`` naming the setting.
     """
     import dataclasses
 
@@ -47,3 +49,69 @@ def simulate_settings(config_path, **given):
 
     cfg = load_config(config_path).simulate
     return dataclasses.replace(cfg, **{k: v for k, v in given.items() if v is not None})
+
+
+# --- options shared by every command that simulates (one declaration each) -------------------
+def lambda0_option():
+    return typer.Option(None, "--lambda0", help="paper (presets), rule (the paper's rule 1/J of min Error; "
+                        "alias auto) or a number. \\[default: paper]")
+
+
+def formulation_option():
+    return typer.Option(None, "--formulation", help="paper (Eq. 2 product, Levenberg-Marquardt) or constrained "
+                        "(min Σλ₀J s.t. error ≤ 2 mm, SLSQP). \\[default: paper]")
+
+
+def damping_option():
+    return typer.Option(None, "--damping", help="identity (σI, the paper's Eq. 7) or marquardt (diag JᵀJ). "
+                        "\\[default: identity]")
+
+
+def jacobian_option():
+    return typer.Option(None, "--jacobian", help="analytic or fd (the paper's finite differences). "
+                        "\\[default: analytic]")
+
+
+def target_plane_option():
+    return typer.Option(None, "--target-plane", help="protocol (the right hand in the paper's protocol posture) "
+                        "or midsagittal (projected to y = 0). \\[default: protocol]")
+
+
+def initial_posture_option():
+    return typer.Option(None, "--initial-posture", help="auto (measured mean standing posture when there is "
+                        "experimental data, else neutral), zero, or an ingest output DIR. \\[default: auto]")
+
+
+def starts_option():
+    return typer.Option(None, "--starts", help="Optimiser starts per run: start 0 is the paper's, the others "
+                        "perturb it (robustness). \\[default: 1]")
+
+
+def start_noise_option():
+    return typer.Option(None, "--start-noise", help="SD of the start perturbation, rad. \\[default: 1e-4]")
+
+
+def seed_option():
+    return typer.Option(None, "--seed", help="Seed of the start perturbations. \\[default: 0]")
+
+
+def lambda0_value(text):
+    """``--lambda0`` text → 'paper' / 'rule' / 'auto' or a number."""
+    if text is None:
+        return None
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def expand(values: list[str], all_values, what: str) -> list[str]:
+    """``all`` → every value; otherwise the values as given (order kept, duplicates dropped)."""
+    out: list[str] = []
+    for v in values:
+        for item in (all_values if v == "all" else [v]):
+            if item not in out:
+                out.append(item)
+    if not out:
+        raise typer.BadParameter(f"no {what} given")
+    return out

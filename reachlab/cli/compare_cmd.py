@@ -3,10 +3,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pandas as pd
 import typer
+from rich.markup import escape
 from rich.table import Table
 
-from .common import console, err_console, simulate_settings, subject_from_options, user_errors
+from .common import (console, damping_option, err_console, formulation_option, initial_posture_option, jacobian_option,
+                     lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option, starts_option,
+                     subject_from_options, target_plane_option, user_errors)
 
 LABELS = {"com_ap_mm": "final COM AP (mm)", "com_ml_mm": "final COM ML (mm)", "total_energy_J": "total energy (J)"}
 
@@ -32,9 +36,9 @@ def print_summary(result, out: Path) -> None:
     rec = result.records
     for r in rec.itertuples(index=False):
         if getattr(r, "error", ""):
-            err_console.print(f"[red]FAILED[/] {r.target} / {r.cost}: {r.error}")
+            err_console.print(f"[red]FAILED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.error))}")
         elif r.cost != "jerk" and not bool(r.converged):
-            err_console.print(f"[yellow]NOT CONVERGED[/] {r.target} / {r.cost}: {r.message}")
+            err_console.print(f"[yellow]NOT CONVERGED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.message))}")
     n_new = int((~rec["cached"].astype(bool)).sum())
     console.print(f"{len(rec)} simulations ({n_new} new, {len(rec) - n_new} reused); "
                   f"tables in {out / 'tables'} (CSV, Markdown, LaTeX)")
@@ -60,26 +64,47 @@ def _personalised(settings, subjects, out, sim_dir, jobs):
     from ..personalised import run_personalised
 
     return run_personalised(subjects, settings.reference, costs=settings.costs, out_dir=out, sim_dir=sim_dir,
-                            jobs=jobs, lambda0=settings.lambda0, formulation=settings.formulation,
-                            alpha=settings.alpha, correction=settings.correction)
+                            jobs=jobs, settings=settings.simulation, alpha=settings.alpha,
+                            correction=settings.correction)
+
+
+def print_reproduction(result) -> None:
+    """The paper's claims under this configuration, and the spread over starts if measured."""
+    claims = result.tables.get("claims")
+    if claims is not None and len(claims):
+        own = claims[claims["this_configuration"].astype(bool)]
+        held = [c for c, h in zip(own["claim"], own["held"]) if h is not pd.NA and h is not None and bool(h)]
+        console.print(f"paper's claims held under this configuration: {len(held)} of {len(own)} "
+                      f"({', '.join(held) or 'none'}; all variants in tables/claims.csv)")
+    spread = result.tables.get("robustness")
+    if spread is not None and len(spread):
+        bad = spread[~spread["within"].astype(bool)]
+        console.print(f"robustness over starts: {len(spread) - len(bad)} of {len(spread)} quantities within target"
+                      + (f"; worst: {bad.iloc[0]['target']} {escape(str(bad.iloc[0]['cost']))} "
+                         f"{bad.iloc[0]['metric']}" if len(bad) else ""))
 
 
 def command(
     cost: list[str] = typer.Option([], "--cost", help="Extra cost(s) to compare with the paper's four "
                                    "(built-in, entry point, file.py:Name or module:Name; repeatable)."),
     reference: str = typer.Option(None, "--reference", help="An ingest output DIR, or 'paper' "
-                                  "(the paper's published mean ± SEM). [default: paper]"),
+                                  "(the paper's published mean ± SEM). \\[default: paper]"),
     out: Path = typer.Option(Path("reports"), "--out", help="Report directory (tables go to OUT/tables)."),
     sim_dir: Path = typer.Option(None, "--sim-dir", help="Simulation cache (default OUT/simulations)."),
-    correction: str = typer.Option(None, "--correction", help="holm, fdr or none (per table). [default: none]"),
+    correction: str = typer.Option(None, "--correction", help="holm, fdr or none (per table). \\[default: none]"),
     jobs: int = typer.Option(1, "--jobs", min=1, help="Parallel simulation processes."),
-    lambda0: str = typer.Option(None, "--lambda0", help="paper or auto. [default: paper]"),
-    formulation: str = typer.Option(None, "--formulation", help="paper or constrained. [default: paper]"),
-    jacobian: str = typer.Option(None, "--jacobian", help="analytic or fd. [default: analytic]"),
-    initial_posture: str = typer.Option(None, "--initial-posture", help="zero, or an ingest output DIR."),
-    mass: float = typer.Option(None, "--mass", help="Simulated body mass, kg. [default: 68.59, the paper's mean]"),
-    height: float = typer.Option(None, "--height", help="Simulated stature, m. [default: 1.6912]"),
-    sex: str = typer.Option(None, "--sex", help="male, female or mixed. [default: mixed]"),
+    lambda0: str = lambda0_option(),
+    formulation: str = formulation_option(),
+    damping: str = damping_option(),
+    jacobian: str = jacobian_option(),
+    target_plane: str = target_plane_option(),
+    initial_posture: str = initial_posture_option(),
+    starts: int = starts_option(),
+    start_noise: float = start_noise_option(),
+    seed: int = seed_option(),
+    mass: float = typer.Option(None, "--mass", help="Simulated body mass, kg. \\[default: 68.59, the paper's mean]"),
+    height: float = typer.Option(None, "--height", help="Simulated stature, m. \\[default: 1.6912]"),
+    sex: str = typer.Option(None, "--sex", help="male, female or mixed. \\[default: mixed]"),
     personalised: bool = typer.Option(False, "--personalised", help="Also simulate every subject with their own "
                                       "body and test against their own trials (needs --reference DIR, --subjects)."),
     subjects: Path = typer.Option(None, "--subjects", help="subjects.csv for --personalised."),
@@ -88,24 +113,24 @@ def command(
                                      "with an ingest reference)."),
     tost: str = typer.Option(None, "--tost", help="Equivalence tests (TOST) with stated margins, in the "
                              "metrics' units, e.g. com_ap_mm=20,com_ml_mm=20,total_energy_J=10."),
-    config: Path = typer.Option(None, "--config", help="reachlab.toml: [simulate] and [compare] settings."),
+    config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] and \\[compare] settings."),
 ):
-    """Compare cost functions with the experiment: t-tests, Tables 2–4, ranking, diagnostics."""
+    """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
     from ..comparison import CompareSettings, run_comparison
     from ..config import load_config
 
     if correction not in (None, "holm", "fdr", "none"):
         raise typer.BadParameter(f"--correction: expected holm, fdr or none, got {correction!r}")
     with user_errors():
-        sim = simulate_settings(config, lambda0=lambda0, jacobian=jacobian, formulation=formulation,
-                                initial_posture=initial_posture, mass_kg=mass, height_m=height, sex=sex)
+        sim = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,
+                                damping=damping, target_plane=target_plane, initial_posture=initial_posture,
+                                starts=starts, start_noise_rad=start_noise, seed=seed, mass_kg=mass, height_m=height,
+                                sex=sex)
         cmp = load_config(config).compare
         settings = CompareSettings(costs=tuple(cost) or cmp.costs, reference=reference or cmp.reference,
-                                   correction=correction or cmp.correction, alpha=cmp.alpha, lambda0=sim.lambda0,
-                                   jacobian=sim.jacobian, formulation=sim.formulation,
-                                   initial_posture=sim.initial_posture,
+                                   correction=correction or cmp.correction, alpha=cmp.alpha,
                                    subject=subject_from_options(sim.mass_kg, sim.height_m, sim.sex),
-                                   options=sim.options(), equivalence_margins=parse_margins(tost),
+                                   simulation=sim.settings, equivalence_margins=parse_margins(tost),
                                    **({"metrics": tuple(metric)} if metric else {}))
         if personalised and (settings.reference == "paper" or subjects is None):
             raise typer.BadParameter("--personalised needs --reference DIR (an ingest output) and --subjects CSV")
@@ -113,6 +138,7 @@ def command(
             result = run_comparison(settings, out_dir=out, sim_dir=sim_dir, jobs=jobs)
             extra = _personalised(settings, subjects, out, sim_dir, jobs) if personalised else {}
     print_summary(result, out)
+    print_reproduction(result)
     for name, df in extra.items():
         console.print(f"{name}: {len(df)} rows → {out / 'tables' / name}.csv")
     if "error" in result.records and (result.records["error"].fillna("") != "").any():

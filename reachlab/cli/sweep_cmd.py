@@ -6,7 +6,9 @@ from pathlib import Path
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from .common import console, err_console, user_errors
+from .common import (console, damping_option, err_console, expand, formulation_option, initial_posture_option,
+                     jacobian_option, lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option,
+                     starts_option, target_plane_option, user_errors)
 
 
 def split_costs(values: list[str]) -> list[str]:
@@ -26,19 +28,28 @@ def command(
                                    help="Comma-separated costs (built-in, plug-in file.py:Name, module:Name)."),
     lambda0_grid: str = typer.Option(None, "--lambda0-grid", help="e.g. power=1e-10:1e-6:5,com=1e1:1e4:4 "
                                      "(geometric LO:HI:N per term, SI)."),
-    lambda0: str = typer.Option("paper", "--lambda0", help="λ₀ of terms not in the grid: paper or auto."),
-    formulation: str = typer.Option("paper", "--formulation", help="paper or constrained."),
+    lambda0: str = lambda0_option(),
+    formulation: str = formulation_option(),
+    damping: str = damping_option(),
+    jacobian: str = jacobian_option(),
+    target_plane: str = target_plane_option(),
+    initial_posture: str = initial_posture_option(),
+    starts: int = starts_option(),
+    start_noise: float = start_noise_option(),
+    seed: int = seed_option(),
+    processed: Path = typer.Option(None, "--processed", help="Ingest output: with initial posture 'auto', each "
+                                   "subject starts from their own mean measured onset posture."),
+    config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] settings (options override)."),
     jobs: int = typer.Option(None, "--jobs", min=1, help="Local worker processes (default: all cores)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
-                                  "(needs reachlab[cluster])."),
+                                  "(needs reachlab\\[cluster])."),
     out: Path = typer.Option(..., "--out", help="Output directory (sweep.parquet, runs/)."),
     trajectories: bool = typer.Option(False, "--trajectories", help="Also keep each run's 1 ms trajectory."),
 ):
     """Sweep personalised simulations; resumable; one tidy Parquet table of inputs and metrics."""
     from ..body.targets import TARGETS
     from ..io.subjects import read_subjects
-    from ..sweep import SWEEP_FILE, parse_grid, run_sweep, sweep_specs
-    from .simulate_cmd import expand
+    from ..sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")
@@ -47,8 +58,11 @@ def command(
         bad = [t for t in targets if t not in TARGETS]
         if bad:
             raise typer.BadParameter(f"--target: expected one of {TARGETS} or all, got {bad}")
+        cfg = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,
+                                damping=damping, target_plane=target_plane, initial_posture=initial_posture,
+                                starts=starts, start_noise_rad=start_noise, seed=seed)
         specs = sweep_specs(read_subjects(subjects), targets, split_costs(cost), grid=parse_grid(lambda0_grid),
-                            lambda0=lambda0, formulation=formulation)
+                            settings=cfg.settings, postures=subject_postures(cfg.initial_posture, processed))
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                    TextColumn("ETA"), TimeRemainingColumn())
         with Progress(*columns, console=err_console) as bar:

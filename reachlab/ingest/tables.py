@@ -159,8 +159,9 @@ def load_trajectory(processed_dir, trial_id: str, /) -> pd.DataFrame:
     return _read(path)
 
 
-def mean_initial_posture(processed_dir, /, *, target: str | None = None) -> np.ndarray:
-    """Mean posture at movement onset ``(36,)`` (rad) over the ok trials (of ``target`` if given).
+def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject=None) -> np.ndarray:
+    """Mean posture at movement onset ``(36,)`` (rad) over the ok trials (of ``target`` and of
+    ``subject`` if given).
 
     The simulation starts from it.  Raises :class:`ParameterError` if no ok trial matches.
 
@@ -174,7 +175,10 @@ def mean_initial_posture(processed_dir, /, *, target: str | None = None) -> np.n
         if target not in TARGETS:
             raise ParameterError(f"target: expected one of {TARGETS} or None, got {target!r}")
         sel &= (df["target"] == target).to_numpy(dtype=bool)
+    if subject is not None:
+        sel &= (df["subject"].astype(str) == str(subject)).to_numpy(dtype=bool)
     if not sel.any():
-        raise ParameterError(f"{Path(processed_dir) / TRIALS_FILE}: expected at least one ok trial"
-                             f"{'' if target is None else f' at target {target!r}'}, got none")
+        where = ("" if target is None else f" at target {target!r}") + \
+                ("" if subject is None else f" of subject {subject!r}")
+        raise ParameterError(f"{Path(processed_dir) / TRIALS_FILE}: expected at least one ok trial{where}, got none")
     return df.loc[sel, [f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)

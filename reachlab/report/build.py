@@ -139,6 +139,29 @@ def _table_flow(section: str, df: pd.DataFrame | None, *, caption: str | None = 
     return flow
 
 
+def _claims_flow(section: str, df: pd.DataFrame | None) -> Flow:
+    """The paper's claims: held per variant, then this configuration's evidence and the reasons."""
+    from ..reproduction import claims_matrix
+
+    if df is None:
+        return _table_flow(section, None)
+    flow = Flow(section, landscape=True)
+    flow.text(df.attrs.get("caption", ""), size=9.5)
+    flow.table(text_table(claims_matrix(df)))
+    own = df[df["this_configuration"].astype(bool)]
+    flow.subheading("Evidence (this configuration)")
+    for r in own.itertuples(index=False):
+        held = "n/a" if r.held is pd.NA or r.held is None else ("held" if bool(r.held) else "NOT held")
+        flow.text(f"{r.claim} ({held}): {r.evidence}", size=8.5)
+    failed = df[[bool(w) for w in df["why_not"].fillna("")]]
+    if len(failed):
+        flow.subheading("Why a claim does not hold (as far as established)")
+        for (claim, formulation), g in failed.groupby(["claim", "formulation"], sort=False):
+            planes = ", ".join(g["target_plane"])
+            flow.text(f"{claim}, {formulation} formulation ({planes}): {g['why_not'].iloc[0]}", size=8.5)
+    return flow
+
+
 def _figure_pages(inputs: ReportInputs) -> list[Page]:
     pages = []
     for name, section in FIGURE_SECTIONS.items():
@@ -182,7 +205,8 @@ def plan_report(inputs: ReportInputs, /) -> list[Page]:
              _table_flow("Table 1", table1_frame(inputs.joint_table),
                          caption="Table 1 as used: joint ranges of motion and viscoelastic coefficients "
                                  "(converted from the SI values the model uses).")]
-    flows += [_table_flow(section, inputs.tables.get(key)) for key, section in TABLE_SECTIONS.items()]
+    flows += [(_claims_flow if key == "claims" else _table_flow)(section, inputs.tables.get(key))
+              for key, section in TABLE_SECTIONS.items()]
     flows += [_table_flow(section, inputs.tables[key]) for key, section in OPTIONAL_TABLE_SECTIONS.items()
               if key in inputs.tables]
     pages = [p for f in flows for p in f.pages] + _figure_pages(inputs) + _self_check_flow(inputs).pages

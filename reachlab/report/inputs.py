@@ -19,10 +19,11 @@ from ..figures.study import StudyCurves
 from .provenance import check_provenance
 
 #: table key -> report section title, in report order.
-TABLE_SECTIONS = {"table2": "Table 2", "table3": "Table 3", "table4": "Table 4", "ranking": "Ranking",
-                  "diagnostics": "Diagnostics"}
+TABLE_SECTIONS = {"claims": "Reproduction of the paper", "table2": "Table 2", "table3": "Table 3",
+                  "table4": "Table 4", "ranking": "Ranking", "diagnostics": "Diagnostics"}
 #: tables shown only when given (after the core tables), in report order.
-OPTIONAL_TABLE_SECTIONS = {"table3_paper": "Table 3 vs paper summary", "table4_paper": "Table 4 vs paper summary",
+OPTIONAL_TABLE_SECTIONS = {"lambda0": "Lambda0 in the open", "robustness": "Robustness over starts",
+                           "table3_paper": "Table 3 vs paper summary", "table4_paper": "Table 4 vs paper summary",
                            "ranking_paper": "Ranking vs paper summary", "curves": "Curve agreement",
                            "personalised": "Personalised tests", "personalised_curves": "Personalised curves"}
 FIGURE_SECTIONS = {"figure2": "Figure 2", "figure3": "Figure 3", "figure4": "Figure 4", "figure5": "Figure 5",

@@ -27,20 +27,42 @@ from .controller import S_COEFFS
 from .problem import evaluate_terms
 from .quadrature import uniform
 
-METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "iterations", "final_error_mm",
+METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",
-                   "p6_norm", "cpu_s")
+                   "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "cpu_s")
+#: optimiser stops that never count as converged
+NOT_CONVERGED_STOPS = ("iteration_limit", "stalled", "infeasible")
+STOP_REASONS = ("error_tolerance", "parameter_tolerance", "cost_tolerance", "kkt_tolerance", *NOT_CONVERGED_STOPS)
+
+
+@dataclass(frozen=True, eq=False)
+class SolverOutcome:
+    """Where an optimiser stopped and why (``stop_reason`` from :data:`STOP_REASONS`)."""
+
+    x: np.ndarray
+    iterations: int
+    n_evals: int
+    stop_reason: str
+    reason: str
+    kkt_residual: float | None = None        # constrained formulation only
+    error_bound_active: bool | None = None   # constrained formulation only
 
 
 @dataclass(frozen=True, eq=False)
 class SimulationResult:
-    """One simulation: status, parameters, 1 ms trajectories and metrics."""
+    """One simulation: status, parameters, 1 ms trajectories and metrics.
+
+    ``metrics`` holds every :data:`METRICS_COLUMNS` quantity that is not an attribute, with
+    ``weighted_cost`` = Σλ₀ₖJₖ on the 1 ms grid, ``kkt_residual`` and ``error_bound_active``
+    (constrained formulation; None otherwise).
+    """
 
     target: str
     cost: str
     formulation: str
     jacobian: str
     converged: bool
+    stop_reason: str
     message: str
     iterations: int
     n_evals: int
@@ -51,30 +73,49 @@ class SimulationResult:
     cost_terms: dict
     metrics: dict
     trajectory: pd.DataFrame = field(repr=False)
+    settings: object = None
+    start: int = 0
 
     def row(self) -> dict:
         """The ``metrics.csv`` row of this run (columns :data:`METRICS_COLUMNS`)."""
         return {c: getattr(self, c) if hasattr(self, c) else self.metrics[c] for c in METRICS_COLUMNS}
 
 
+#: relative slack on the error bound: the reported error (vectorised forward kinematics on the 1 ms grid)
+#: and the optimiser's (Pinocchio's frame placement) agree to round-off, not to the last bit
+ERROR_BOUND_SLACK = 1e-6
 
 
-def _status(res, err_m, violation, opts):
-    ok = err_m <= opts.error_tol_m and violation <= 1e-9
+def _status(outcome, err_m, violation, tol_m):
+    tol_m = tol_m * (1.0 + ERROR_BOUND_SLACK)
+    ok = err_m <= tol_m and violation <= 1e-9 and outcome.stop_reason not in NOT_CONVERGED_STOPS
+    head = f"final error {err_m * MM_PER_M:.3f} mm"
     if ok:
-        return True, f"converged: final error {err_m * MM_PER_M:.3f} mm ≤ {opts.error_tol_m * MM_PER_M:g} mm ({res.reason})"
-    why = [f"final error {err_m * MM_PER_M:.1f} mm > {opts.error_tol_m * MM_PER_M:g} mm"] if err_m > opts.error_tol_m else []
+        return True, f"converged: {head} ≤ {tol_m * MM_PER_M:g} mm (stop: {outcome.stop_reason}; {outcome.reason})"
+    why = [f"{head} > {tol_m * MM_PER_M:g} mm"] if err_m > tol_m else []
     if violation > 1e-9:
         why.append(f"joint range violated by {np.rad2deg(violation):.3g} deg")
-    return False, "not converged: " + "; ".join(why) + f" (optimiser stopped: {res.reason})"
+    if outcome.stop_reason in NOT_CONVERGED_STOPS:
+        why.append(f"optimiser stopped on {outcome.stop_reason}")
+    return False, "not converged: " + "; ".join(why) + f" ({outcome.reason})"
 
 
-def final_trajectory(problem, projector, res, iters, evals, target, cost, formulation, jacobian, lam, opts,
+def _solution_metrics(problem, projector, outcome, grid, lam) -> tuple[dict, dict]:
+    """Cost-term values on the 1 ms grid and the solver-derived metrics."""
+    terms = evaluate_terms(problem, outcome.x, grid) if problem.terms else {}
+    extra = {"p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
+             "range_violation_rad": projector.violation(outcome.x),
+             "weighted_cost": float(sum(lam[k] * v for k, v in terms.items())),
+             "kkt_residual": outcome.kkt_residual, "error_bound_active": outcome.error_bound_active}
+    return terms, extra
+
+
+def final_trajectory(problem, projector, outcome, *, target, cost, settings, lambda0, start=0,
                      t_cpu) -> SimulationResult:
-    """Evaluate the solution on the 1 ms grid and assemble the result."""
+    """Evaluate the solution ``outcome`` on the 1 ms grid and assemble the result."""
     ctrl, body = problem.controller, problem.body
-    grid = uniform(ctrl.duration_s, opts.dt_s)
-    q, qd, qdd = (ctrl.trajectory(res.x, grid.t, d) for d in range(3))
+    grid = uniform(ctrl.duration_s, settings.dt_s)
+    q, qd, qdd = (ctrl.trajectory(outcome.x, grid.t, d) for d in range(3))
     dyn = inverse_dynamics(body, q, qd, qdd)
     dt = grid.t[1] - grid.t[0]
     vel, acc, jerk = (differentiate(dyn.hand, dt=dt, order=k) for k in (1, 2, 3))
@@ -82,25 +123,24 @@ def final_trajectory(problem, projector, res, iters, evals, target, cost, formul
                             hand_acceleration=acc, hand_jerk=jerk)
     metrics = movement_metrics(grid.t, dyn.power, dyn.com, dyn.hand, problem.target,
                                hand_speed=np.linalg.norm(vel, axis=1))
-    metrics["p6_norm"] = float(np.linalg.norm(ctrl.paper_coefficients(res.x)[0]))
-    violation = projector.violation(res.x)
-    metrics["range_violation_rad"] = violation
-    err = metrics["final_error_mm"] / MM_PER_M
-    converged, message = _status(res, err, violation, opts)
-    terms = evaluate_terms(problem, res.x, grid) if problem.terms else {}
+    terms, extra = _solution_metrics(problem, projector, outcome, grid, lambda0)
+    metrics.update(extra)
+    converged, message = _status(outcome, metrics["final_error_mm"] / MM_PER_M, extra["range_violation_rad"],
+                                 settings.error_tol_m)
     if projector.widened.size:
         names = ", ".join(body.dof_names[i] for i in projector.widened)
         message += f"; initial posture outside Table 1 range for {names} (range widened to include it)"
-    return SimulationResult(target, cost, formulation, jacobian, converged, message, iters, evals,
-                            time.process_time() - t_cpu, res.x, ctrl, lam, terms, metrics, traj)
+    return SimulationResult(target, cost, settings.formulation, settings.jacobian, converged, outcome.stop_reason,
+                            message, outcome.iterations, outcome.n_evals, time.process_time() - t_cpu, outcome.x,
+                            ctrl, lambda0, terms, metrics, traj, settings, start)
 
 
-def min_jerk_result(body, target, pos, q0, duration, dt_s, cpu_s) -> SimulationResult:
+def min_jerk_result(body, target, pos, q0, duration, settings, cpu_s) -> SimulationResult:
     """Flash & Hogan's minimum-jerk hand path (Eq. 8), computed directly (no optimisation).
 
     Only hand quantities exist for this strategy; joint, torque and COM columns are NaN.
     """
-    grid = uniform(duration, dt_s)
+    grid = uniform(duration, settings.dt_s)
     x0 = landmark_positions(body, q0[None], [body.end_effector])[0, 0]
     P = np.polynomial.polynomial
     tau = grid.t / duration
@@ -116,6 +156,6 @@ def min_jerk_result(body, target, pos, q0, duration, dt_s, cpu_s) -> SimulationR
     metrics = dict.fromkeys(METRIC_NAMES, np.nan)
     metrics.update(movement_time_s=duration, final_error_mm=float(np.linalg.norm(hand[-1] - pos) * MM_PER_M),
                    peak_hand_speed_m_s=float(np.linalg.norm(vel, axis=1).max()), p6_norm=np.nan,
-                   range_violation_rad=np.nan)
-    return SimulationResult(target, "jerk", "closed-form", "none", True, "closed form (Flash & Hogan, Eq. 8)",
-                            0, 0, cpu_s, np.array([]), None, {}, {}, metrics, traj)
+                   range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None)
+    return SimulationResult(target, "jerk", "closed-form", "none", True, "", "closed form (Flash & Hogan, Eq. 8)",
+                            0, 0, cpu_s, np.array([]), None, {}, {}, metrics, traj, settings, 0)

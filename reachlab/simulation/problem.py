@@ -3,9 +3,12 @@
 ``paper`` (Eq. 2, the adaptive weight): C = e_fᵀe_f·[1 + Σₖ λ₀ₖ Jₖ] as the squared norm of
 r = e_f ⊗ s, with s = [1, √(λ₀ₖ wᵢ) uₖ(tᵢ) …].
 
-``constrained``: minimise Σₖ λ₀ₖ Jₖ subject to ‖e_f‖ ≤ 2 mm, solved as a sequence of
-penalty problems ‖[√ρ e_f ; s₁ …]‖² with ρ increased until the constraint holds — a minimiser
-that does not depend on the search path.
+``constrained``: minimise f = Σₖ λ₀ₖ Jₖ subject to ‖e_f‖ ≤ 2 mm and the joint ranges at
+every sample.  :func:`constrained_callables` hands f (with ∇f = 2Sᵀs, a value-only f and the
+Gauss-Newton matrix 2SᵀS), e_f with ∂e_f/∂x and the ranges as linear rows (:func:`range_rows`)
+to :func:`reachlab.simulation.constrained.solve_constrained`.  ``residual`` and
+``normal_equations`` with ``formulation="constrained"`` still give the quadratic-penalty
+residual ‖[√ρ e_f ; s₁ …]‖² (no longer needed by the constrained solver).
 
 Jacobians are analytic (chained through Pinocchio's derivatives, see
 :mod:`~reachlab.simulation.evaluate`) or, with ``jacobian="fd"``, forward finite differences of
@@ -24,6 +27,7 @@ import numpy as np
 
 from ..dynamics import pinocchio_backend as backend
 from ..dynamics.forward import landmarks_and_coms, whole_body_com
+from .constrained import LinearRows
 from .evaluate import Evaluation
 from .quadrature import Grid
 
@@ -175,3 +179,91 @@ def fd_model(problem, *, formulation: str, rho: float = 1.0, grid=None):
 def analytic_model(problem, *, formulation: str, rho: float = 1.0):
     """``model(x) -> (C, g, A)`` with the analytic Jacobian."""
     return lambda x: normal_equations(problem, x, formulation=formulation, rho=rho)
+
+
+# --- the constrained formulation as callables for solve_constrained --------------------------
+def range_rows(projector):
+    """The joint ranges at every sample as linear rows ``lower ≤ G x ≤ upper``.
+
+    θ_j(t_k) is affine in x: θ(t_k) = θ(t_k; x = 0) + G x, with row ``k·n_dof + j`` for DoF j
+    at sample k (G read off the controller by unit vectors, so any linear parameter layout
+    works).  Rows at t = 0 are zero; rows at t_f hold θ_f alone (the solver turns those into
+    bounds).
+
+    Returns
+    -------
+    :class:`~reachlab.simulation.constrained.LinearRows` (G (K·n_dof, n), lower, upper,
+    ``n_series = n_dof``); it unpacks as ``G, lower, upper = rows.G, rows.lower, rows.upper``.
+
+    Units
+    -----
+    rad.
+    """
+    ctrl, basis = projector.ctrl, projector.basis
+    n = ctrl.n_params
+    offset = ctrl.from_basis(np.zeros(n), basis).ravel()
+    G = np.empty((offset.size, n))
+    for i in range(n):
+        unit = np.zeros(n)
+        unit[i] = 1.0
+        G[:, i] = ctrl.from_basis(unit, basis).ravel() - offset
+    G[np.abs(G) < 1e-300] = 0.0
+    k = basis.shape[0]
+    return LinearRows(G, np.tile(projector.lower, k) - offset, np.tile(projector.upper, k) - offset,
+                      n_series=ctrl.n_dof)
+
+
+class _ConstrainedObjective:
+    """f = Σₖ λ₀ₖ Jₖ and ∇f = 2 Sᵀs (call), f alone (``value``), 2 SᵀS (``gauss_newton``).
+
+    The last full evaluation is kept: the error e_f, ∂e_f/∂x and S at that x come with it.
+    """
+
+    def __init__(self, problem):
+        self.problem, self._key, self._last = problem, None, None
+
+    def _full(self, x):
+        x = np.asarray(x, dtype=float)
+        key = x.tobytes()
+        if key != self._key:
+            e, E, rows, jacs = _pieces(self.problem, x, None, True)
+            s = np.concatenate(rows) if rows else np.zeros(0)
+            S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
+            self._key, self._last = key, (float(s @ s), 2.0 * (S.T @ s), e, E, S)
+        return self._last
+
+    def __call__(self, x):
+        return self._full(x)[:2]
+
+    def value(self, x) -> float:
+        if np.asarray(x, dtype=float).tobytes() == self._key:
+            return self._last[0]
+        _, _, rows, _ = _pieces(self.problem, x, None, False)
+        return float(sum(r @ r for r in rows))
+
+    def gauss_newton(self, x) -> np.ndarray:
+        S = self._full(x)[4]
+        return 2.0 * (S.T @ S)
+
+    def error(self, x):
+        """(e_f, ∂e_f/∂x): from the last full evaluation if at the same x (free), else computed."""
+        if np.asarray(x, dtype=float).tobytes() == self._key:
+            return self._last[2], self._last[3]
+        return hand_error(self.problem, x, jacobian=True)
+
+
+def constrained_callables(problem, projector):
+    """``(objective, error, linear)`` for :func:`reachlab.simulation.constrained.solve_constrained`.
+
+    ``objective(x) -> (f, ∇f)`` with f = Σₖ λ₀ₖ Jₖ (integral terms on ``problem.grid``, final
+    terms at t_f) — also ``objective.value(x)`` (f alone, ~8× cheaper) and
+    ``objective.gauss_newton(x)`` (2 SᵀS), which the solver uses when present;
+    ``error(x) -> (e_f, ∂e_f/∂x)``; ``linear`` = :func:`range_rows` of ``projector`` (the
+    ranges at every sample of the projector's grid).
+
+    Units
+    -----
+    f in Σ λ₀J (dimensionless with the presets); e_f in m; ranges in rad.
+    """
+    objective = _ConstrainedObjective(problem)
+    return objective, objective.error, range_rows(projector)

@@ -23,24 +23,26 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ..body.anthropometry import Subject
+from ..body.model import build_body
 from ..io.atomic import write_parquet, write_text
-from .simulate import METRICS_COLUMNS, SimulationOptions, simulate
+from ..metrics import METRIC_NAMES
+from ..settings import SimulationSettings
+from .simulate import METRICS_COLUMNS, simulate
 
 
 @dataclass(frozen=True)
 class RunSpec:
-    """All inputs of one simulation (hashable, picklable)."""
+    """All inputs of one simulation (picklable): subject, target, cost, settings, start posture, start."""
 
     mass_kg: float
     height_m: float
     sex: str
     target: str
     cost: str
-    lambda0: object = "paper"
-    jacobian: str = "analytic"
-    formulation: str = "paper"
+    settings: SimulationSettings = field(default_factory=SimulationSettings)
     initial_posture: tuple | None = None
-    options: SimulationOptions = field(default_factory=SimulationOptions)
+    start: int = 0
     label: str = ""
 
     def _plugin_digest(self) -> str:
@@ -52,34 +54,47 @@ class RunSpec:
         return digest.hexdigest()
 
     def key(self) -> str:
-        """Content hash of the inputs (the label does not count)."""
+        """Content hash of everything that determines the run (the label does not count)."""
         from .. import __version__
 
-        d = dataclasses.asdict(self)
-        d.pop("label")
-        d["lambda0"] = sorted(self.lambda0.items()) if isinstance(self.lambda0, dict) else self.lambda0
-        d["plugins"] = self._plugin_digest()
-        d["version"] = __version__
+        d = {"mass_kg": self.mass_kg, "height_m": self.height_m, "sex": self.sex, "target": self.target,
+             "cost": self.cost, "initial_posture": self.initial_posture, "start": self.start,
+             "settings": self.settings.run_fields(self.start) if self.cost != "jerk" else
+             {k: getattr(self.settings, k) for k in ("target_plane", "dt_s")},
+             "plugins": self._plugin_digest(), "version": __version__}
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
         return hashlib.sha256(blob).hexdigest()
+
+    @property
+    def formulation(self) -> str:
+        return "closed-form" if self.cost == "jerk" else self.settings.formulation
 
     def stem(self) -> str:
         shown = "+".join(t.rpartition(":")[2] if ":" in t else t for t in self.cost.split("+"))
         slug = re.sub(r"[^A-Za-z0-9+._-]+", "-", shown)[:60]
-        return f"{self.target}__{slug}__{self.formulation}__{self.key()[:12]}"
+        tail = f"__s{self.start}" if self.start else ""
+        return f"{self.target}__{slug}__{self.formulation}__{self.key()[:12]}{tail}"
+
+
+def with_starts(specs) -> list[RunSpec]:
+    """Each spec once per start ``0 … settings.starts − 1`` (min jerk, having no optimiser, once)."""
+    return [dataclasses.replace(s, start=k) for s in specs
+            for k in range(1 if s.cost == "jerk" else s.settings.starts)]
 
 
 _BODIES: dict = {}
 
 
 def _body(spec: RunSpec):
-    from ..body.anthropometry import Subject
-    from ..body.model import build_body
-
     k = (spec.mass_kg, spec.height_m, spec.sex)
     if k not in _BODIES:
         _BODIES[k] = build_body(Subject(spec.mass_kg, spec.height_m, spec.sex))
     return _BODIES[k]
+
+
+def _failure(spec: RunSpec, exc: Exception) -> dict:
+    return {"key": spec.key(), "label": spec.label, "target": spec.target, "cost": spec.cost,
+            "formulation": spec.formulation, "start": spec.start, "error": f"{type(exc).__name__}: {exc}"}
 
 
 def compute(spec: RunSpec, keep_trajectory: bool = True):
@@ -89,28 +104,33 @@ def compute(spec: RunSpec, keep_trajectory: bool = True):
     """
     try:
         q0 = None if spec.initial_posture is None else np.asarray(spec.initial_posture)
-        res = simulate(_body(spec), spec.target, spec.cost, lambda0=spec.lambda0, jacobian=spec.jacobian,
-                       formulation=spec.formulation, initial_posture=q0, options=spec.options)
+        res = simulate(_body(spec), spec.target, spec.cost, settings=spec.settings, initial_posture=q0,
+                       start=spec.start)
     except Exception as exc:  # recorded, the batch goes on
-        return ({"key": spec.key(), "label": spec.label, "target": spec.target, "cost": spec.cost,
-                 "formulation": spec.formulation, "error": f"{type(exc).__name__}: {exc}"}, None)
-    from ..metrics import METRIC_NAMES
-
+        return _failure(spec, exc), None
     extra = {k: res.metrics[k] for k in METRIC_NAMES if k not in METRICS_COLUMNS}
-    rec = {**res.row(), **extra, "cost": res.cost, "message": res.message, "lambda0": res.lambda0, "key": spec.key(),
-           "label": spec.label, "trajectory": f"runs/{spec.stem()}.parquet" if keep_trajectory else "",
-           "error": ""}
+    rec = {**res.row(), **extra, "cost": res.cost, "start": spec.start, "message": res.message,
+           "lambda0": res.lambda0, "cost_terms": res.cost_terms, "x": [float(v) for v in res.x],
+           "key": spec.key(), "label": spec.label,
+           "trajectory": f"runs/{spec.stem()}.parquet" if keep_trajectory else "", "error": ""}
     return rec, (res.trajectory if keep_trajectory else None)
 
 
 def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True) -> dict | None:
-    """The stored record of ``spec`` under ``out_dir/runs`` (None if not finished there)."""
+    """The stored record of ``spec`` under ``out_dir/runs`` (None if not finished there).
+
+    A record that cannot be read (corrupt JSON, another version's layout) counts as missing and
+    is recomputed; so does one whose trajectory file is missing.
+    """
     runs = Path(out_dir) / "runs"
     meta = runs / f"{spec.stem()}.json"
     if not meta.exists():
         return None
-    rec = json.loads(meta.read_text())
-    if rec.get("error"):
+    try:
+        rec = json.loads(meta.read_text())
+    except (ValueError, OSError):
+        return None
+    if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != spec.key():
         return None  # failed runs are retried
     if keep_trajectory and not (runs / f"{spec.stem()}.parquet").exists():
         return None
@@ -122,7 +142,9 @@ def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
     runs = Path(out_dir) / "runs"
     if trajectory is not None:
         write_parquet(trajectory, runs / f"{spec.stem()}.parquet")
-    spec_json = json.loads(json.dumps(dataclasses.asdict(spec), default=repr))
+    spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "cost", "start",
+                                                  "label")},
+                 "initial_posture": spec.initial_posture, "settings": spec.settings.to_dict()}
     write_text(runs / f"{spec.stem()}.json", json.dumps(_jsonable({**rec, "spec": spec_json}), indent=1, sort_keys=True))
 
 
@@ -184,8 +206,31 @@ def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
     return pd.DataFrame.from_records([records[i] for i in range(len(specs))])
 
 
+def succeeded(records: pd.DataFrame) -> pd.Series:
+    """Boolean mask of the records that ran (no ``error``)."""
+    if "error" not in records:
+        return pd.Series(True, index=records.index)
+    return records["error"].fillna("").astype(str) == ""
+
+
+def _table(records: pd.DataFrame, cols) -> pd.DataFrame:
+    ok = records[succeeded(records)] if len(records) else records
+    out = pd.DataFrame({c: ok[c] if c in ok else pd.Series(np.nan, index=ok.index) for c in cols})
+    if "error_bound_active" in out:
+        out["error_bound_active"] = out["error_bound_active"].astype("boolean")
+    return out.reset_index(drop=True)
+
+
 def metrics_table(records: pd.DataFrame, *, extra=()) -> pd.DataFrame:
-    """The ``metrics.csv`` table (exactly its columns, plus ``extra`` metrics) of the successful runs."""
-    ok = records[records.get("error", "").fillna("") == ""] if "error" in records else records
-    cols = list(METRICS_COLUMNS) + [c for c in extra if c not in METRICS_COLUMNS]
-    return ok.loc[:, cols].reset_index(drop=True)
+    """The ``metrics.csv`` table (exactly its columns, plus ``extra`` metrics) of the successful
+    runs from start 0 (the paper's start); empty, with those columns, when none succeeded."""
+    if "start" in records:
+        records = records[records["start"].fillna(0).astype(int) == 0]
+    return _table(records, list(METRICS_COLUMNS) + [c for c in extra if c not in METRICS_COLUMNS])
+
+
+def starts_table(records: pd.DataFrame, *, extra=()) -> pd.DataFrame:
+    """The ``starts.csv`` table: one row per start (``target, cost, formulation, start`` + every metric)."""
+    cols = ["target", "cost", "formulation", "start"] + [c for c in (*METRICS_COLUMNS, *extra)
+                                                          if c not in ("target", "cost", "formulation")]
+    return _table(records, cols)

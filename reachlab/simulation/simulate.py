@@ -1,8 +1,23 @@
 """``simulate``: one predictive simulation of a reach (paper, Methods).
 
-The optimiser works on Gauss-Legendre nodes (analytic Jacobian) or on the 1 ms grid
-(finite differences, the paper's method); every reported trajectory and metric is computed on
-the fixed 1 ms grid by the *same* :func:`reachlab.inverse_dynamics` and
+Two formulations, both stated methods with a defined answer:
+
+- ``paper`` — Eq. 2, C = e_fᵀe_f·[1 + Σλ₀ₖJₖ], minimised by Levenberg-Marquardt with the
+  paper's σI damping (Eq. 7; ``damping="marquardt"`` uses diag(JᵀJ)), stopped as the paper
+  states: final error ≤ 2 mm, parameter step ≤ 1e-6 or relative cost change ≤ 1e-6.  The result
+  is where that descent path first meets the 2 mm ball, so it depends on the path — reachlab
+  measures how much (``starts``).
+- ``constrained`` — min Σλ₀ₖJₖ subject to ‖e_f‖ ≤ 2 mm and the Table 1 ranges at every 1 ms
+  sample, solved by SLSQP with analytic gradients to a KKT point (residual reported).  With no
+  physiological term (min Error) there is nothing to minimise under the bound, so min Error is
+  min ‖e_f‖² by Levenberg-Marquardt in both formulations.
+
+Start 0 is the paper's start (θ_f = θ₀, higher coefficients zero); start ``k`` ≥ 1 adds
+N(0, start_noise_rad²) to every parameter (seeded by ``(seed, k)``) and projects onto the ranges.
+
+The optimiser works on Gauss-Legendre nodes (analytic Jacobian) or on the 1 ms grid (finite
+differences, the paper's method); every reported trajectory and metric is computed on the fixed
+1 ms grid by the *same* :func:`reachlab.inverse_dynamics` and
 :func:`reachlab.metrics.movement_metrics` as the experimental trials (onset = 0, contact = t_f).
 
 Units
@@ -11,44 +26,28 @@ SI inside; ``final_error_mm``, ``com_*_mm`` in mm as their names say.
 """
 from __future__ import annotations
 
+import dataclasses
 import time
-from dataclasses import dataclass
 
 import numpy as np
 from threadpoolctl import threadpool_limits
 
 from ..body.targets import check_target, movement_duration_s, target_position
 from ..errors import ParameterError, check_finite_array
+from ..settings import SimulationSettings
+from .constrained import ConstrainedOptions, solve_constrained
+from .constraints import RangeProjector
 from .controller import PolynomialController
 from .costs import paper_lambda0
-from .constraints import RangeProjector
 from .optimiser import LMOptions, levenberg_marquardt
+from .outcome import METRICS_COLUMNS, SimulationResult, SolverOutcome, final_trajectory, min_jerk_result  # noqa: F401
 from .plugins import resolve_cost
-from .problem import Problem, analytic_model, evaluate_terms, fd_model, hand_error
+from .problem import Problem, analytic_model, constrained_callables, evaluate_terms, fd_model, hand_error
 from .quadrature import gauss_legendre, uniform
-from .outcome import METRICS_COLUMNS, SimulationResult, final_trajectory, min_jerk_result  # noqa: F401
-
-FORMULATIONS = ("paper", "constrained")
-JACOBIANS = ("analytic", "fd")
 
 
-@dataclass(frozen=True)
-class SimulationOptions:
-    """Solver settings (paper: 2 mm, 1e-6, 1e-6; 1 ms reporting grid)."""
-
-    error_tol_m: float = 0.002
-    xtol: float = 1e-6
-    ftol: float = 1e-6
-    max_iter: int = 200
-    order: int = 6
-    n_nodes: int = 30
-    dt_s: float = 1e-3
-    rho0: float = 1e4
-    max_penalty_rounds: int = 10
-
-
-def _lambda0(terms, spec, target, auto_values):
-    """λ₀ per term from ``spec``: 'paper', 'auto', a number, or a dict of those per term."""
+def _lambda0(terms, spec, target, rule_values):
+    """λ₀ per term from ``spec``: 'paper', 'rule'/'auto', a number, or a dict of those per term."""
     out = {}
     for term in terms:
         value = spec
@@ -60,46 +59,75 @@ def _lambda0(terms, spec, target, auto_values):
             out[term.name] = float(value)
         elif value == "paper" and paper_lambda0(term.name, target) is not None:
             out[term.name] = paper_lambda0(term.name, target)
-        elif value in ("paper", "auto"):
-            out[term.name] = 1.0 / max(auto_values()[term.name], 1e-300)
+        elif value in ("paper", "rule", "auto"):
+            out[term.name] = 1.0 / max(rule_values()[term.name], 1e-300)
         else:
-            raise ParameterError(f"lambda0: expected 'paper', 'auto', a number or a dict, got {value!r}")
+            raise ParameterError(f"lambda0: expected 'paper', 'rule', a number or a dict, got {value!r}")
         if not (np.isfinite(out[term.name]) and out[term.name] >= 0):
             raise ParameterError(f"lambda0[{term.name!r}]: expected a finite number ≥ 0, got {out[term.name]!r}")
     return out
 
 
-def _solve(problem, projector, formulation, jacobian, opts):
-    """Run the optimiser; returns (LMResult, total iterations, total evaluations)."""
-    lm_opts = LMOptions(xtol=opts.xtol, ftol=opts.ftol, max_iter=opts.max_iter)
-    fine = uniform(problem.controller.duration_s, opts.dt_s)
-    done = lambda x: np.linalg.norm(hand_error(problem, x)[0]) <= opts.error_tol_m  # noqa: E731
-
-    def model(rho):
-        if jacobian == "fd":
-            return fd_model(problem, formulation=formulation, rho=rho, grid=fine)
-        return analytic_model(problem, formulation=formulation, rho=rho)
-
-    x0 = problem.controller.initial_params()
-    if formulation == "paper":
-        res = levenberg_marquardt(model(1.0), x0, project=projector.project, bounds=projector.bounds, done=done,
-                                  options=lm_opts)
-        return res, res.iterations, res.n_evals
-    iters = evals = 0
-    rho, res = opts.rho0, None
-    for _ in range(opts.max_penalty_rounds):
-        res = levenberg_marquardt(model(rho), x0 if res is None else res.x, project=projector.project,
-                                  bounds=projector.bounds, options=lm_opts)
-        iters, evals = iters + res.iterations, evals + res.n_evals
-        if done(res.x):
-            break
-        rho *= 10.0
-    return res, iters, evals
+def start_parameters(controller, projector, settings: SimulationSettings, start: int) -> np.ndarray:
+    """Start ``start``'s parameters: the paper's start (0) or a seeded perturbation of it, projected."""
+    x0 = controller.initial_params()
+    if start == 0:
+        return x0
+    rng = np.random.default_rng([settings.seed, start])
+    return projector.project(x0 + rng.normal(0.0, settings.start_noise_rad, x0.size))
 
 
-def simulate(body, target: str = "high", cost="power+com", *, lambda0="paper", jacobian: str = "analytic",
-             formulation: str = "paper", initial_posture=None, options: SimulationOptions = SimulationOptions(),
-             duration_s: float | None = None) -> SimulationResult:
+def _solve_lm(problem, projector, x0, settings) -> SolverOutcome:
+    """The paper formulation (or min ‖e_f‖² when there is no term) by Levenberg-Marquardt."""
+    opts = LMOptions(xtol=settings.xtol, ftol=settings.ftol, max_iter=settings.max_iter, damping=settings.damping,
+                     mu0=settings.mu0)
+    tol = settings.error_tol_m
+    done = lambda x: np.linalg.norm(hand_error(problem, x)[0]) <= tol  # noqa: E731
+    if settings.jacobian == "fd":
+        model = fd_model(problem, formulation="paper", grid=uniform(problem.controller.duration_s, settings.dt_s))
+    else:
+        model = analytic_model(problem, formulation="paper")
+    res = levenberg_marquardt(model, x0, project=projector.project, bounds=projector.bounds, done=done,
+                              options=opts)
+    return SolverOutcome(res.x, res.iterations, res.n_evals, res.stop_reason, res.reason)
+
+
+def _solve_constrained(problem, projector, x0, settings) -> SolverOutcome:
+    """min Σλ₀J s.t. ‖e_f‖ ≤ tol and ranges at every sample (SLSQP, KKT residual reported)."""
+    objective, error, linear = constrained_callables(problem, projector)
+    opts = ConstrainedOptions(error_tol_m=settings.error_tol_m, max_iter=settings.max_iter,
+                              kkt_tol=settings.kkt_tol)
+    res = solve_constrained(objective, error, linear, x0, options=opts)
+    return SolverOutcome(res.x, res.iterations, res.n_evals, res.stop_reason, res.message,
+                         kkt_residual=res.kkt_residual, error_bound_active=res.error_bound_active)
+
+
+def _settings(settings, overrides) -> SimulationSettings:
+    settings = SimulationSettings() if settings is None else settings
+    if not isinstance(settings, SimulationSettings):
+        raise ParameterError(f"settings: expected a reachlab.settings.SimulationSettings, got "
+                             f"{type(settings).__name__}")
+    known = {f.name for f in dataclasses.fields(SimulationSettings)}
+    unknown = sorted(set(overrides) - known)
+    if unknown:
+        raise ParameterError(f"simulate: unknown settings {unknown}; expected among {sorted(known)}")
+    return dataclasses.replace(settings, **overrides) if overrides else settings
+
+
+def _target(body, target, settings, duration_s):
+    if isinstance(target, str):
+        name = check_target(target)
+        pos = target_position(body, target, plane=settings.target_plane)
+        return name, pos, movement_duration_s(target) if duration_s is None else float(duration_s)
+    pos = check_finite_array("target", target, shape=(3,))
+    if duration_s is None:
+        raise ParameterError("duration_s: required when target is a position")
+    return "custom", pos, float(duration_s)
+
+
+def simulate(body, target="high", cost="power+com", *, settings: SimulationSettings | None = None,
+             initial_posture=None, start: int = 0, duration_s: float | None = None,
+             **overrides) -> SimulationResult:
     """Simulate a reach of ``body`` to ``target`` minimising ``cost``.
 
     Parameters
@@ -109,46 +137,43 @@ def simulate(body, target: str = "high", cost="power+com", *, lambda0="paper", j
         ``duration_s``).
     cost : strategy (``error``, ``power``, ``com``, ``power+com``, ``jerk``), a ``+``-joined
         list of terms (built-in, entry point, ``file.py:Name``, ``module:Name``) or term objects.
-    lambda0 : ``"paper"`` (presets; plug-in terms fall back to ``auto``), ``"auto"``
-        (1 / J at the min Error solution), a number or ``{term: value}``.
-    jacobian : ``"analytic"`` (Pinocchio derivatives) or ``"fd"`` (finite differences on the
-        1 ms grid, the paper's method).
-    formulation : ``"paper"`` (Eq. 2 product form) or ``"constrained"``.
+    settings : :class:`reachlab.settings.SimulationSettings` (default: the defaults); any of its
+        fields may also be given as a keyword (``formulation="constrained"``, ``lambda0="rule"``,
+        ``damping="marquardt"`` …), overriding it.
     initial_posture : (36,) rad (default: neutral, zeros).
+    start : 0 = the paper's start; k ≥ 1 a seeded perturbation of it (see module docstring).
+
+    Units
+    -----
+    SI; see :class:`~reachlab.simulation.outcome.SimulationResult`.
     """
     t_cpu = time.process_time()
-    if formulation not in FORMULATIONS:
-        raise ParameterError(f"formulation: expected one of {FORMULATIONS}, got {formulation!r}")
-    if jacobian not in JACOBIANS:
-        raise ParameterError(f"jacobian: expected one of {JACOBIANS}, got {jacobian!r}")
-    if isinstance(target, str):
-        name, pos = check_target(target), target_position(body, target)
-        duration = movement_duration_s(target) if duration_s is None else float(duration_s)
-    else:
-        pos = check_finite_array("target", target, shape=(3,))
-        if duration_s is None:
-            raise ParameterError("duration_s: required when target is a position")
-        name, duration = "custom", float(duration_s)
+    settings = _settings(settings, overrides)
+    if isinstance(start, bool) or not isinstance(start, (int, np.integer)) or start < 0:
+        raise ParameterError(f"start: expected an integer ≥ 0, got {start!r}")
+    name, pos, duration = _target(body, target, settings, duration_s)
     q0 = np.zeros(body.n_dof) if initial_posture is None else check_finite_array(
         "initial_posture", initial_posture, shape=(body.n_dof,))
     if cost == "jerk":
-        return min_jerk_result(body, name, pos, q0, duration, options.dt_s, time.process_time() - t_cpu)
+        return min_jerk_result(body, name, pos, q0, duration, settings, time.process_time() - t_cpu)
     cost_name, terms = resolve_cost(cost)
-    ctrl = PolynomialController(duration, q0, options.order)
+    ctrl = PolynomialController(duration, q0, settings.order)
 
-    def auto_values():
-        base = simulate(body, target if name != "custom" else pos, "error", jacobian=jacobian,
-                        formulation="paper", initial_posture=q0, options=options, duration_s=duration)
-        probe = Problem.create(body, ctrl, pos, terms, [1.0] * len(terms), uniform(duration, options.dt_s))
+    def rule_values():  # J of every term at the min Error solution (start 0), on the 1 ms grid
+        base = simulate(body, target if name != "custom" else pos, "error", settings=settings,
+                        initial_posture=q0, duration_s=duration)
+        probe = Problem.create(body, ctrl, pos, terms, [1.0] * len(terms), uniform(duration, settings.dt_s))
         return evaluate_terms(probe, base.x)
 
-    lam = _lambda0(terms, lambda0, name, auto_values)
+    lam = _lambda0(terms, settings.lambda0, name, rule_values)
     problem = Problem.create(body, ctrl, pos, terms, [lam[t.name] for t in terms],
-                             gauss_legendre(duration, options.n_nodes))
-    projector = RangeProjector(ctrl, body.lower, body.upper, uniform(duration, options.dt_s).t)
+                             gauss_legendre(duration, settings.n_nodes))
+    projector = RangeProjector(ctrl, body.lower, body.upper, uniform(duration, settings.dt_s).t)
+    x0 = start_parameters(ctrl, projector, settings, int(start))
+    solve = _solve_constrained if settings.formulation == "constrained" and terms else _solve_lm
     # The solver's matrices are small (~10³ × 72): multi-threaded BLAS only adds synchronisation
     # (measured 6× slower on 2 cores), so the solve runs on one BLAS thread.
     with threadpool_limits(limits=1, user_api="blas"):
-        res, iters, evals = _solve(problem, projector, formulation, jacobian, options)
-    return final_trajectory(problem, projector, res, iters, evals, name, cost_name, formulation, jacobian, lam,
-                            options, t_cpu)
+        outcome = solve(problem, projector, x0, settings)
+    return final_trajectory(problem, projector, outcome, target=name, cost=cost_name, settings=settings,
+                            lambda0=lam, start=int(start), t_cpu=t_cpu)

@@ -11,12 +11,14 @@ Each function documents its units; values are compared in the metric's unit
 """
 from __future__ import annotations
 
+from .claims import CLAIM_IDS, CLAIM_STATEMENTS, claims_summary, paper_claims
 from .compare import compare_to_reference, rank_strategies
 from .corrections import adjust_pvalues
 from .curves import compare_curves, curve_agreement, spm1d_ttest, time_normalise
 from .paired import paired_ttest
 from .paper_check import paper_marker_check
 from .reference import load_paper_simulations, load_reference
+from .robustness import spread_summary, start_spread, weighted_cost_spread
 from .tables import diagnostics_table, ranking_table, table2, table3, table4, write_table
 from .ttest import TOSTResult, TTestResult, one_sample_ttest, tost_equivalence
 
@@ -28,4 +30,6 @@ __all__ = [
     "time_normalise", "curve_agreement", "compare_curves", "spm1d_ttest",
     "write_table", "table2", "table3", "table4", "ranking_table", "diagnostics_table",
     "paper_marker_check", "paired_ttest",
+    "paper_claims", "claims_summary", "CLAIM_IDS", "CLAIM_STATEMENTS",
+    "start_spread", "weighted_cost_spread", "spread_summary",
 ]

@@ -11,9 +11,10 @@ def test_targets_are_hand_in_protocol_posture(body):
         q = target_posture(body, t)
         assert q[body.dof_names.index("hip_flex")] == pytest.approx(-np.deg2rad(trunk))
         hand = landmark_positions(body, q[None], ["r_fingertip"])[0, 0]
-        pos = rl.target_position(body, t, plane="shoulder")
+        pos = rl.target_position(body, t, plane="protocol")
         np.testing.assert_allclose(pos, hand)
-        mid = rl.target_position(body, t)
+        np.testing.assert_array_equal(rl.target_position(body, t), pos)  # protocol is the default
+        mid = rl.target_position(body, t, plane="midsagittal")
         assert mid[1] == 0.0 and mid[0] == pytest.approx(hand[0]) and mid[2] == pytest.approx(hand[2])
 
 
@@ -22,8 +23,8 @@ def test_target_geometry(body):
     assert hi[2] > mid[2] > lo[2]
     # hand of the 90°-flexed arm with a 15° forward trunk: well in front of the body
     assert 0.6 < hi[0] < 1.0
-    # shoulder-plane option keeps the right shoulder's y
-    assert rl.target_position(body, "high", plane="shoulder")[1] < -0.1
+    # the protocol posture puts the target in front of the right shoulder (paper: y ≈ −0.22 m)
+    assert -0.26 < rl.target_position(body, "high", plane="protocol")[1] < -0.18
 
 
 def test_durations():

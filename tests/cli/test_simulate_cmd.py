@@ -19,10 +19,10 @@ def test_simulate_writes_metrics_and_trajectories(tmp_path):
     assert tuple(m.columns) == METRICS_COLUMNS
     assert list(m["cost"]) == ["error", "power+com", "jerk"] and m["converged"].all()
     assert len(list((out / "runs").glob("*.parquet"))) == 3
-    assert "power+com" in r.output and "3 new trajectories (0 reused)" in r.output
+    assert "power+com" in r.output and "3 new trajectories (0 reused)" in " ".join(r.output.split())
     again = runner.invoke(app, ["simulate", "--target", "high", "--cost", "error", "--cost", "power+com",
                                 "--cost", "jerk", "--out", str(out)])
-    assert again.exit_code == 0 and "0 new trajectories (3 reused)" in again.output
+    assert again.exit_code == 0 and "0 new trajectories (3 reused)" in " ".join(again.output.split())
     pd.testing.assert_frame_equal(pd.read_csv(out / "metrics.csv"), m)
 
 

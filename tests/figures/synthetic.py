@@ -56,7 +56,7 @@ def motion_table(body, target, q_final, duration, *, n=90, t0=0.0):
     dyn = rl.inverse_dynamics(body, q, qd, qdd)
     dt = t[1] - t[0]
     v, a, j = (rl.differentiate(dyn.hand, dt=dt, order=k) for k in (1, 2, 3))
-    pos = rl.target_position(body, target, plane="shoulder")
+    pos = rl.target_position(body, target, plane="protocol")
     return trajectory_table(t + t0, q, qd, qdd, dyn, pos, hand_velocity=v, hand_acceleration=a, hand_jerk=j)
 
 
@@ -88,7 +88,7 @@ def build_study(body, *, n_trials=4, seed=3, targets=("high", "middle", "low")):
     sims, experiment, rows, positions = {}, {}, [], {}
     for target in targets:
         duration = rl.movement_duration_s(target)
-        pos = rl.target_position(body, target, plane="shoulder")
+        pos = rl.target_position(body, target, plane="protocol")
         positions[target] = pos
         for cost in COSTS:
             df = motion_table(body, target, final_posture(body, target, cost), duration)

@@ -6,7 +6,7 @@ import reachlab as rl
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.simulation.problem import Problem, evaluate_terms
 from reachlab.simulation.quadrature import uniform
-from reachlab.simulation.simulate import METRICS_COLUMNS, SimulationOptions, simulate
+from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
 from reachlab.trajectory import columns
 
 
@@ -61,7 +61,7 @@ def test_unreachable_target_is_reported_not_raised(body):
 def test_constrained_formulation(body, paper_runs):
     res = simulate(body, "high", "power+com", formulation="constrained")
     assert res.converged, res.message
-    assert res.metrics["final_error_mm"] <= 2.0
+    assert res.metrics["final_error_mm"] <= 2.0 * (1 + 1e-9)
     # it minimises Σλ J outright, so it is no worse than the product form's end point
     paper = paper_runs[("high", "power+com")]
     lam = res.lambda0
@@ -109,7 +109,7 @@ def test_min_jerk_is_flash_hogan(body):
 def test_initial_posture_and_order(body):
     q0 = np.zeros(36)
     q0[body.dof_names.index("knee_flex")] = np.deg2rad(5)
-    res = simulate(body, "high", "error", initial_posture=q0, options=SimulationOptions(order=8))
+    res = simulate(body, "high", "error", initial_posture=q0, order=8)
     assert res.converged
     np.testing.assert_allclose(columns(res.trajectory, "q")[0], q0, atol=1e-12)
     assert res.x.size == 36 * 4

@@ -1,0 +1,202 @@
+"""What reproduces: the paper's claims per variant, λ₀ in the open, and the spread over starts.
+
+Three tables that ``reachlab compare`` writes beside Tables 2–4 (and the report prints):
+
+- ``claims`` — the paper's checkable claims C1–C8 (:mod:`reachlab.stats.claims`) under every
+  claim variant (formulation × target plane), each marked ``this_configuration`` when it is the
+  comparison's own;
+- ``lambda0`` — per term and target: the λ₀ used, the paper's rule λ₀ = 1/J(min Error) and
+  λ₀·J at the min Error solution (1 = the rule; the paper's presets are far from it);
+- ``robustness`` — per target × cost × quantity: the spread over the configuration's starts
+  (:mod:`reachlab.stats.robustness`), when there is more than one start; ``starts`` has the raw
+  one-row-per-start table.
+
+Units
+-----
+λ₀ in SI (W⁻²·s⁻¹ for power, m⁻² for COM); J in the term's SI unit; spreads in each metric's unit.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .body.targets import TARGETS, movement_duration_s, target_position
+from .simulation.controller import PolynomialController
+from .simulation.plugins import resolve_cost
+from .simulation.problem import Problem, evaluate_terms
+from .simulation.quadrature import uniform
+from .simulation.runner import metrics_table, starts_table, succeeded
+from .stats.claims import paper_claims
+from .stats.robustness import spread_summary, start_spread, weighted_cost_spread
+
+TABLE_METRICS = ("total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J")
+#: trajectory columns the claims need (C7: hand speed profile and path)
+CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
+
+
+def _terms_by_name(costs) -> dict:
+    out = {}
+    for cost in costs:
+        if cost != "jerk":
+            for term in resolve_cost(cost)[1]:
+                out.setdefault(term.name, term)
+    return out
+
+
+def lambda0_table(specs, records: pd.DataFrame, body) -> pd.DataFrame:
+    """λ₀ used, the rule 1/J(min Error) and λ₀·J(min Error), per term and target (start-0 runs)."""
+    recs = records[succeeded(records) & (records["start"].fillna(0).astype(int) == 0)]
+    by_key = {r["key"]: r for r in recs.to_dict("records")}
+    terms = _terms_by_name(s.cost for s in specs)
+    rows = []
+    for target in TARGETS:
+        err = next((s for s in specs if s.target == target and s.cost == "error" and s.start == 0
+                    and s.key() in by_key), None)
+        if err is None or not terms:
+            continue
+        q0 = np.zeros(body.n_dof) if err.initial_posture is None else np.asarray(err.initial_posture)
+        duration = movement_duration_s(target)
+        ctrl = PolynomialController(duration, q0, err.settings.order)
+        pos = target_position(body, target, plane=err.settings.target_plane)
+        probe = Problem.create(body, ctrl, pos, list(terms.values()), [1.0] * len(terms),
+                               uniform(duration, err.settings.dt_s))
+        j0 = evaluate_terms(probe, np.asarray(by_key[err.key()]["x"], dtype=float))
+        for name in terms:
+            used = sorted({float(r["lambda0"][name]) for r in recs.to_dict("records")
+                           if r["target"] == target and isinstance(r.get("lambda0"), dict)
+                           and name in r["lambda0"]})
+            lam = used[0] if len(used) == 1 else np.nan
+            rule = 1.0 / j0[name] if j0[name] > 0 else np.inf
+            rows.append({"term": name, "target": target, "lambda0_used": lam,
+                         "lambda0_used_all": ";".join(f"{v:.6g}" for v in used),
+                         "lambda0_rule": rule, "J_min_error": j0[name], "lambda0_J_min_error": lam * j0[name],
+                         "used_over_rule": lam / rule if np.isfinite(rule) else np.nan})
+    out = pd.DataFrame(rows, columns=["term", "target", "lambda0_used", "lambda0_used_all", "lambda0_rule",
+                                      "J_min_error", "lambda0_J_min_error", "used_over_rule"])
+    out.attrs["caption"] = ("λ₀ in the open: the λ₀ used per term and target, the paper's rule λ₀ = 1/J at the min "
+                            "Error solution, and λ₀·J there (1 under the rule). SI units: power W⁻²·s⁻¹, COM m⁻².")
+    return out
+
+
+def _trajectories(records: pd.DataFrame, sim_dir) -> dict:
+    out = {}
+    for rec in records[succeeded(records)].itertuples(index=False):
+        path = Path(sim_dir) / str(rec.trajectory)
+        if rec.trajectory and path.is_file():
+            out[(rec.target, rec.cost)] = pd.read_parquet(path, columns=CLAIM_COLUMNS)
+    return out
+
+
+PATH_DEPENDENT = ("the paper formulation's cost C = e_fᵀe_f·[1 + Σλ₀J] is zero on the whole set e_f = 0, so "
+                  "its answer is where the descent path first meets the 2 mm ball — a property of λ₀, the start "
+                  "and the damping σ₀ as much as of the cost terms")
+#: why a claim can fail, per formulation (what could be established, not a guess about the data)
+WHY_NOT = {
+    ("C1", "constrained"): "cannot hold by construction: at a constrained optimum min Power has the least power² "
+                           "any reach within 2 mm can have, and min Power+COM also pays for COM",
+    ("C1", "paper"): PATH_DEPENDENT,
+    ("C2", "constrained"): "min COM reaches final COM² ≈ 0; a failure means a run stopped early (see stop_reason)",
+    ("C2", "paper"): PATH_DEPENDENT,
+    ("C3", "constrained"): "holds at a global optimum (min Error's reach is feasible for min Power); a failure is "
+                           "a local optimum or an early stop",
+    ("C3", "paper"): PATH_DEPENDENT,
+    ("C4", "constrained"): "min Error is min ‖e_f‖² in both formulations: its COM displacement is set by the "
+                           "descent path, not by a physiological cost",
+    ("C4", "paper"): PATH_DEPENDENT,
+    ("C5", "constrained"): "depends on the experimental reference (synthetic or measured) as much as on the model",
+    ("C5", "paper"): "depends on the experimental reference (synthetic or measured) as much as on the model",
+    ("C6", "constrained"): "a final-value-only cost (COM) does not use p₆ at all; see the evidence",
+    ("C6", "paper"): "a final-value-only cost (COM) does not use p₆ at all; see the evidence",
+    ("C7", "constrained"): "a constrained optimum may use p₆ to reshape the speed profile",
+    ("C7", "paper"): "see the evidence: the number of speed peaks per run",
+    ("C8", "constrained"): "the energy of a constrained optimum need not be monotone in target height when the "
+                           "λ₀ presets differ by target",
+    ("C8", "paper"): PATH_DEPENDENT,
+}
+
+
+NOT_WITHIN = ("Where a quantity is not within its target, the start changed the answer: in the paper formulation "
+              "because its result is where the descent path first meets the 2 mm ball (its cost is zero on the "
+              "whole set e_f = 0, so no unique minimiser exists); in the constrained formulation because the "
+              "perturbed start led to another local optimum.")
+
+
+def _why(claim: str, formulation: str, held) -> str:
+    if held is pd.NA or held is None or bool(held):
+        return "" if held is not pd.NA and held is not None else "not evaluable (see evidence)"
+    return WHY_NOT.get((claim, formulation), "")
+
+
+def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference, sim_dir) -> pd.DataFrame:
+    """The paper's claims C1–C8 under every variant ``(formulation, target_plane) -> record indices``."""
+    from . import stats
+
+    own = (settings.simulation.formulation, settings.simulation.target_plane)
+    parts = []
+    for (formulation, plane), idx in variants.items():
+        recs = all_records.iloc[idx].reset_index(drop=True)
+        ok = recs[succeeded(recs) & (recs["cost"] != "jerk")]
+        sim = metrics_table(ok, extra=settings.metrics)
+        metrics = tuple(m for m in ("com_ap_mm", "com_ml_mm") if m in set(reference["metric"]))
+        comp = (stats.compare_to_reference(sim, reference, metrics=metrics, correction=settings.correction,
+                                           alpha=settings.alpha) if metrics and len(sim) else None)
+        got = paper_claims(sim, comp, _trajectories(recs, sim_dir), alpha=settings.alpha)
+        got["why_not"] = [_why(c, formulation, h) for c, h in zip(got["claim"], got["held"])]
+        parts.append(got.assign(formulation=formulation, target_plane=plane,
+                                this_configuration=(formulation, plane) == own))
+    out = pd.concat(parts, ignore_index=True)
+    out = out[["formulation", "target_plane", "this_configuration", "claim", "statement", "held", "evidence",
+               "why_not"]]
+    out.attrs["caption"] = ("Reproduction of the paper: its checkable claims C1–C8 under both formulations and both "
+                            f"target planes (α = {settings.alpha:g}, correction: {settings.correction}).")
+    out.attrs["text_columns"] = ["formulation", "target_plane", "claim", "held", "evidence"]
+    return out
+
+
+def _mark(held) -> str:
+    return "n/a" if held is pd.NA or held is None else ("held" if bool(held) else "NOT held")
+
+
+def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
+    """One row per claim, one column per variant (``formulation / plane``): held / NOT held / n/a."""
+    variants = list(dict.fromkeys(zip(claims["formulation"], claims["target_plane"])))
+    rows = []
+    for claim, g in claims.groupby("claim", sort=False):
+        row = {"Claim": claim, "Statement": g["statement"].iloc[0]}
+        for f, p in variants:
+            sel = g[(g["formulation"] == f) & (g["target_plane"] == p)]
+            row[f"{f} / {p}"] = _mark(sel["held"].iloc[0]) if len(sel) else ""
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def robustness_tables(settings, own_all: pd.DataFrame) -> dict[str, pd.DataFrame]:
+    """``starts`` (one row per start) and ``robustness`` (spread over starts), if starts > 1."""
+    if settings.simulation.starts <= 1:
+        return {}
+    runs = own_all[succeeded(own_all) & (own_all["cost"] != "jerk")]
+    starts = starts_table(runs, extra=settings.metrics)
+    spread = start_spread(starts, metrics=TABLE_METRICS)
+    if settings.simulation.formulation == "constrained":
+        w = weighted_cost_spread(starts).rename(columns={"rel_spread": "rel_dev"}).assign(metric="weighted_cost")
+        spread = pd.concat([spread, w], ignore_index=True)
+    sim = settings.simulation
+    spread.attrs["caption"] = (f"Robustness: spread of each Table 2–4 quantity over {sim.starts} starts (start 0 = "
+                               f"the paper's; others + N(0, {sim.start_noise_rad:g} rad²), seed {sim.seed}). "
+                               "within: deviation from start 0 ≤ 2 % (or ≤ 2 mm for mm quantities); constrained "
+                               f"weighted cost: spread ≤ 1 %. Measured: {spread_summary(spread)}."
+                               + ("" if spread["within"].astype(bool).all() else " " + NOT_WITHIN))
+    spread.attrs["text_columns"] = ["target", "cost", "metric", "value_start0", "min", "max", "rel_dev", "within"]
+    starts.attrs["caption"] = "Every start of every run (start 0 = the paper's start)."
+    return {"starts": starts, "robustness": spread}
+
+
+def reproduction_tables(settings, all_records, variants, own_specs, own_all, reference, sim_dir,
+                        body) -> dict[str, pd.DataFrame]:
+    """The claims, λ₀ and robustness tables of a comparison (see the module docstring)."""
+    tables = {"claims": claims_table(settings, all_records, variants, reference, sim_dir),
+              "lambda0": lambda0_table(own_specs, own_all, body)}
+    tables.update(robustness_tables(settings, own_all))
+    return tables

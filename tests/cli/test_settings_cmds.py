@@ -1,0 +1,126 @@
+"""One settings object: every setting, changed once, reaches the runs of every command.
+
+``simulate``, ``compare`` (``--personalised`` included) and ``sweep`` read the ``[simulate]``
+section plus the options into one :class:`~reachlab.settings.SimulationSettings`; the runs
+they schedule are captured (not computed) and must all carry the changed setting.  ``report``
+re-reads what ``compare`` recorded.
+"""
+import dataclasses
+
+import pytest
+from typer.testing import CliRunner
+
+import reachlab.comparison
+import reachlab.sweep
+from reachlab.cli.main import app
+from reachlab.comparison import CompareSettings, load_settings, save_settings
+from reachlab.errors import ReachlabError
+from reachlab.settings import SimulationSettings
+from reachlab.simulation import runner as sim_runner
+
+runner = CliRunner()
+CHANGES = {"lambda0": "rule", "formulation": "constrained", "damping": "marquardt", "mu0": 0.5,
+           "jacobian": "fd", "target_plane": "midsagittal", "starts": 2, "start_noise_rad": 0.01, "seed": 5,
+           "error_tol_m": 0.003, "xtol": 1e-7, "ftol": 1e-7, "kkt_tol": 1e-5, "max_iter": 50, "order": 7,
+           "n_nodes": 20, "dt_s": 0.002, "initial_posture": "zero"}
+
+
+class Captured(ReachlabError):
+    """Raised by the stand-in runner once it has seen the specs (the CLI exits 2 on it)."""
+
+
+@pytest.fixture
+def captured(monkeypatch):
+    seen = []
+
+    def fake_run_specs(specs, out_dir, /, **kw):
+        seen.extend(specs)
+        raise Captured("captured")
+
+    for mod in (sim_runner, reachlab.comparison, reachlab.sweep):
+        monkeypatch.setattr(mod, "run_specs", fake_run_specs)
+    return seen
+
+
+def _toml(name, value):
+    text = f'"{value}"' if isinstance(value, str) else repr(value)
+    return f"[simulate]\n{name} = {text}\n"
+
+
+def _commands(tmp_path, subjects):
+    return {
+        "simulate": ["simulate", "--target", "high", "--cost", "power", "--out", str(tmp_path / "s")],
+        "compare": ["compare", "--out", str(tmp_path / "c")],
+        "sweep": ["sweep", "--subjects", str(subjects), "--target", "high", "--cost", "power", "--jobs", "1",
+                  "--out", str(tmp_path / "w")],
+    }
+
+
+def test_every_setting_reaches_every_command(tmp_path, captured):
+    assert set(CHANGES) == {f.name for f in dataclasses.fields(SimulationSettings)}
+    subjects = tmp_path / "subjects.csv"
+    subjects.write_text("subject,sex,age_yr,mass_kg,height_m\ns1,male,22,70,1.75\n")
+    for name, value in CHANGES.items():
+        cfg = tmp_path / f"{name}.toml"
+        cfg.write_text(_toml(name, value))
+        for command, args in _commands(tmp_path, subjects).items():
+            captured.clear()
+            r = runner.invoke(app, [*args, "--config", str(cfg)])
+            assert r.exit_code == 2 and "captured" in r.output, (name, command, r.output)
+            runs = [s for s in captured if s.cost != "jerk"]
+            assert runs, (name, command)
+            if command == "compare" and name in ("formulation", "target_plane"):
+                # the claims are also checked under the other formulation and plane, by design
+                runs = runs[:12]  # this configuration's own runs come first
+            assert all(getattr(s.settings, name) == value for s in runs), (name, command)
+
+
+def test_options_override_the_config(tmp_path, captured):
+    cfg = tmp_path / "r.toml"
+    cfg.write_text('[simulate]\ndamping = "marquardt"\nstarts = 3\n')
+    r = runner.invoke(app, ["simulate", "--target", "low", "--cost", "com", "--out", str(tmp_path),
+                            "--config", str(cfg), "--damping", "identity", "--target-plane", "midsagittal",
+                            "--start-noise", "0.001", "--seed", "4", "--lambda0", "rule"])
+    assert r.exit_code == 2, r.output
+    s = captured[0].settings
+    assert (s.damping, s.starts, s.target_plane, s.start_noise_rad, s.seed, s.lambda0) == \
+        ("identity", 3, "midsagittal", 0.001, 4, "rule")
+    assert [x.start for x in captured] == [0, 1, 2]
+
+
+def test_personalised_runs_see_the_settings(small_study, tmp_path, captured):
+    raw, processed = small_study
+    r = runner.invoke(app, ["compare", "--reference", str(processed), "--personalised", "--subjects",
+                            str(raw / "subjects.csv"), "--out", str(tmp_path), "--damping", "marquardt"])
+    assert r.exit_code == 2, r.output
+    captured.clear()
+    from reachlab.personalised import run_personalised
+
+    with pytest.raises(Captured):
+        run_personalised(raw / "subjects.csv", processed, out_dir=tmp_path,
+                         settings=SimulationSettings(damping="marquardt", target_plane="midsagittal"))
+    assert captured and all(s.settings.damping == "marquardt" and s.settings.target_plane == "midsagittal"
+                            for s in captured)
+    # 'auto' starts each subject from their own measured posture
+    assert all(s.initial_posture is not None for s in captured)
+
+
+def test_report_rereads_the_recorded_settings(tmp_path):
+    sim = SimulationSettings(**{k: v for k, v in CHANGES.items()})
+    path = save_settings(CompareSettings(simulation=sim), tmp_path / "compare.json", sim_dir=tmp_path / "x")
+    assert load_settings(path).simulation == sim
+    assert reachlab.comparison.recorded_sim_dir(path) == tmp_path / "x"
+
+
+@pytest.mark.parametrize("args, word", [
+    (["--damping", "levenberg"], "damping"), (["--target-plane", "coronal"], "target_plane"),
+    (["--starts", "0"], "starts"), (["--start-noise", "-0.1"], "start_noise_rad"),
+])
+@pytest.mark.parametrize("command", ["simulate", "compare", "sweep"])
+def test_bad_settings_are_one_line_errors(tmp_path, command, args, word):
+    subjects = tmp_path / "subjects.csv"
+    subjects.write_text("subject,sex,age_yr,mass_kg,height_m\ns1,male,22,70,1.75\n")
+    r = runner.invoke(app, [*_commands(tmp_path, subjects)[command], *args])
+    assert r.exit_code == 2, r.output
+    lines = [ln for ln in r.output.strip().splitlines() if ln.strip()]
+    assert len(lines) == 1 and word in lines[0] and "Traceback" not in r.output, r.output
