@@ -22,7 +22,7 @@ from .body.anthropometry import Subject
 from .body.targets import TARGETS, target_position
 from .errors import ParameterError
 from .settings import FORMULATIONS, TARGET_PLANES, SimulationSettings
-from .simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
+from .simulation.runner import RunSpec, metrics_table, run_specs, succeeded, with_starts
 
 PAPER_STRATEGIES = ("error", "power", "com", "power+com")
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")

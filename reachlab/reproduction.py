@@ -71,12 +71,11 @@ def lambda0_table(specs, records: pd.DataFrame, body) -> pd.DataFrame:
             rule = 1.0 / j0[name] if j0[name] > 0 else np.inf
             rows.append({"term": name, "target": target, "lambda0_used": lam,
                          "lambda0_used_all": ";".join(f"{v:.6g}" for v in used),
-                         "lambda0_rule": rule, "J_min_error": j0[name], "lambda0_J_min_error": lam * j0[name],
-                         "used_over_rule": lam / rule if np.isfinite(rule) else np.nan})
+                         "lambda0_rule": rule, "J_min_error": j0[name], "lambda0_J_min_error": lam * j0[name]})
     out = pd.DataFrame(rows, columns=["term", "target", "lambda0_used", "lambda0_used_all", "lambda0_rule",
-                                      "J_min_error", "lambda0_J_min_error", "used_over_rule"])
+                                      "J_min_error", "lambda0_J_min_error"])
     out.attrs["caption"] = ("λ₀ in the open: the λ₀ used per term and target, the paper's rule λ₀ = 1/J at the min "
-                            "Error solution, and λ₀·J there (1 under the rule). SI units: power W⁻²·s⁻¹, COM m⁻².")
+                            "Error solution, and λ₀·J there (1 under the rule; = λ₀ used / rule). SI units: power W⁻²·s⁻¹, COM m⁻².")
     return out
 
 
@@ -92,6 +91,9 @@ def _trajectories(records: pd.DataFrame, sim_dir) -> dict:
 PATH_DEPENDENT = ("the paper formulation's cost C = e_fᵀe_f·[1 + Σλ₀J] is zero on the whole set e_f = 0, so "
                   "its answer is where the descent path first meets the 2 mm ball — a property of λ₀, the start "
                   "and the damping σ₀ as much as of the cost terms")
+C5_WHY = ("a test against the reference in use (the paper's summary or data): with the paper's COM presets λ₀ is "
+          "10–150× the paper's own rule 1/J(min Error) (tables/lambda0), so min Power+COM cancels most of the "
+          "COM shift, while the experiment moved 59–87 mm forward")
 #: why a claim can fail, per formulation (what could be established, not a guess about the data)
 WHY_NOT = {
     ("C1", "constrained"): "cannot hold by construction: at a constrained optimum min Power has the least power² "
@@ -105,8 +107,8 @@ WHY_NOT = {
     ("C4", "constrained"): "min Error is min ‖e_f‖² in both formulations: its COM displacement is set by the "
                            "descent path, not by a physiological cost",
     ("C4", "paper"): PATH_DEPENDENT,
-    ("C5", "constrained"): "depends on the experimental reference (synthetic or measured) as much as on the model",
-    ("C5", "paper"): "depends on the experimental reference (synthetic or measured) as much as on the model",
+    ("C5", "constrained"): C5_WHY,
+    ("C5", "paper"): C5_WHY,
     ("C6", "constrained"): "a final-value-only cost (COM) does not use p₆ at all; see the evidence",
     ("C6", "paper"): "a final-value-only cost (COM) does not use p₆ at all; see the evidence",
     ("C7", "constrained"): "a constrained optimum may use p₆ to reshape the speed profile",

@@ -72,7 +72,7 @@ class SimulationSettings:
                                           "(min Σλ₀J s.t. final error ≤ error_tol_m and ranges, SLSQP)")
     damping: str = doc_field("identity", "Levenberg-Marquardt damping: 'identity' (σI, the paper's Eq. 7) or "
                                          "'marquardt' (diag(JᵀJ), Moré 1977)")
-    mu0: float = doc_field(0.1, "initial Levenberg-Marquardt damping σ₀, relative to max diag(JᵀJ) (identity) or "
+    mu0: float = doc_field(3.0, "initial Levenberg-Marquardt damping σ₀, relative to max diag(JᵀJ) (identity) or "
                                 "as is (marquardt); the paper formulation's answer depends on it (see README)")
     jacobian: str = doc_field("analytic", "'analytic' (Pinocchio derivatives) or 'fd' (finite differences on "
                                           "the 1 ms grid, the paper's method)")

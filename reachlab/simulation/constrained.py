@@ -39,13 +39,12 @@ for joint ranges: ``feas_tol`` and ``active_tol`` are then in rad).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
-import scipy.sparse as sp
-from scipy.optimize import Bounds, minimize, nnls
+from scipy.optimize import Bounds, minimize
 
 from ..errors import ParameterError
+from .kkt import LinearRows, kkt_residual, split_bounds  # noqa: F401  (LinearRows, kkt_residual: re-exported API)
 
 METHODS = ("slsqp",)
 STOP_REASONS = ("kkt_tolerance", "iteration_limit", "stalled", "infeasible")
@@ -142,84 +141,6 @@ class ConstrainedResult:
         return self.stop_reason == "kkt_tolerance"
 
 
-# --------------------------------------------------------------------------------------------
-@dataclass(frozen=True, eq=False)
-class LinearRows:
-    """Linear inequalities ``lower ≤ G x ≤ upper`` (G dense (m, n); ±inf for a missing side).
-
-    ``n_series`` (optional): the rows sample ``n_series`` functions at K ordered points, row
-    ``k·n_series + j`` for function j at point k (a semi-infinite constraint on a grid, such
-    as a joint angle at every sample).  The solver then imposes one envelope constraint per
-    function and side.  Without it every row is its own constraint (fine for small m).
-
-    Units
-    -----
-    Those of the rows.
-    """
-
-    G: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
-    n_series: int | None = None
-
-    @classmethod
-    def create(cls, linear, n: int) -> "LinearRows":
-        """From ``None``, a ``(G, lower, upper)`` triple or a :class:`LinearRows`, validated."""
-        if linear is None:
-            return cls(np.zeros((0, n)), np.zeros(0), np.zeros(0))
-        p = linear.n_series if isinstance(linear, cls) else None
-        G, lo, hi = (linear.G, linear.lower, linear.upper) if isinstance(linear, cls) else linear
-        G = np.atleast_2d(np.asarray(G, dtype=float))
-        if G.ndim != 2 or G.shape[1] != n or not np.all(np.isfinite(G)):
-            raise ParameterError(f"linear: expected a finite G of shape (m, {n}), got shape {G.shape}")
-        m = G.shape[0]
-        lo = np.broadcast_to(np.asarray(lo, dtype=float), (m,)).copy()
-        hi = np.broadcast_to(np.asarray(hi, dtype=float), (m,)).copy()
-        if np.any(np.isnan(lo) | np.isnan(hi) | (lo > hi)):
-            bad = int(np.flatnonzero(np.isnan(lo) | np.isnan(hi) | (lo > hi))[0])
-            raise ParameterError(f"linear: expected lower ≤ upper in every row, got [{lo[bad]}, {hi[bad]}] "
-                                 f"in row {bad}")
-        if p is not None and (isinstance(p, bool) or int(p) != p or p < 1 or m % p):
-            raise ParameterError(f"linear.n_series: expected a divisor of the {m} rows, got {p!r}")
-        return cls(G, lo, hi, None if p is None else int(p))
-
-    @cached_property
-    def sparse(self):
-        """G as a CSR matrix (the joint-range rows have n_basis non-zeros in 72)."""
-        return sp.csr_matrix(self.G)
-
-    def slacks(self, x) -> tuple[np.ndarray, np.ndarray]:
-        """(G x − lower, upper − G x): both ≥ 0 when x satisfies every row."""
-        gx = self.sparse @ np.asarray(x, dtype=float)
-        return gx - self.lower, self.upper - gx
-
-    def violation(self, x) -> float:
-        """Largest violation of any row (0 when feasible)."""
-        if self.G.shape[0] == 0:
-            return 0.0
-        s_lo, s_hi = self.slacks(x)
-        return float(max(0.0, -s_lo.min(), -s_hi.min()))
-
-
-def _split_bounds(rows: LinearRows):
-    """Rows with one non-zero → variable bounds (lb, ub); a mask of the other (general) rows."""
-    n = rows.G.shape[1]
-    nnz = np.count_nonzero(rows.G, axis=1)
-    zero_bad = (nnz == 0) & ((rows.lower > 0) | (rows.upper < 0))
-    if zero_bad.any():
-        raise ParameterError(f"linear: expected satisfiable rows, got row {int(np.flatnonzero(zero_bad)[0])} "
-                             "= 0 with 0 outside [lower, upper]")
-    lb, ub = np.full(n, -np.inf), np.full(n, np.inf)
-    for r in np.flatnonzero(nnz == 1):
-        j = int(np.flatnonzero(rows.G[r])[0])
-        lo, hi = sorted((rows.lower[r] / rows.G[r, j], rows.upper[r] / rows.G[r, j]))
-        lb[j], ub[j] = max(lb[j], lo), min(ub[j], hi)
-    if np.any(lb > ub):
-        j = int(np.flatnonzero(lb > ub)[0])
-        raise ParameterError(f"linear: expected satisfiable bounds, got [{lb[j]}, {ub[j]}] for variable {j}")
-    return lb, ub, nnz > 1
-
-
 class _Envelope:
     """min over each series' samples of the slack, per side: one smooth-almost-everywhere row each."""
 
@@ -255,58 +176,6 @@ class _Envelope:
 
     def dc(self, x):
         return self._eval(np.asarray(x, dtype=float))[1]
-
-
-# --------------------------------------------------------------------------------------------
-def kkt_residual(grad, e, E, rows: LinearRows, x, *, error_tol: float, active_tol: float = 1e-8,
-                 floor: float = 1.0):
-    """KKT residual and multipliers at ``x``, independent of any solver.
-
-    Active set: the error bound if ‖e‖ ≥ error_tol·(1 − 1e-6), and every row within
-    ``active_tol`` of a bound.  With the constraints written gᵢ(x) ≤ 0 — ‖e‖ − tol,
-    (G x − upper)ᵢ, (lower − G x)ᵢ — the multipliers μ ≥ 0 minimise ‖∇f + Σ μᵢ ∇gᵢ‖
-    (non-negative least squares on unit-normalised gradients) and
-
-        residual = min ‖∇f + Σ μᵢ ∇gᵢ‖ / max(‖∇f‖, floor)
-
-    — relative to the gradient, absolute once ‖∇f‖ < floor (an interior optimum).
-
-    Returns
-    -------
-    (residual, multipliers) with multipliers ``{"error": μ_e, "linear": (m,)}``: μ_e ≥ 0
-    multiplies ∇‖e‖; ``linear[i] > 0`` for an active upper bound of row i, ``< 0`` for an
-    active lower bound, 0 otherwise.
-
-    Units
-    -----
-    residual dimensionless; μ_e in f's unit per m; linear μ in f's unit per row unit; floor in
-    f's unit per x unit.
-    """
-    grad = np.asarray(grad, dtype=float)
-    norm_e = float(np.linalg.norm(e))
-    cols, owners = [], []
-    if norm_e > 0 and norm_e >= error_tol * (1.0 - 1e-6):
-        cols.append(np.asarray(E, dtype=float).T @ np.asarray(e, dtype=float) / norm_e)
-        owners.append((-1, 1.0))
-    if rows.G.shape[0]:
-        s_lo, s_hi = rows.slacks(x)
-        for sign, idx in ((1.0, np.flatnonzero(s_hi <= active_tol)), (-1.0, np.flatnonzero(s_lo <= active_tol))):
-            cols.extend(sign * rows.G[idx])
-            owners.extend((int(i), sign) for i in idx)
-    mult = {"error": 0.0, "linear": np.zeros(rows.G.shape[0])}
-    scale = max(float(np.linalg.norm(grad)), floor)
-    if not cols:
-        return float(np.linalg.norm(grad)) / scale, mult
-    A = np.stack(cols, axis=1)
-    norms = np.linalg.norm(A, axis=0)
-    norms[norms == 0] = 1.0
-    mu, rnorm = nnls(A / norms, -grad, maxiter=50 * A.shape[1])
-    for (i, sign), m in zip(owners, mu / norms):
-        if i < 0:
-            mult["error"] = float(m)
-        else:
-            mult["linear"][i] += sign * m
-    return float(rnorm) / scale, mult
 
 
 # --------------------------------------------------------------------------------------------
@@ -571,7 +440,7 @@ def solve_constrained(objective, error, linear, x0, /, *, options: ConstrainedOp
     if not isinstance(options, ConstrainedOptions):
         raise ParameterError(f"options: expected ConstrainedOptions, got {type(options).__name__}")
     rows = LinearRows.create(linear, x.size)
-    lb, ub, general = _split_bounds(rows)
+    lb, ub, general = split_bounds(rows)
     model = _Model(objective, error, _Envelope(rows, general), options.error_tol_m)
     runner = _Runner(model, lb, ub, options)
     state = _optimise(runner, rows, np.clip(x, lb, ub), options)

@@ -83,7 +83,7 @@ def _keys_text(keys) -> str:
     return ", ".join(f"{t}/{c}" for t, c in keys)
 
 
-def _truthy(value) -> bool:
+def truthy(value) -> bool:
     """True only for a true bool-like value (True, 1, 'true'); NaN/None/other → False."""
     if isinstance(value, str):
         return value.strip().lower() in ("true", "1", "yes")
@@ -372,7 +372,7 @@ _CHECKS = {"C1": _c1, "C2": _c2, "C3": _c3, "C4": _c4, "C5": _c5, "C6": _c6, "C7
 
 
 def _not_converged_note(ctx, used) -> str:
-    bad = [k for k in used if k in ctx["rows"] and not _truthy(ctx["rows"][k]["converged"])]
+    bad = [k for k in used if k in ctx["rows"] and not truthy(ctx["rows"][k]["converged"])]
     return f" (not converged: {_keys_text(bad)})" if bad else ""
 
 

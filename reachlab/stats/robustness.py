@@ -37,6 +37,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import ParameterError
+from .claims import truthy
 from .reference import STRATEGIES, TARGETS, ordered, unit_of
 
 GROUP_KEYS = ("target", "cost", "formulation")
@@ -52,14 +53,6 @@ def _tolerance(name: str, value) -> float:
         raise ParameterError(f"{name}: expected a finite number ≥ 0, got {value!r}")
     return float(value)
 
-
-def _truthy(value) -> bool:
-    if isinstance(value, str):
-        return value.strip().lower() in ("true", "1", "yes")
-    try:
-        return bool(value) and not pd.isna(value)
-    except (TypeError, ValueError):
-        return False
 
 
 def _checked(starts, needed) -> pd.DataFrame:
@@ -103,7 +96,7 @@ def _groups(df: pd.DataFrame):
 def _n_not_converged(g: pd.DataFrame):
     if "converged" not in g.columns:
         return pd.NA
-    return int(sum(not _truthy(v) for v in g["converged"]))
+    return int(sum(not truthy(v) for v in g["converged"]))
 
 
 def _rel(dev: float, ref: float) -> float:
@@ -185,7 +178,7 @@ def start_spread(starts: pd.DataFrame, /, *, metrics=SPREAD_METRICS, rel_tol: fl
     return out
 
 
-def weighted_cost_spread(starts: pd.DataFrame, /, *, rel_tol: float = 0.01) -> pd.DataFrame:
+def weighted_cost_spread(starts: pd.DataFrame, /, *, rel_tol: float = 0.01, abs_tol: float = 1e-12) -> pd.DataFrame:
     """Spread of the optimiser's final weighted cost over starts.
 
     Parameters
@@ -195,6 +188,9 @@ def weighted_cost_spread(starts: pd.DataFrame, /, *, rel_tol: float = 0.01) -> p
         (+ optional ``converged``).
     rel_tol : float
         Largest ``(max − min) / |min|`` counted as robust.
+    abs_tol : float
+        ``max − min`` at or below this also counts as robust: an optimum whose cost is zero
+        (min COM can cancel the COM shift exactly) has no meaningful relative spread.
 
     Returns
     -------
@@ -214,6 +210,7 @@ def weighted_cost_spread(starts: pd.DataFrame, /, *, rel_tol: float = 0.01) -> p
     Costs as the optimiser reports them; ``rel_spread`` dimensionless.
     """
     rel_tol = _tolerance("rel_tol", rel_tol)
+    abs_tol = _tolerance("abs_tol", abs_tol)
     df = _checked(starts, ["weighted_cost"])
     rows = []
     for key, g in _groups(df):
@@ -223,13 +220,13 @@ def weighted_cost_spread(starts: pd.DataFrame, /, *, rel_tol: float = 0.01) -> p
         best = int(g["start"].to_numpy()[np.nanargmin(vals)]) if s["fin"].size else pd.NA
         rows.append(dict(zip(GROUP_KEYS, key), n_starts=len(g), value_start0=s["value_start0"], min=s["min"],
                          max=s["max"], best_start=best, rel_spread=spread,
-                         within=bool(spread <= rel_tol and s["n_missing"] == 0),
+                         within=bool((spread <= rel_tol or s["max"] - s["min"] <= abs_tol) and s["n_missing"] == 0),
                          n_not_converged=_n_not_converged(g), n_missing=s["n_missing"]))
     out = pd.DataFrame(rows, columns=list(WEIGHTED_COLUMNS))
     for c in ("best_start", "n_not_converged"):
         out[c] = out[c].astype("Int64")
     out["within"] = out["within"].astype(bool)
-    out.attrs.update(rel_tol=rel_tol)
+    out.attrs.update(rel_tol=rel_tol, abs_tol=abs_tol)
     return out
 
 

@@ -71,6 +71,13 @@ def test_demo_end_to_end(tmp_path):
     assert "SYNTHETIC" in text.upper()
     assert (ws / "reports" / "tables" / "table3.csv").exists()
     assert (ws / "reports" / "figures" / "figure5.png").exists()
+    # what reproduces: the claims open the results, λ₀ and the spread over the demo's starts follow
+    for name in ("claims", "lambda0", "robustness", "starts"):
+        assert (ws / "reports" / "tables" / f"{name}.csv").exists(), name
+    heads = [p.extract_text().split("\n")[0] for p in pypdf.PdfReader(pdf).pages]
+    for section in ("Reproduction of the paper", "Lambda0 in the open", "Robustness over starts"):
+        assert section in heads, section
+    assert heads.index("Reproduction of the paper") < heads.index("Table 2")
 
 
 def test_simulate_from_ingested_initial_posture(small_study, tmp_path):

@@ -126,6 +126,10 @@ def test_weighted_cost_spread():
     assert weighted_cost_spread(starts, rel_tol=0.05)["within"].all()
     one = weighted_cost_spread(frame({"weighted_cost": [3.0]})).iloc[0]
     assert one.rel_spread == 0.0 and one.within
+    # a zero optimum (min COM cancels the COM shift): relative spread is meaningless, absolute counts
+    zero = weighted_cost_spread(frame({"weighted_cost": [9e-18, 4e-26, 1.6e-17]})).iloc[0]
+    assert zero.rel_spread > 1e6 and zero.within
+    assert not weighted_cost_spread(frame({"weighted_cost": [9e-18, 1e-9]}), abs_tol=1e-12).iloc[0].within
 
 
 def test_spread_summary():

@@ -1,0 +1,80 @@
+"""What reproduces: the claims per variant, λ₀ in the open, the spread over starts (reachlab.reproduction)."""
+import numpy as np
+import pandas as pd
+import pytest
+
+import reachlab as rl
+from reachlab.comparison import CLAIM_VARIANTS, CompareSettings, run_comparison
+from reachlab.reproduction import claims_matrix
+from reachlab.settings import SimulationSettings
+from reachlab.simulation.costs import PAPER_LAMBDA0
+from reachlab.stats.claims import CLAIM_IDS
+from reachlab.study import flagged_styles
+
+
+@pytest.fixture(scope="module")
+def compared(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro")
+    settings = CompareSettings(simulation=SimulationSettings(starts=2, start_noise_rad=1e-4))
+    return run_comparison(settings, out_dir=out, jobs=1), out
+
+
+def test_claims_under_every_variant(compared):
+    res, out = compared
+    claims = pd.read_csv(out / "tables" / "claims.csv")
+    assert len(claims) == len(CLAIM_VARIANTS) * len(CLAIM_IDS)
+    assert set(zip(claims["formulation"], claims["target_plane"])) == set(CLAIM_VARIANTS)
+    own = claims[claims["this_configuration"]]
+    assert list(own["claim"]) == list(CLAIM_IDS)
+    assert set(own["formulation"]) == {"paper"} and set(own["target_plane"]) == {"protocol"}
+    # every claim that does not hold says why (as far as established)
+    failed = claims[claims["held"] == False]  # noqa: E712
+    assert failed["why_not"].fillna("").str.len().gt(20).all()
+    # C6: min Error's p6 is exactly zero in every variant (the exact controller)
+    assert claims[claims["claim"] == "C6"]["evidence"].str.contains("E 0 ≤").all()
+    m = claims_matrix(res.tables["claims"])
+    assert list(m["Claim"]) == list(CLAIM_IDS) and len(m.columns) == 2 + len(CLAIM_VARIANTS)
+    # C1 cannot hold at a true constrained optimum: min Power has the least power² there
+    assert not m.loc[m["Claim"] == "C1", "constrained / protocol"].eq("held").any()
+
+
+def test_lambda0_table_is_the_rule_at_min_error(compared):
+    res, out = compared
+    lam = pd.read_csv(out / "tables" / "lambda0.csv")
+    assert set(lam["term"]) == {"power", "com"} and len(lam) == 6
+    sim = res.sim.set_index(["target", "cost"])
+    for r in lam.itertuples(index=False):
+        assert r.lambda0_used == pytest.approx(PAPER_LAMBDA0[r.term][r.target])
+        # J at the min Error solution by the cost term equals the metric computed from the trajectory
+        metric = {"power": "total_power_sq_J2", "com": "final_com_sq_m2"}[r.term]
+        assert r.J_min_error == pytest.approx(sim.loc[(r.target, "error"), metric], rel=1e-6)
+        assert r.lambda0_rule == pytest.approx(1.0 / r.J_min_error)
+        assert r.lambda0_J_min_error == pytest.approx(r.lambda0_used * r.J_min_error)
+
+
+def test_robustness_tables(compared):
+    res, out = compared
+    spread = pd.read_csv(out / "tables" / "robustness.csv")
+    starts = pd.read_csv(out / "tables" / "starts.csv")
+    assert len(spread) == 3 * 4 * 5 and (spread["n_starts"] == 2).all()
+    assert sorted(starts["start"].unique()) == [0, 1] and len(starts) == 3 * 4 * 2
+    assert "Measured:" in res.tables["robustness"].attrs["caption"]
+    # start 0 in metrics is start 0 in starts
+    s0 = starts[starts["start"] == 0].set_index(["target", "cost"])["com_ap_mm"]
+    got = res.sim.set_index(["target", "cost"])["com_ap_mm"]
+    np.testing.assert_allclose(s0.loc[got.index].to_numpy(), got.to_numpy())
+
+
+def test_no_robustness_table_with_one_start(tmp_path):
+    res = run_comparison(CompareSettings(), out_dir=tmp_path)
+    assert "robustness" not in res.tables and not (tmp_path / "tables" / "robustness.csv").exists()
+    assert (tmp_path / "tables" / "claims.csv").exists()
+
+
+def test_figure_legends_mark_non_converged_strategies():
+    records = pd.DataFrame({"target": ["high", "low", "low"], "cost": ["power", "power", "com"],
+                            "converged": [True, False, True], "error": ["", "", ""]})
+    styles = flagged_styles(records)
+    assert styles.label("power") == "min Power (not converged: low)"
+    assert styles.label("com") == "min COM"
+    assert rl.figures.DEFAULT_STYLES.label("power") == "min Power"  # the default registry is untouched
