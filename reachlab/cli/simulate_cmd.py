@@ -80,7 +80,7 @@ def command(
     from ..body.targets import TARGETS
     from ..comparison import initial_postures
     from ..io.atomic import write_csv
-    from ..simulation.runner import RunSpec, metrics_table, run_specs, starts_table, with_starts
+    from ..simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
 
     with user_errors():
         cfg = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,
@@ -103,8 +103,10 @@ def command(
         write_csv(metrics_table(records), out / "metrics.csv")
         write_csv(starts_table(records), out / "starts.csv")
     problems = print_metrics(records, title=f"reachlab simulate — {len(specs)} runs → {out}")
-    n_cached = int(records["cached"].sum()) if "cached" in records else 0
-    console.print(f"wrote {out / 'metrics.csv'}, {out / 'starts.csv'} and {len(specs) - n_cached} new trajectories "
+    ok = succeeded(records)
+    cached = records["cached"].astype(bool) if "cached" in records else pd.Series(False, index=records.index)
+    n_new, n_cached = int((ok & ~cached).sum()), int((ok & cached).sum())
+    console.print(f"wrote {out / 'metrics.csv'}, {out / 'starts.csv'} and {n_new} new trajectories "
                   f"({n_cached} reused) under {out / 'runs'}")
     failed = "error" in records and (records["error"].fillna("") != "").any()
     if failed or (strict and problems):
