@@ -55,7 +55,7 @@ def test_bad_options(tmp_path):
 
 def test_every_run_failing_is_reported_not_a_traceback(tmp_path):
     r = runner.invoke(app, ["simulate", "--target", "high", "--cost", "teleport", "--out", str(tmp_path)])
-    assert r.exit_code == 1 and r.exception is None or isinstance(r.exception, SystemExit), r.output
+    assert r.exit_code == 1, r.output
     text = " ".join(r.output.split())
     assert "unknown term 'teleport'" in text and "Traceback" not in text
     assert "0 new trajectories (0 reused)" in text
