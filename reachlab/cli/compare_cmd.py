@@ -39,9 +39,10 @@ def print_summary(result, out: Path) -> None:
             err_console.print(f"[red]FAILED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.error))}")
         elif r.cost != "jerk" and not bool(r.converged):
             err_console.print(f"[yellow]NOT CONVERGED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.message))}")
-    n_new = int((~rec["cached"].astype(bool)).sum())
-    console.print(f"{len(rec)} simulations ({n_new} new, {len(rec) - n_new} reused); "
-                  f"tables in {out / 'tables'} (CSV, Markdown, LaTeX)")
+    runs = result.all_records if result.all_records is not None else rec
+    n_new = int((~runs["cached"].astype(bool)).sum())
+    console.print(f"{len(runs)} simulations ({n_new} new, {len(runs) - n_new} reused: this configuration's "
+                  f"{len(rec)} runs × starts and the claim variants); tables in {out / 'tables'} (CSV, Markdown, LaTeX)")
 
 
 def parse_margins(text: str | None) -> dict | None:
