@@ -103,15 +103,22 @@ def _specs(settings: CompareSettings, sim: SimulationSettings, costs, q0) -> lis
     return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, "jerk")]
 
 
-def comparison_specs(settings: CompareSettings) -> list[RunSpec]:
-    """Start-0 run specs: every target × (paper strategies + extra costs), plus min jerk (for figures)."""
-    q0 = initial_postures(settings.simulation.initial_posture, TARGETS, reference=settings.reference)
+def _postures(settings: CompareSettings) -> dict:
+    return initial_postures(settings.simulation.initial_posture, TARGETS, reference=settings.reference)
+
+
+def comparison_specs(settings: CompareSettings, *, postures=None) -> list[RunSpec]:
+    """Start-0 run specs: every target × (paper strategies + extra costs), plus min jerk (for figures).
+
+    ``postures``: the per-target start postures, if already read (see :func:`initial_postures`).
+    """
+    q0 = _postures(settings) if postures is None else postures
     return _specs(settings, settings.simulation, strategies(settings.costs), q0)
 
 
-def claim_specs(settings: CompareSettings) -> dict[tuple, list[RunSpec]]:
+def claim_specs(settings: CompareSettings, *, postures=None) -> dict[tuple, list[RunSpec]]:
     """Per claim variant (formulation, target plane): the paper's strategies + min jerk at start 0."""
-    q0 = initial_postures(settings.simulation.initial_posture, TARGETS, reference=settings.reference)
+    q0 = _postures(settings) if postures is None else postures
     out = {}
     for formulation, plane in settings.claim_variants:
         sim = dataclasses.replace(settings.simulation, formulation=formulation, target_plane=plane)
@@ -230,19 +237,24 @@ def recorded_sim_dir(path) -> Path | None:
 
 
 def _run_all(settings, sim_dir, jobs, progress, require_cached):
-    """Run (or reuse) this configuration's starts and the claim variants; returns (records, index map)."""
+    """Run (or reuse) this configuration's starts and the claim variants.
+
+    Returns (records of every run, this configuration's specs — the first records —, and
+    ``variant -> record indices``).  The start postures are read once for both.
+    """
     from .simulation.runner import load_cached
 
-    own = with_starts(comparison_specs(settings))
-    variants = claim_specs(settings)
+    postures = _postures(settings)
+    own = with_starts(comparison_specs(settings, postures=postures))
     specs, where = list(own), {}
     keys = {s.key(): i for i, s in enumerate(specs)}
-    for variant, vspecs in variants.items():
+    for variant, vspecs in claim_specs(settings, postures=postures).items():
         for spec in vspecs:
-            if spec.key() not in keys:
-                keys[spec.key()] = len(specs)
+            key = spec.key()
+            if key not in keys:
+                keys[key] = len(specs)
                 specs.append(spec)
-            where.setdefault(variant, []).append(keys[spec.key()])
+            where.setdefault(variant, []).append(keys[key])
     if require_cached:
         missing = [s.stem() for s in specs if load_cached(s, sim_dir) is None]
         if missing:

@@ -25,8 +25,7 @@ import pandas as pd
 from .body.targets import TARGETS, movement_duration_s, target_position
 from .simulation.controller import PolynomialController
 from .simulation.plugins import resolve_cost
-from .simulation.problem import Problem, evaluate_terms
-from .simulation.quadrature import uniform
+from .simulation.problem import unweighted_terms
 from .simulation.runner import metrics_table, starts_table, succeeded
 from .stats.claims import paper_claims
 from .stats.robustness import spread_summary, start_spread, weighted_cost_spread
@@ -60,9 +59,8 @@ def lambda0_table(specs, records: pd.DataFrame, body) -> pd.DataFrame:
         duration = movement_duration_s(target)
         ctrl = PolynomialController(duration, q0, err.settings.order)
         pos = target_position(body, target, plane=err.settings.target_plane)
-        probe = Problem.create(body, ctrl, pos, list(terms.values()), [1.0] * len(terms),
-                               uniform(duration, err.settings.dt_s))
-        j0 = evaluate_terms(probe, np.asarray(by_key[err.key()]["x"], dtype=float))
+        j0 = unweighted_terms(body, ctrl, pos, list(terms.values()), np.asarray(by_key[err.key()]["x"], dtype=float),
+                              dt_s=err.settings.dt_s)
         for name in terms:
             used = sorted({float(r["lambda0"][name]) for r in recs.to_dict("records")
                            if r["target"] == target and isinstance(r.get("lambda0"), dict)
@@ -126,9 +124,9 @@ NOT_WITHIN = ("Where a quantity is not within its target, the start changed the 
 
 
 def _why(claim: str, formulation: str, held) -> str:
-    if held is pd.NA or held is None or bool(held):
-        return "" if held is not pd.NA and held is not None else "not evaluable (see evidence)"
-    return WHY_NOT.get((claim, formulation), "")
+    if held is pd.NA or held is None:
+        return "not evaluable (see evidence)"
+    return "" if bool(held) else WHY_NOT.get((claim, formulation), "")
 
 
 def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference, sim_dir) -> pd.DataFrame:
@@ -157,7 +155,8 @@ def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference,
     return out
 
 
-def _mark(held) -> str:
+def held_text(held) -> str:
+    """'held', 'NOT held' or 'n/a' (not evaluable) for a claim's ``held`` value."""
     return "n/a" if held is pd.NA or held is None else ("held" if bool(held) else "NOT held")
 
 
@@ -169,7 +168,7 @@ def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
         row = {"Claim": claim, "Statement": g["statement"].iloc[0]}
         for f, p in variants:
             sel = g[(g["formulation"] == f) & (g["target_plane"] == p)]
-            row[f"{f} / {p}"] = _mark(sel["held"].iloc[0]) if len(sel) else ""
+            row[f"{f} / {p}"] = held_text(sel["held"].iloc[0]) if len(sel) else ""
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -118,8 +118,7 @@ class SimulationSettings:
 
     def run_fields(self, start: int = 0) -> dict:
         """The settings that determine one run from start ``start`` (what its cache key hashes)."""
-        d = {f.name: getattr(self, f.name) for f in dataclasses.fields(SimulationSettings)
-             if f.name not in NOT_PER_RUN}
+        d = {k: v for k, v in self.to_dict().items() if k not in NOT_PER_RUN}
         if isinstance(d["lambda0"], dict):
             d["lambda0"] = sorted(d["lambda0"].items())
         if start == 0:  # the paper's start does not depend on the perturbation settings

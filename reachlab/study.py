@@ -51,9 +51,10 @@ def flagged_styles(records: pd.DataFrame):
     from dataclasses import replace
 
     from .figures import DEFAULT_STYLES
+    from .simulation.runner import succeeded
 
     styles = DEFAULT_STYLES.copy()
-    ok = records[records["error"].fillna("") == ""] if "error" in records else records
+    ok = records[succeeded(records)]
     bad = ok[(ok["cost"] != "jerk") & ~ok["converged"].fillna(False).astype(bool)]
     for cost, g in bad.groupby("cost", sort=False):
         style = styles.style(cost)

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from .comparison import initial_postures
 from .errors import ParameterError
 from .io.atomic import write_parquet
 from .simulation.plugins import resolve_cost
@@ -73,22 +74,19 @@ def _grid_points(cost: str, grid, default):
 def subject_postures(spec: str, processed_dir=None):
     """``(subject, target) -> start posture`` for ``initial_posture = spec`` in personalised runs.
 
-    ``auto`` with an ingest output: each subject's own mean onset posture at that target (the
-    paper started from measured standing posture); ``auto`` without one, or ``zero``: neutral;
-    a directory: the subject's own mean there.
+    The option is resolved as in :func:`reachlab.comparison.initial_postures`, restricted to
+    the subject's own trials: ``auto`` with an ingest output, each subject's own mean onset
+    posture at that target (the paper started from measured standing posture); ``auto`` without
+    one, or ``zero``: neutral; a directory: the subject's own mean there.
     """
-    from .ingest import mean_initial_posture
-
-    source = processed_dir if spec == "auto" else (None if spec == "zero" else spec)
-    if source is None:
+    if spec == "zero" or (spec == "auto" and processed_dir is None):
         return lambda subject, target: None
     cache: dict = {}
 
     def posture(subject, target):
         key = (str(subject), target)
         if key not in cache:
-            q = mean_initial_posture(Path(source), target=target, subject=str(subject))
-            cache[key] = tuple(float(v) for v in q)
+            cache[key] = initial_postures(spec, [target], reference=processed_dir, subject=str(subject))[target]
         return cache[key]
     return posture
 

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pandas as pd
 import typer
 from rich.markup import escape
 from rich.table import Table
@@ -71,10 +70,12 @@ def _personalised(settings, subjects, out, sim_dir, jobs):
 
 def print_reproduction(result) -> None:
     """The paper's claims under this configuration, and the spread over starts if measured."""
+    from ..reproduction import held_text
+
     claims = result.tables.get("claims")
     if claims is not None and len(claims):
         own = claims[claims["this_configuration"].astype(bool)]
-        held = [c for c, h in zip(own["claim"], own["held"]) if h is not pd.NA and h is not None and bool(h)]
+        held = [c for c, h in zip(own["claim"], own["held"]) if held_text(h) == "held"]
         console.print(f"paper's claims held under this configuration: {len(held)} of {len(own)} "
                       f"({', '.join(held) or 'none'}; all variants in tables/claims.csv)")
     spread = result.tables.get("robustness")

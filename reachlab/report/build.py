@@ -141,7 +141,7 @@ def _table_flow(section: str, df: pd.DataFrame | None, *, caption: str | None = 
 
 def _claims_flow(section: str, df: pd.DataFrame | None) -> Flow:
     """The paper's claims: held per variant, then this configuration's evidence and the reasons."""
-    from ..reproduction import claims_matrix
+    from ..reproduction import claims_matrix, held_text
 
     if df is None:
         return _table_flow(section, None)
@@ -151,8 +151,7 @@ def _claims_flow(section: str, df: pd.DataFrame | None) -> Flow:
     own = df[df["this_configuration"].astype(bool)]
     flow.subheading("Evidence (this configuration)")
     for r in own.itertuples(index=False):
-        held = "n/a" if r.held is pd.NA or r.held is None else ("held" if bool(r.held) else "NOT held")
-        flow.text(f"{r.claim} ({held}): {r.evidence}", size=8.5)
+        flow.text(f"{r.claim} ({held_text(r.held)}): {r.evidence}", size=8.5)
     failed = df[[bool(w) for w in df["why_not"].fillna("")]]
     if len(failed):
         flow.subheading("Why a claim does not hold (as far as established)")

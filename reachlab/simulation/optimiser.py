@@ -29,8 +29,8 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import ParameterError
+from ..settings import DAMPINGS
 
-DAMPINGS = ("identity", "marquardt")
 STOP_REASONS = ("error_tolerance", "parameter_tolerance", "cost_tolerance", "iteration_limit", "stalled")
 MU_BLOWUP = 1e16
 """μ (relative to its reference scale) above which the solver reports ``"stalled"``."""

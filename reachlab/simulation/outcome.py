@@ -23,7 +23,9 @@ from ..dynamics.inverse import differentiate, inverse_dynamics
 from ..metrics import METRIC_NAMES, movement_metrics
 from ..trajectory import trajectory_table
 from ..units import MM_PER_M
+from .constrained import STOP_REASONS as CONSTRAINED_STOPS
 from .controller import S_COEFFS
+from .optimiser import STOP_REASONS as LM_STOPS
 from .problem import evaluate_terms
 from .quadrature import uniform
 
@@ -32,7 +34,8 @@ METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", 
                    "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "cpu_s")
 #: optimiser stops that never count as converged
 NOT_CONVERGED_STOPS = ("iteration_limit", "stalled", "infeasible")
-STOP_REASONS = ("error_tolerance", "parameter_tolerance", "cost_tolerance", "kkt_tolerance", *NOT_CONVERGED_STOPS)
+#: every stop reason either solver reports
+STOP_REASONS = tuple(dict.fromkeys(LM_STOPS + CONSTRAINED_STOPS))
 
 
 @dataclass(frozen=True, eq=False)

@@ -27,9 +27,9 @@ import numpy as np
 
 from ..dynamics import pinocchio_backend as backend
 from ..dynamics.forward import landmarks_and_coms, whole_body_com
-from .constrained import LinearRows
+from .kkt import LinearRows
 from .evaluate import Evaluation
-from .quadrature import Grid
+from .quadrature import Grid, uniform
 
 
 @dataclass(frozen=True, eq=False)
@@ -110,6 +110,12 @@ def evaluate_terms(problem, x, grid=None) -> dict[str, float]:
     return dict(zip((t.name for t in problem.terms), term_rows(problem, ev, ev_f, jacobian=False)[2]))
 
 
+def unweighted_terms(body, controller, target, terms, x, *, dt_s: float) -> dict[str, float]:
+    """J_k of ``terms`` (λ₀ = 1) at parameters ``x``, on the uniform ``dt_s`` grid (the reporting grid)."""
+    probe = Problem.create(body, controller, target, terms, [1.0] * len(terms), uniform(controller.duration_s, dt_s))
+    return evaluate_terms(probe, x)
+
+
 def hand_error(problem, x, *, jacobian: bool = False):
     """Final hand error e_f (3,) and optionally ∂e_f/∂x (3, n)."""
     ev = Evaluation(problem, x, problem.final_grid, jacobian=jacobian)
@@ -186,9 +192,9 @@ def range_rows(projector):
     """The joint ranges at every sample as linear rows ``lower ≤ G x ≤ upper``.
 
     θ_j(t_k) is affine in x: θ(t_k) = θ(t_k; x = 0) + G x, with row ``k·n_dof + j`` for DoF j
-    at sample k (G read off the controller by unit vectors, so any linear parameter layout
-    works).  Rows at t = 0 are zero; rows at t_f hold θ_f alone (the solver turns those into
-    bounds).
+    at sample k.  ∂θ_j(t_k)/∂X[b, j] = basis[k, b] (the controller's layout), so G is the
+    basis spread over the DoFs, kron(basis, I), exactly.  Rows at t = 0 are zero; rows at t_f
+    hold θ_f alone (the solver turns those into bounds).
 
     Returns
     -------
@@ -200,14 +206,8 @@ def range_rows(projector):
     rad.
     """
     ctrl, basis = projector.ctrl, projector.basis
-    n = ctrl.n_params
-    offset = ctrl.from_basis(np.zeros(n), basis).ravel()
-    G = np.empty((offset.size, n))
-    for i in range(n):
-        unit = np.zeros(n)
-        unit[i] = 1.0
-        G[:, i] = ctrl.from_basis(unit, basis).ravel() - offset
-    G[np.abs(G) < 1e-300] = 0.0
+    offset = ctrl.from_basis(np.zeros(ctrl.n_params), basis).ravel()   # (1 − s)θ₀ per row
+    G = np.kron(basis, np.eye(ctrl.n_dof))
     k = basis.shape[0]
     return LinearRows(G, np.tile(projector.lower, k) - offset, np.tile(projector.upper, k) - offset,
                       n_series=ctrl.n_dof)

@@ -214,7 +214,7 @@ def succeeded(records: pd.DataFrame) -> pd.Series:
 
 
 def _table(records: pd.DataFrame, cols) -> pd.DataFrame:
-    ok = records[succeeded(records)] if len(records) else records
+    ok = records[succeeded(records)]
     out = pd.DataFrame({c: ok[c] if c in ok else pd.Series(np.nan, index=ok.index) for c in cols})
     if "error_bound_active" in out:
         out["error_bound_active"] = out["error_bound_active"].astype("boolean")

@@ -42,7 +42,7 @@ from .costs import paper_lambda0
 from .optimiser import LMOptions, levenberg_marquardt
 from .outcome import METRICS_COLUMNS, SimulationResult, SolverOutcome, final_trajectory, min_jerk_result  # noqa: F401
 from .plugins import resolve_cost
-from .problem import Problem, analytic_model, constrained_callables, evaluate_terms, fd_model, hand_error
+from .problem import Problem, analytic_model, constrained_callables, fd_model, hand_error, unweighted_terms
 from .quadrature import gauss_legendre, uniform
 
 
@@ -162,8 +162,7 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     def rule_values():  # J of every term at the min Error solution (start 0), on the 1 ms grid
         base = simulate(body, target if name != "custom" else pos, "error", settings=settings,
                         initial_posture=q0, duration_s=duration)
-        probe = Problem.create(body, ctrl, pos, terms, [1.0] * len(terms), uniform(duration, settings.dt_s))
-        return evaluate_terms(probe, base.x)
+        return unweighted_terms(body, ctrl, pos, terms, base.x, dt_s=settings.dt_s)
 
     lam = _lambda0(terms, settings.lambda0, name, rule_values)
     problem = Problem.create(body, ctrl, pos, terms, [lam[t.name] for t in terms],
