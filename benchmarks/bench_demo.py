@@ -9,7 +9,7 @@ import sys
 import tempfile
 import time
 
-from reachlab.demo import run_demo
+from reachlab.study.demo import run_demo
 
 
 def main():

@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from reachlab.body.targets import TARGETS
-from reachlab.sweep import run_sweep, sweep_specs
+from reachlab.study.sweep import run_sweep, sweep_specs
 from reachlab.synth.cohort import draw_subjects
 
 

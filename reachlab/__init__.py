@@ -10,14 +10,14 @@ Public API::
     res = rl.simulate(body, target="high", cost="power+com")
     rl.stats.one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
 """
-from .body.anthropometry import Subject
-from .body.joints import DOF_NAMES, JOINTS
-from .body.model import Body, build_body
-from .body.targets import TARGETS, movement_duration_s, target_position
-from .dynamics.inverse import InverseDynamicsResult, differentiate, inverse_dynamics
-from .errors import ReachlabError
-from .settings import SimulationSettings
-from .simulation.simulate import SimulationResult, simulate
+from reachlab.body.anthropometry import Subject
+from reachlab.body.joints import DOF_NAMES, JOINTS
+from reachlab.body.model import Body, build_body
+from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+from reachlab.dynamics.inverse import InverseDynamicsResult, differentiate, inverse_dynamics
+from reachlab.errors import ReachlabError
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.simulate import SimulationResult, simulate
 
 __version__ = "0.1.0"
 

@@ -39,7 +39,7 @@ def mm_to_m(x):
 
 def length_factor(unit: str) -> float:
     """Factor converting ``unit`` (m, cm, mm) to metres."""
-    from .errors import ParameterError
+    from reachlab.errors import ParameterError
 
     try:
         return _LENGTH_TO_M[unit.strip().lower()]
@@ -49,7 +49,7 @@ def length_factor(unit: str) -> float:
 
 def angle_factor(unit: str) -> float:
     """Factor converting ``unit`` (deg, rad) to radians."""
-    from .errors import ParameterError
+    from reachlab.errors import ParameterError
 
     try:
         return _ANGLE_TO_RAD[unit.strip().lower()]

@@ -8,7 +8,7 @@ from typer.testing import CliRunner
 
 import reachlab as rl
 from reachlab.cli.main import app
-from reachlab.comparison import CompareSettings, run_comparison
+from reachlab.study.compare import CompareSettings, run_comparison
 
 EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "costs" / "angular_jerk.py") + ":MinAngularJerk"
 PLUGIN = f"error+{EXAMPLE}"

@@ -1,11 +1,11 @@
-"""reachlab.events: onset, peak and contact of the first movement."""
+"""reachlab.signals.events: onset, peak and contact of the first movement."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
 from reachlab.errors import ReachlabError
-from reachlab.events import EventError, detect_events
+from reachlab.signals.events import EventError, detect_events
 
 T = np.arange(600) / 120.0
 

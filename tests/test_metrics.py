@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from reachlab.metrics import METRIC_NAMES, movement_metrics
+from reachlab.signals.metrics import METRIC_NAMES, movement_metrics
 
 
 def test_known_answers():

@@ -1,15 +1,15 @@
-"""What reproduces: the claims per variant, λ₀ in the open, the spread over starts (reachlab.reproduction)."""
+"""What reproduces: the claims per variant, λ₀ in the open, the spread over starts (reachlab.study.reproduction)."""
 import numpy as np
 import pandas as pd
 import pytest
 
 import reachlab as rl
-from reachlab.comparison import CLAIM_VARIANTS, CompareSettings, run_comparison
-from reachlab.reproduction import claims_matrix
-from reachlab.settings import SimulationSettings
+from reachlab.study.compare import CLAIM_VARIANTS, CompareSettings, run_comparison
+from reachlab.study.reproduction import claims_matrix
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.stats.claims import CLAIM_IDS
-from reachlab.study import flagged_styles
+from reachlab.study.publish import flagged_styles
 
 
 @pytest.fixture(scope="module")

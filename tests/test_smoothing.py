@@ -1,4 +1,4 @@
-"""reachlab.smoothing: Savitzky-Golay smoothing and derivatives."""
+"""reachlab.signals.smoothing: Savitzky-Golay smoothing and derivatives."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reachlab.errors import ParameterError, ReachlabError
-from reachlab.smoothing import savgol, savgol_derivatives
+from reachlab.signals.smoothing import savgol, savgol_derivatives
 
 RATE = 120.0
 

@@ -4,9 +4,9 @@ import pandas as pd
 import pytest
 
 from reachlab.errors import ReachlabError
-from reachlab.settings import SimulationSettings
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation import runner
-from reachlab.sweep import SWEEP_FILE, parse_grid, run_sweep, sweep_specs
+from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, sweep_specs
 
 SUBJECTS = pd.DataFrame({"subject": ["s1", "s2"], "sex": ["male", "female"], "age_yr": [22.0, 23.0],
                          "mass_kg": [70.0, 60.0], "height_m": [1.75, 1.62]})
@@ -90,7 +90,7 @@ def test_default_jobs_is_cores(tmp_path, monkeypatch):
         seen.update(kw)
         return pd.DataFrame([{"key": s.key(), "error": "x"} for s in specs])
 
-    import reachlab.sweep as sw
+    import reachlab.study.sweep as sw
 
     monkeypatch.setattr(sw, "run_specs", fake_run_specs)
     monkeypatch.setattr(sw.os, "cpu_count", lambda: 7)

@@ -27,8 +27,8 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from ..units import MM_PER_M
+from reachlab.errors import ParameterError
+from reachlab.units import MM_PER_M
 
 REFERENCE_STATURE_M = {"male": 1.741, "female": 1.735}
 MIXED_WEIGHTS = {"male": 7 / 15, "female": 8 / 15}  # the paper's 7 men, 8 women

@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .anthropometry import (
+from reachlab.body.anthropometry import (
     Subject, ankle_height_m, segment_inertia, shoulder_width_m, suprasternale_drop_m,
     _relative_params,
 )
-from .joints import JOINTS, LEG_JOINTS
+from reachlab.body.joints import JOINTS, LEG_JOINTS
 
 SEGMENTS: tuple[str, ...] = (
     "shank", "thigh", "pelvis", "abdomen", "thorax", "head",

@@ -16,7 +16,7 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
-from ..units import DEG_PER_RAD, RAD_PER_DEG
+from reachlab.units import DEG_PER_RAD, RAD_PER_DEG
 
 JOINTS: tuple[str, ...] = (
     "ankle", "knee", "hip", "lumbar", "thoracic", "cervical",
@@ -33,7 +33,7 @@ LEG_JOINTS: tuple[str, ...] = ("ankle", "knee", "hip")
 
 def dof_index(name: str) -> int:
     """Index of DoF ``name`` in :data:`DOF_NAMES`."""
-    from ..errors import ParameterError
+    from reachlab.errors import ParameterError
 
     try:
         return DOF_NAMES.index(name)

@@ -23,10 +23,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from .anthropometry import Subject
-from .geometry import END_EFFECTORS, SEGMENT_ENDPOINTS, SEGMENTS, SegmentSpec, build_segments
-from .joints import AXES, DOF_NAMES, limits_rad, viscoelastic
+from reachlab.errors import ParameterError
+from reachlab.body.anthropometry import Subject
+from reachlab.body.geometry import END_EFFECTORS, SEGMENT_ENDPOINTS, SEGMENTS, SegmentSpec, build_segments
+from reachlab.body.joints import AXES, DOF_NAMES, limits_rad, viscoelastic
 
 GRAVITY_M_S2 = 9.81
 
@@ -125,7 +125,7 @@ def build_body(subject: Subject, /, *, end_effector: str = "r_fingertip",
         finger, de Leva WJC–DAC3), ``"r_met3"`` (third metacarpale) or ``"r_wrist_jc"``.
     gravity_m_s2 : gravity magnitude along −z (9.81).
     """
-    from ..dynamics import pinocchio_backend as backend
+    from reachlab.body import pinocchio_backend as backend
 
     if not isinstance(subject, Subject):
         raise ParameterError(f"subject: expected a reachlab.Subject, got {type(subject).__name__}")

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
-from ..settings import TARGET_PLANES
-from ..units import deg_to_rad
+from reachlab.errors import ParameterError
+from reachlab.simulation.settings import TARGET_PLANES
+from reachlab.units import deg_to_rad
 
 TARGETS = ("high", "middle", "low")
 TRUNK_FLEXION_DEG = {"high": 15.0, "middle": 30.0, "low": 60.0}
@@ -53,7 +53,7 @@ def target_position(body, target: str, /, *, plane: str = "protocol") -> np.ndar
     ``plane``: ``"protocol"`` (the hand in the protocol posture, the default) or
     ``"midsagittal"`` (that point projected to y = 0).
     """
-    from ..dynamics.forward import landmark_positions
+    from reachlab.body.forward_kinematics import landmark_positions
 
     if plane not in TARGET_PLANES:
         raise ParameterError(f"plane: expected one of {', '.join(TARGET_PLANES)}, got {plane!r}")

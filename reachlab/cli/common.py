@@ -6,7 +6,7 @@ import contextlib
 import typer
 from rich.console import Console
 
-from ..errors import ReachlabError
+from reachlab.errors import ReachlabError
 
 def _width() -> int:
     """Terminal width, but never so narrow that the metric tables fold (pipes, CliRunner)."""
@@ -31,7 +31,7 @@ def user_errors():
 
 def subject_from_options(mass: float, height: float, sex: str):
     """Build a :class:`reachlab.Subject` from CLI options (errors become exit code 2)."""
-    from ..body.anthropometry import Subject
+    from reachlab.body.anthropometry import Subject
 
     return Subject(mass_kg=mass, height_m=height, sex=sex)
 
@@ -40,12 +40,12 @@ def simulate_settings(config_path, **given):
     """The ``[simulate]`` settings of ``config_path`` with the CLI options that were given on top.
 
     Options left at ``None`` take the configuration's value (or its default).  The result is a
-    :class:`reachlab.config.SimulateConfig` (the one :class:`reachlab.settings.SimulationSettings`
+    :class:`reachlab.study.config.SimulateConfig` (the one :class:`reachlab.simulation.settings.SimulationSettings`
     plus the simulated subject); invalid values raise a ``ReachlabError`` naming the setting.
     """
     import dataclasses
 
-    from ..config import load_config
+    from reachlab.study.config import load_config
 
     cfg = load_config(config_path).simulate
     return dataclasses.replace(cfg, **{k: v for k, v in given.items() if v is not None})

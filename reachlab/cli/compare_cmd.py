@@ -7,7 +7,7 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from .common import (console, damping_option, err_console, formulation_option, initial_posture_option, jacobian_option,
+from reachlab.cli.common import (console, damping_option, err_console, formulation_option, initial_posture_option, jacobian_option,
                      lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option, starts_option,
                      subject_from_options, target_plane_option, user_errors)
 
@@ -61,7 +61,7 @@ def parse_margins(text: str | None) -> dict | None:
 
 
 def _personalised(settings, subjects, out, sim_dir, jobs):
-    from ..personalised import run_personalised
+    from reachlab.study.personalised import run_personalised
 
     return run_personalised(subjects, settings.reference, costs=settings.costs, out_dir=out, sim_dir=sim_dir,
                             jobs=jobs, settings=settings.simulation, alpha=settings.alpha,
@@ -70,7 +70,7 @@ def _personalised(settings, subjects, out, sim_dir, jobs):
 
 def print_reproduction(result) -> None:
     """The paper's claims under this configuration, and the spread over starts if measured."""
-    from ..reproduction import held_text
+    from reachlab.study.reproduction import held_text
 
     claims = result.tables.get("claims")
     if claims is not None and len(claims):
@@ -118,8 +118,8 @@ def command(
     config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] and \\[compare] settings."),
 ):
     """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
-    from ..comparison import CompareSettings, run_comparison
-    from ..config import load_config
+    from reachlab.study.compare import CompareSettings, run_comparison
+    from reachlab.study.config import load_config
 
     if correction not in (None, "holm", "fdr", "none"):
         raise typer.BadParameter(f"--correction: expected holm, fdr or none, got {correction!r}")

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import typer
 
-from .common import console, user_errors
+from reachlab.cli.common import console, user_errors
 
 
 def command(
@@ -15,7 +15,7 @@ def command(
     jobs: int = typer.Option(2, "--jobs", min=1, help="Worker processes."),
 ):
     """Run the whole study on built-in synthetic data and write the PDF report."""
-    from ..demo import STAGES, run_demo
+    from reachlab.study.demo import STAGES, run_demo
 
     console.print(f"[bold]reachlab demo[/] → {workspace}")
     with user_errors():

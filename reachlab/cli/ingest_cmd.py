@@ -7,7 +7,7 @@ import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from .common import console, user_errors
+from reachlab.cli.common import console, user_errors
 
 
 def print_summary(report) -> None:
@@ -37,8 +37,8 @@ def command(
 
     A bad trial is listed with its reason and the batch goes on; exit code 1 if any trial failed.
     """
-    from ..config import load_config
-    from ..ingest import ingest
+    from reachlab.study.config import load_config
+    from reachlab.ingest import ingest
 
     with user_errors():
         cfg = load_config(config)

@@ -5,12 +5,12 @@ from pathlib import Path
 
 import typer
 
-from .common import console, user_errors
+from reachlab.cli.common import console, user_errors
 
 
 def command(directory: Path = typer.Argument(..., help="Workspace directory to create.")):
     """Create a study workspace: data/raw, data/processed, reports and a commented reachlab.toml."""
-    from ..workspace import CONFIG_FILE, init_workspace
+    from reachlab.study.workspace import CONFIG_FILE, init_workspace
 
     with user_errors():
         ws = init_workspace(directory)

@@ -4,15 +4,15 @@ from __future__ import annotations
 import typer
 from rich.table import Table
 
-from .common import console, subject_from_options, user_errors
+from reachlab.cli.common import console, subject_from_options, user_errors
 
 
 def model_summary(body) -> dict:
     """Numbers shown by ``reachlab model``: segments, total mass, COM height, targets."""
     import numpy as np
 
-    from ..body.targets import TARGETS, movement_duration_s, target_position
-    from ..dynamics.inverse import inverse_dynamics
+    from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+    from reachlab.dynamics.inverse import inverse_dynamics
 
     z = np.zeros((1, body.n_dof))
     com = inverse_dynamics(body, z, z, z).com[0]
@@ -30,7 +30,7 @@ def command(
     sex: str = typer.Option("mixed", "--sex", help="male, female or mixed (the paper's 7:8 average)."),
 ):
     """Print the 12-segment body model: segment masses, lengths, COM, targets."""
-    from ..body.model import build_body
+    from reachlab.body.model import build_body
 
     with user_errors():
         subj = subject_from_options(mass, height, sex)

@@ -5,7 +5,7 @@ from pathlib import Path
 
 import typer
 
-from .common import console, user_errors
+from reachlab.cli.common import console, user_errors
 
 
 def command(
@@ -15,7 +15,7 @@ def command(
     out: Path = typer.Option(None, "--out", help="PDF path (default REPORTS/reachlab-report.pdf)."),
 ):
     """Build the figures (REPORTS/figures, PDF + PNG) and the PDF report of the last comparison."""
-    from ..study import build_study_report
+    from reachlab.study.publish import build_study_report
 
     with user_errors():
         with console.status("building figures and report …"):

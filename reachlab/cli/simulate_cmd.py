@@ -10,7 +10,7 @@ import pandas as pd
 from rich.markup import escape
 from rich.table import Table
 
-from .common import (console, damping_option, expand, err_console, formulation_option, initial_posture_option, jacobian_option,
+from reachlab.cli.common import (console, damping_option, expand, err_console, formulation_option, initial_posture_option, jacobian_option,
                      lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option, starts_option,
                      subject_from_options, target_plane_option, user_errors)
 
@@ -19,7 +19,7 @@ PAPER_COSTS = ("error", "power", "com", "power+com", "jerk")
 
 def print_metrics(records, *, title: str) -> int:
     """Print the metrics table and every non-converged/failed run with its reason; return #problems."""
-    from ..simulation.runner import metrics_table
+    from reachlab.simulation.runner import metrics_table
 
     table = Table(title=title)
     cols = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
@@ -77,10 +77,10 @@ def command(
     strict: bool = typer.Option(False, "--strict", help="Exit 1 if any run did not converge."),
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
-    from ..body.targets import TARGETS
-    from ..comparison import initial_postures
-    from ..io.atomic import write_csv
-    from ..simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
+    from reachlab.body.targets import TARGETS
+    from reachlab.study.compare import initial_postures
+    from reachlab.io.atomic import write_csv
+    from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
 
     with user_errors():
         cfg = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,

@@ -7,7 +7,7 @@ import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from .common import console, user_errors
+from reachlab.cli.common import console, user_errors
 
 
 def command(
@@ -25,11 +25,11 @@ def command(
 
     Each subject reaches --trials times to each target: 5 s at 120 Hz, standing, ~0.6 s reach, 1 s pause, return.
     """
-    from ..synth import synth_cohort
+    from reachlab.synth import synth_cohort
 
     with user_errors():
         if subjects < 1 or trials < 1:
-            from ..errors import ParameterError
+            from reachlab.errors import ParameterError
 
             raise ParameterError(f"--subjects/--trials: expected positive integers, got {subjects}/{trials}")
         with Progress(TextColumn("synth"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),

@@ -5,7 +5,7 @@ viscoelastic term V = Kθ + Bθ̇ (no external forces: the feet are the fixed ro
 
 Hand velocity, acceleration and jerk are *not* returned here: they are obtained by
 differentiating the sampled hand position — with the Savitzky-Golay derivative filter for
-experimental trials (:mod:`reachlab.smoothing`) and with :func:`differentiate` (a short
+experimental trials (:mod:`reachlab.signals.smoothing`) and with :func:`differentiate` (a short
 local-polynomial derivative on the fine 1 ms grid) for simulated trajectories.
 
 Units
@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import check_finite_array
-from . import pinocchio_backend as backend
-from .forward import landmarks_and_coms, whole_body_com
+from reachlab.errors import check_finite_array
+from reachlab.body import pinocchio_backend as backend
+from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,7 +105,7 @@ def differentiate(x, /, *, dt: float, order: int = 1) -> np.ndarray:
     """
     from scipy.signal import savgol_filter
 
-    from ..errors import ParameterError
+    from reachlab.errors import ParameterError
 
     if order not in (1, 2, 3):
         raise ParameterError(f"order: expected 1, 2 or 3, got {order!r}")

@@ -17,9 +17,9 @@ import numpy as np
 from matplotlib.figure import Figure, SubFigure
 from matplotlib.patches import Patch
 
-from ..errors import ParameterError
-from .study import EXPERIMENT
-from .style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry
+from reachlab.errors import ParameterError
+from reachlab.figures.inputs import EXPERIMENT
+from reachlab.figures.style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry
 
 BAND_COLOR = "0.75"
 BAND_ALPHA = 0.6

@@ -13,12 +13,12 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.patches import Ellipse, Patch
 
-from ..errors import ParameterError
-from ..units import m_to_mm
-from .curves import available, quantity
-from .layout import BAND_ALPHA, BAND_COLOR, LegendEntries, figure_rc, new_figure, note, target_title
-from .study import EXPERIMENT, JERK, StudyCurves
-from .timeseries import _check_study
+from reachlab.errors import ParameterError
+from reachlab.units import m_to_mm
+from reachlab.trajectory.curves import available, quantity
+from reachlab.figures.layout import BAND_ALPHA, BAND_COLOR, LegendEntries, figure_rc, new_figure, note, target_title
+from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
+from reachlab.figures.timeseries import _check_study
 
 #: plane -> (horizontal axis, vertical axis, their labels) of the path panels.
 PLANES = {

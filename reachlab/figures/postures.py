@@ -16,13 +16,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..body.geometry import SEGMENT_ENDPOINTS
-from ..errors import ParameterError
-from ..units import m_to_mm
-from .curves import contact_posture, mean_contact_posture, posture_points
-from .layout import LegendEntries, figure_rc, new_figure, note, target_title
-from .study import EXPERIMENT, JERK, StudyCurves
-from .timeseries import _check_study
+from reachlab.body.geometry import SEGMENT_ENDPOINTS
+from reachlab.errors import ParameterError
+from reachlab.units import m_to_mm
+from reachlab.trajectory.curves import contact_posture, mean_contact_posture, posture_points
+from reachlab.figures.layout import LegendEntries, figure_rc, new_figure, note, target_title
+from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
+from reachlab.figures.timeseries import _check_study
 
 LAYOUTS = ("side_by_side", "overlay", "shifted")
 REQUIRED_LANDMARKS = tuple(dict.fromkeys(n for pair in SEGMENT_ENDPOINTS.values() for n in pair))

@@ -15,7 +15,7 @@ import zlib
 from dataclasses import dataclass
 from types import MappingProxyType
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 #: Built-in strategy order in legends and tables.
 BUILTIN_ORDER = ("experiment", "error", "power", "com", "power+com", "jerk")

@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
-from ..units import m_to_mm
-from .curves import available, simulation_curve
-from .layout import LegendEntries, band, figure_rc, new_figure, note, target_title
-from .study import EXPERIMENT, JERK, StudyCurves
+from reachlab.errors import ParameterError
+from reachlab.units import m_to_mm
+from reachlab.trajectory.curves import available, simulation_curve
+from reachlab.figures.layout import LegendEntries, band, figure_rc, new_figure, note, target_title
+from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
 
 X_LABELS = {"time": "Time from movement onset (s)", "percent": "Movement (%)"}
 ACCELERATION_MODES = {

@@ -2,15 +2,15 @@
 
 Stages (each usable alone): :func:`reachlab.kinematics.calibrate` /
 :func:`~reachlab.kinematics.joint_angles` → :func:`smooth_angles` →
-:func:`reachlab.inverse_dynamics` → :func:`hand_kinematics` → :func:`reachlab.events.detect_events`
-→ :func:`reachlab.metrics.movement_metrics`; :func:`process_trial` chains them for one trial and
+:func:`reachlab.inverse_dynamics` → :func:`hand_kinematics` → :func:`reachlab.signals.events.detect_events`
+→ :func:`reachlab.signals.metrics.movement_metrics`; :func:`process_trial` chains them for one trial and
 :func:`ingest` for a directory.  Later stages read the outputs with :func:`load_trials`,
 :func:`load_trajectory` and :func:`mean_initial_posture`.
 """
-from .batch import IngestReport, ingest
-from .pipeline import (HandKinematics, Smoothed, TrialResult, hand_kinematics, process_trial, smooth_angles,
+from reachlab.ingest.batch import IngestReport, ingest
+from reachlab.ingest.pipeline import (HandKinematics, Smoothed, TrialResult, hand_kinematics, process_trial, smooth_angles,
                        trial_id)
-from .tables import (load_subject_means, load_target_summary, load_trajectory, load_trials, mean_initial_posture,
+from reachlab.ingest.layout import (load_subject_means, load_target_summary, load_trajectory, load_trials, mean_initial_posture,
                      subject_means, target_summary, trials_table)
 
 __all__ = [

@@ -15,7 +15,7 @@ then the ``trials``, ``subject_means`` and ``target_summary`` tables and ``manif
 
 Units
 -----
-SI; see :mod:`reachlab.ingest.tables` for the table units.
+SI; see :mod:`reachlab.ingest.layout` for the table units.
 """
 from __future__ import annotations
 
@@ -24,18 +24,18 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import __version__
-from ..body.anthropometry import Subject
-from ..body.model import build_body
-from ..config import Config, IngestConfig
-from ..errors import ParameterError, ReachlabError
-from ..io import FileFormatWarning, lookup_subject, read_sensor_trial, read_subjects
-from ..io.atomic import write_parquet
-from ..kinematics import calibrate
-from . import manifest as mf
-from .pipeline import process_trial, trial_id
-from .sources import Source, chunks_by_subject, find_sources, sha256_file, static_hashes, static_path
-from .tables import (SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE, TRAJECTORY_DIR, TRIALS_FILE, failed_row,
+from reachlab import __version__
+from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
+from reachlab.study.config import Config, IngestConfig
+from reachlab.errors import ParameterError, ReachlabError
+from reachlab.io import FileFormatWarning, lookup_subject, read_sensor_trial, read_subjects
+from reachlab.io.atomic import write_parquet
+from reachlab.kinematics import calibrate
+from reachlab.ingest import manifest as mf
+from reachlab.ingest.pipeline import process_trial, trial_id
+from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha256_file, static_hashes, static_path
+from reachlab.ingest.layout import (SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE, TRAJECTORY_DIR, TRIALS_FILE, failed_row,
                      load_trials, subject_means, target_summary, trajectory_path, trials_table,
                      write_trajectory)
 
@@ -77,7 +77,7 @@ def _ingest_config(config) -> IngestConfig:
         return config.ingest
     if isinstance(config, IngestConfig):
         return config
-    raise ParameterError(f"config: expected a reachlab.config.Config or IngestConfig, got {type(config).__name__}")
+    raise ParameterError(f"config: expected a reachlab.study.config.Config or IngestConfig, got {type(config).__name__}")
 
 
 def _message(exc: Exception, path: Path) -> str:
@@ -193,7 +193,7 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     ----------
     raw_dir : directory with the sensor-trial files and ``subjects.csv``.
     out_dir : output directory (created).
-    config : :class:`~reachlab.config.Config` or :class:`~reachlab.config.IngestConfig`.
+    config : :class:`~reachlab.study.config.Config` or :class:`~reachlab.study.config.IngestConfig`.
     jobs : worker processes (per-subject chunks) when > 1.
     force : recompute everything even if inputs are unchanged.
     progress : optional ``progress(source_name, ok)`` called after each processed trial.

@@ -20,7 +20,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from ..io import atomic
+from reachlab.io import atomic
 
 MANIFEST_FILE = "manifest.json"
 FORMAT = "reachlab-ingest-manifest 1"

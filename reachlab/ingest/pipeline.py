@@ -15,15 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..body.joints import DOF_NAMES
-from ..body.targets import target_position
-from ..config import IngestConfig
-from ..dynamics.inverse import InverseDynamicsResult, inverse_dynamics
-from ..events import EventError, Events, detect_events
-from ..kinematics import Calibration, JointAngles, calibrate, joint_angles
-from ..metrics import movement_metrics
-from ..smoothing import savgol, savgol_derivatives
-from ..trajectory import trajectory_table
+from reachlab.body.joints import DOF_NAMES
+from reachlab.body.targets import target_position
+from reachlab.study.config import IngestConfig
+from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
+from reachlab.signals.events import EventError, Events, detect_events
+from reachlab.kinematics import Calibration, JointAngles, calibrate, joint_angles
+from reachlab.signals.metrics import movement_metrics
+from reachlab.signals.smoothing import savgol, savgol_derivatives
+from reachlab.trajectory.schema import trajectory_table
 
 
 @dataclass(frozen=True, eq=False)
@@ -67,7 +67,7 @@ def trial_id(subject: str, target: str, trial: int) -> str:
 
 def smooth_angles(angles: JointAngles, /, *, rate_hz: float, window: int = 61, order: int = 4,
                   source=None) -> Smoothed:
-    """q, q̇, q̈, q⃛ by Savitzky-Golay filtering of the raw angles (:func:`reachlab.smoothing.savgol`).
+    """q, q̇, q̈, q⃛ by Savitzky-Golay filtering of the raw angles (:func:`reachlab.signals.smoothing.savgol`).
 
     Units
     -----

@@ -11,8 +11,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..config import IngestConfig
-from ..errors import ParameterError
+from reachlab.study.config import IngestConfig
+from reachlab.errors import ParameterError
 
 _CHUNK = 1 << 20
 

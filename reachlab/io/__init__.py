@@ -1,7 +1,7 @@
 """File readers and writers (the only place where file formats and edge units live)."""
-from ._text import FileFormatWarning
-from .mot import MotionFile, read_mot
-from .sensor_trial import (
+from reachlab.io._text import FileFormatWarning
+from reachlab.io.mot import MotionFile, read_mot
+from reachlab.io.sensor_trial import (
     FORMAT_VERSION,
     OPTIONAL_SENSORS,
     REQUIRED_SENSORS,
@@ -10,7 +10,7 @@ from .sensor_trial import (
     read_sensor_trial,
     write_sensor_trial,
 )
-from .subjects import SUBJECT_COLUMNS, lookup_subject, read_subjects, write_subjects
+from reachlab.io.subjects import SUBJECT_COLUMNS, lookup_subject, read_subjects, write_subjects
 
 __all__ = [
     "FORMAT_VERSION",

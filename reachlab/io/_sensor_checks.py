@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError, InputShapeError, ParameterError, check_finite_array
-from ._text import rows_text
+from reachlab.errors import FileFormatError, InputShapeError, ParameterError, check_finite_array
+from reachlab.io._text import rows_text
 
 #: With ``angle_unit: deg``, if every angle cell satisfies |value| <= this (and some
 #: column varies) the file is taken to hold radians.  Recorded angles in radians lie in
@@ -101,7 +101,7 @@ def check_angle_unit(path, data: np.ndarray, columns, unit: str, *, row: int) ->
 
 def validate_trial_fields(trial) -> dict:
     """Check a :class:`SensorTrial`'s fields; return normalised (read-only) values."""
-    from .sensor_trial import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS, TARGETS
+    from reachlab.io.sensor_trial import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS, TARGETS
 
     if not isinstance(trial.subject, str) or not trial.subject.strip() or "\n" in trial.subject:
         raise ParameterError(f"subject: expected a non-empty one-line string, got {trial.subject!r}")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FileFormatError
+from reachlab.errors import FileFormatError
 
 #: Cell spellings read as "missing" (NaN) by the readers that allow gaps.
 MISSING_CELLS = frozenset({"", "nan", "-nan", "+nan", "na", "n/a"})

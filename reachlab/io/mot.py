@@ -15,9 +15,9 @@ from typing import Collection, Mapping
 import numpy as np
 import pandas as pd
 
-from ..errors import FileFormatError, ParameterError
-from ..units import deg_to_rad
-from ._text import detect_delimiter, emit, parse_number, read_lines, split_fields, table_rows
+from reachlab.errors import FileFormatError, ParameterError
+from reachlab.units import deg_to_rad
+from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines, split_fields, table_rows
 
 #: Column names treated as translations (never converted from degrees): OpenSim's
 #: ``*_tx/_ty/_tz`` coordinates and anything containing ``trans`` (e.g. ``box_transX``).

@@ -13,11 +13,11 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from ..errors import FileFormatError, ParameterError
-from ..units import angle_factor, length_factor
-from . import atomic
-from ._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps
-from ._text import detect_delimiter, emit, parse_number, parse_table, read_lines, split_fields
+from reachlab.errors import FileFormatError, ParameterError
+from reachlab.units import angle_factor, length_factor
+from reachlab.io import atomic
+from reachlab.io._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps
+from reachlab.io._text import detect_delimiter, emit, parse_number, parse_table, read_lines, split_fields
 
 FORMAT_VERSION = "reachlab-sensor-trial 1"
 TARGETS = ("high", "middle", "low")
@@ -94,7 +94,7 @@ class SensorTrial:
     warnings: tuple[str, ...] = ()
 
     def __post_init__(self):
-        from ._sensor_checks import validate_trial_fields
+        from reachlab.io._sensor_checks import validate_trial_fields
 
         for name, value in validate_trial_fields(self).items():
             object.__setattr__(self, name, value)

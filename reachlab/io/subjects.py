@@ -7,9 +7,9 @@ from typing import Any
 
 import pandas as pd
 
-from ..errors import FileFormatError, ParameterError
-from . import atomic
-from ._text import detect_delimiter, parse_number, read_lines
+from reachlab.errors import FileFormatError, ParameterError
+from reachlab.io import atomic
+from reachlab.io._text import detect_delimiter, parse_number, read_lines
 
 SUBJECT_COLUMNS = ("subject", "sex", "age_yr", "mass_kg", "height_m")
 SEXES = {"male": "male", "m": "male", "female": "female", "f": "female"}

@@ -1,7 +1,7 @@
 """Joint angles from magnetic-sensor orientations: sensor → segment → anatomical joint angles."""
-from .angles import JOINT_SEGMENTS, JointAngles, joint_angles, joint_angles_from_segments
-from .calibration import Calibration, calibrate, mean_rotation, static_window
-from .sensors import SENSOR_SEGMENT, segment_rotations, sensor_world_rotations
+from reachlab.kinematics.angles import JOINT_SEGMENTS, JointAngles, joint_angles, joint_angles_from_segments
+from reachlab.kinematics.calibration import Calibration, calibrate, mean_rotation, static_window
+from reachlab.kinematics.sensors import SENSOR_SEGMENT, segment_rotations, sensor_world_rotations
 
 __all__ = [
     "SENSOR_SEGMENT", "JOINT_SEGMENTS", "Calibration", "JointAngles", "calibrate", "joint_angles",

@@ -20,11 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..body.joints import DOF_NAMES, JOINTS, LEG_JOINTS
-from ..errors import ParameterError
-from ..rotations import decompose_joint_rotation
-from .calibration import Calibration
-from .sensors import segment_rotations, sensor_world_rotations
+from reachlab.body.joints import DOF_NAMES, JOINTS, LEG_JOINTS
+from reachlab.errors import ParameterError
+from reachlab.rotations import decompose_joint_rotation
+from reachlab.kinematics.calibration import Calibration
+from reachlab.kinematics.sensors import segment_rotations, sensor_world_rotations
 
 #: joint → (parent segment, child segment); ``{side}`` is r/l for the leg; ``foot`` = world.
 JOINT_SEGMENTS: dict[str, tuple[str, str]] = {

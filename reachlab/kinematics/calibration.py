@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import InputShapeError, ParameterError
-from .sensors import sensor_world_rotations
+from reachlab.errors import InputShapeError, ParameterError
+from reachlab.kinematics.sensors import sensor_world_rotations
 
 
 def mean_rotation(R, /) -> np.ndarray:

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..rotations import euler_zyx
+from reachlab.rotations import euler_zyx
 
 #: sensor name → kinematic segment it is strapped to (legs keep their side: the one-leg model
 #: combines ``r_``/``l_`` angles later).

@@ -15,17 +15,17 @@ from pathlib import Path
 import pandas as pd
 from matplotlib.backends.backend_pdf import PdfPages
 
-from ..body.joints import joint_table as default_joint_table
-from ..errors import ParameterError
-from ..figures.layout import figure_rc
-from ..figures.output import FIGURES, draw_figure
-from ..io.atomic import atomic_path
-from ..units import RAD_PER_DEG
-from .inputs import FIGURE_SECTIONS, OPTIONAL_TABLE_SECTIONS, SECTIONS, TABLE_SECTIONS, ReportInputs
-from .methods import methods_blocks
-from .pages import A4_IN, ALERT, MARGIN_PT, Flow, Page, render_page, table_layout
-from .provenance import flatten
-from .tabletext import text_table
+from reachlab.body.joints import joint_table as default_joint_table
+from reachlab.errors import ParameterError
+from reachlab.figures.layout import figure_rc
+from reachlab.figures.output import FIGURES, draw_figure
+from reachlab.io.atomic import atomic_path
+from reachlab.units import RAD_PER_DEG
+from reachlab.report.inputs import FIGURE_SECTIONS, OPTIONAL_TABLE_SECTIONS, SECTIONS, TABLE_SECTIONS, ReportInputs
+from reachlab.report.methods import methods_blocks
+from reachlab.report.pages import A4_IN, ALERT, MARGIN_PT, Flow, Page, render_page, table_layout
+from reachlab.report.provenance import flatten
+from reachlab.report.tabletext import text_table
 
 DEFAULT_PATH = Path("reports") / "reachlab-report.pdf"
 #: figures drawn on a landscape page (wide layouts; Figure 5's panel grid is tall and fits portrait)
@@ -141,7 +141,7 @@ def _table_flow(section: str, df: pd.DataFrame | None, *, caption: str | None = 
 
 def _claims_flow(section: str, df: pd.DataFrame | None) -> Flow:
     """The paper's claims: held per variant, then this configuration's evidence and the reasons."""
-    from ..reproduction import claims_matrix, held_text
+    from reachlab.study.reproduction import claims_matrix, held_text
 
     if df is None:
         return _table_flow(section, None)

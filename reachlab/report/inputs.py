@@ -14,9 +14,9 @@ from types import MappingProxyType
 
 import pandas as pd
 
-from ..errors import ParameterError
-from ..figures.study import StudyCurves
-from .provenance import check_provenance
+from reachlab.errors import ParameterError
+from reachlab.figures.inputs import StudyCurves
+from reachlab.report.provenance import check_provenance
 
 #: table key -> report section title, in report order.
 TABLE_SECTIONS = {"claims": "Reproduction of the paper", "table2": "Table 2", "table3": "Table 3",

@@ -10,8 +10,8 @@ As the configuration keys say (e.g. ``window_s`` s, ``mass_kg`` kg).
 """
 from __future__ import annotations
 
-from ..errors import ParameterError
-from .provenance import flatten
+from reachlab.errors import ParameterError
+from reachlab.report.provenance import flatten
 
 #: topic title -> key fragments (case-insensitive) that select top-level configuration keys.
 TOPICS = {
@@ -40,7 +40,7 @@ def _topic(key: str) -> str:
 
 
 def _costs_sentence(config: dict) -> str | None:
-    from ..figures.style import strategy_label
+    from reachlab.figures.style import strategy_label
 
     for key, value in config.items():
         if _topic(key) != "Cost functions":
@@ -60,8 +60,8 @@ def methods_blocks(config: dict, /) -> list[tuple[str, str]]:
     """
     if not isinstance(config, dict):
         raise ParameterError(f"config: expected a dict, got {type(config).__name__}")
-    from ..body.geometry import SEGMENTS
-    from ..body.joints import N_DOF
+    from reachlab.body.geometry import SEGMENTS
+    from reachlab.body.joints import N_DOF
 
     blocks = [("text", INTRO.format(n_seg=len(SEGMENTS), n_dof=N_DOF))]
     costs = _costs_sentence(config)

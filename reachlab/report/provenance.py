@@ -12,7 +12,7 @@ import platform
 from importlib import metadata
 from pathlib import Path
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 #: distribution name -> label of the packages whose versions are recorded.
 DEPENDENCIES = {"reachlab": "reachlab", "numpy": "numpy", "scipy": "scipy", "pandas": "pandas",

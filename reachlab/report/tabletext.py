@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import pandas as pd
 
-from ..errors import ParameterError
-from ..stats.textfmt import float_formatter, format_cell
+from reachlab.errors import ParameterError
+from reachlab.stats.textfmt import float_formatter, format_cell
 
 MONO_EM = 0.6          # advance width of a DejaVu Sans Mono glyph, em
 GAP = 2                # spaces between columns

@@ -43,8 +43,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import Bounds, minimize
 
-from ..errors import ParameterError
-from .kkt import LinearRows, kkt_residual, split_bounds  # noqa: F401  (LinearRows, kkt_residual: re-exported API)
+from reachlab.errors import ParameterError
+from reachlab.simulation.kkt import LinearRows, kkt_residual, split_bounds  # noqa: F401  (LinearRows, kkt_residual: re-exported API)
 
 METHODS = ("slsqp",)
 STOP_REASONS = ("kkt_tolerance", "iteration_limit", "stalled", "infeasible")

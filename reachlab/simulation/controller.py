@@ -38,7 +38,7 @@ from math import factorial
 import numpy as np
 from numpy.polynomial import polynomial as P
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 S_COEFFS = np.array([0, 0, 0, 10.0, -15.0, 6.0])
 """Power series (in τ) of the minimum-jerk blend s(τ)."""

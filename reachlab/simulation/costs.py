@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 PAPER_LAMBDA0 = {
     "power": {"high": 1e-8 * 1e6, "middle": 1e-9 * 1e6, "low": 1e-10 * 1e6},  # W⁻² s⁻¹ (see above)

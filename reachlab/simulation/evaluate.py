@@ -21,8 +21,8 @@ from functools import cached_property
 
 import numpy as np
 
-from ..dynamics import forward
-from ..dynamics import pinocchio_backend as backend
+from reachlab.body import forward_kinematics as forward
+from reachlab.body import pinocchio_backend as backend
 
 Q_VARS = {"q": 0, "qd": 1, "qdd": 2, "qddd": 3}
 VARIABLES = (*Q_VARS, "tau", "tau_dot", "com", "hand", "hand_jerk")

@@ -18,7 +18,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.optimize import nnls
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 
 @dataclass(frozen=True, eq=False)

@@ -28,8 +28,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import ParameterError
-from ..settings import DAMPINGS
+from reachlab.errors import ParameterError
+from reachlab.simulation.settings import DAMPINGS
 
 STOP_REASONS = ("error_tolerance", "parameter_tolerance", "cost_tolerance", "iteration_limit", "stalled")
 MU_BLOWUP = 1e16

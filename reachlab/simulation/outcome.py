@@ -3,7 +3,7 @@
 Trajectories come from the controller (analytic θ, θ̇, θ̈), then the shared
 :func:`reachlab.inverse_dynamics`; hand velocity, acceleration and jerk are local-polynomial
 derivatives of the hand position on the 1 ms grid (:func:`reachlab.differentiate`); metrics
-come from :func:`reachlab.metrics.movement_metrics` with onset = 0 and contact = t_f.
+come from :func:`reachlab.signals.metrics.movement_metrics` with onset = 0 and contact = t_f.
 
 Units
 -----
@@ -18,16 +18,16 @@ from types import SimpleNamespace
 import numpy as np
 import pandas as pd
 
-from ..dynamics.forward import landmark_positions
-from ..dynamics.inverse import differentiate, inverse_dynamics
-from ..metrics import METRIC_NAMES, movement_metrics
-from ..trajectory import trajectory_table
-from ..units import MM_PER_M
-from .constrained import STOP_REASONS as CONSTRAINED_STOPS
-from .controller import S_COEFFS
-from .optimiser import STOP_REASONS as LM_STOPS
-from .problem import evaluate_terms
-from .quadrature import uniform
+from reachlab.body.forward_kinematics import landmark_positions
+from reachlab.dynamics.inverse import differentiate, inverse_dynamics
+from reachlab.signals.metrics import METRIC_NAMES, movement_metrics
+from reachlab.trajectory.schema import trajectory_table
+from reachlab.units import MM_PER_M
+from reachlab.simulation.constrained import STOP_REASONS as CONSTRAINED_STOPS
+from reachlab.simulation.controller import S_COEFFS
+from reachlab.simulation.optimiser import STOP_REASONS as LM_STOPS
+from reachlab.simulation.problem import evaluate_terms
+from reachlab.simulation.quadrature import uniform
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",

@@ -17,8 +17,8 @@ import sys
 from importlib.metadata import entry_points
 from pathlib import Path
 
-from ..errors import ParameterError
-from .costs import REGISTRY, STRATEGIES, check_term
+from reachlab.errors import ParameterError
+from reachlab.simulation.costs import REGISTRY, STRATEGIES, check_term
 
 ENTRY_POINT_GROUP = "reachlab.costs"
 

@@ -25,11 +25,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics import pinocchio_backend as backend
-from ..dynamics.forward import landmarks_and_coms, whole_body_com
-from .kkt import LinearRows
-from .evaluate import Evaluation
-from .quadrature import Grid, uniform
+from reachlab.body import pinocchio_backend as backend
+from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
+from reachlab.simulation.kkt import LinearRows
+from reachlab.simulation.evaluate import Evaluation
+from reachlab.simulation.quadrature import Grid, uniform
 
 
 @dataclass(frozen=True, eq=False)

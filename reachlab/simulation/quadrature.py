@@ -37,7 +37,7 @@ class Grid:
         operator as :func:`reachlab.differentiate` (so reported and optimised values agree).
         """
         if self.kind == "uniform":
-            from ..dynamics.inverse import differentiate
+            from reachlab.dynamics.inverse import differentiate
 
             return differentiate(np.eye(self.t.size), dt=self.t[1] - self.t[0], order=order)
         return np.linalg.matrix_power(differentiation_matrix(self.t), order)

@@ -7,7 +7,7 @@ so a run already on disk is reused instead of recomputed.  Each run leaves
 beside it (the ``metrics.csv`` row, the status message, λ₀ and the spec).
 
 Execution goes through a ``map`` function that may yield results in any order: the built-in one
-runs a local process pool (``jobs``); :mod:`reachlab.cluster` passes Dask's.  Workers only
+runs a local process pool (``jobs``); :mod:`reachlab.study.cluster` passes Dask's.  Workers only
 compute; the caller stores each result as it arrives (so no shared filesystem is needed).
 """
 from __future__ import annotations
@@ -23,12 +23,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..body.anthropometry import Subject
-from ..body.model import build_body
-from ..io.atomic import write_parquet, write_text
-from ..metrics import METRIC_NAMES
-from ..settings import SimulationSettings
-from .simulate import METRICS_COLUMNS, simulate
+from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
+from reachlab.io.atomic import write_parquet, write_text
+from reachlab.signals.metrics import METRIC_NAMES
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
 
 
 @dataclass(frozen=True)
@@ -55,7 +55,7 @@ class RunSpec:
 
     def key(self) -> str:
         """Content hash of everything that determines the run (the label does not count)."""
-        from .. import __version__
+        from reachlab import __version__
 
         d = {"mass_kg": self.mass_kg, "height_m": self.height_m, "sex": self.sex, "target": self.target,
              "cost": self.cost, "initial_posture": self.initial_posture, "start": self.start,

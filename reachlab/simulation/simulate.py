@@ -18,7 +18,7 @@ N(0, start_noise_rad²) to every parameter (seeded by ``(seed, k)``) and project
 The optimiser works on Gauss-Legendre nodes (analytic Jacobian) or on the 1 ms grid (finite
 differences, the paper's method); every reported trajectory and metric is computed on the fixed
 1 ms grid by the *same* :func:`reachlab.inverse_dynamics` and
-:func:`reachlab.metrics.movement_metrics` as the experimental trials (onset = 0, contact = t_f).
+:func:`reachlab.signals.metrics.movement_metrics` as the experimental trials (onset = 0, contact = t_f).
 
 Units
 -----
@@ -32,18 +32,18 @@ import time
 import numpy as np
 from threadpoolctl import threadpool_limits
 
-from ..body.targets import check_target, movement_duration_s, target_position
-from ..errors import ParameterError, check_finite_array
-from ..settings import SimulationSettings
-from .constrained import ConstrainedOptions, solve_constrained
-from .constraints import RangeProjector
-from .controller import PolynomialController
-from .costs import paper_lambda0
-from .optimiser import LMOptions, levenberg_marquardt
-from .outcome import METRICS_COLUMNS, SimulationResult, SolverOutcome, final_trajectory, min_jerk_result  # noqa: F401
-from .plugins import resolve_cost
-from .problem import Problem, analytic_model, constrained_callables, fd_model, hand_error, unweighted_terms
-from .quadrature import gauss_legendre, uniform
+from reachlab.body.targets import check_target, movement_duration_s, target_position
+from reachlab.errors import ParameterError, check_finite_array
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
+from reachlab.simulation.constraints import RangeProjector
+from reachlab.simulation.controller import PolynomialController
+from reachlab.simulation.costs import paper_lambda0
+from reachlab.simulation.optimiser import LMOptions, levenberg_marquardt
+from reachlab.simulation.outcome import METRICS_COLUMNS, SimulationResult, SolverOutcome, final_trajectory, min_jerk_result  # noqa: F401
+from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.problem import Problem, analytic_model, constrained_callables, fd_model, hand_error, unweighted_terms
+from reachlab.simulation.quadrature import gauss_legendre, uniform
 
 
 def _lambda0(terms, spec, target, rule_values):
@@ -105,7 +105,7 @@ def _solve_constrained(problem, projector, x0, settings) -> SolverOutcome:
 def _settings(settings, overrides) -> SimulationSettings:
     settings = SimulationSettings() if settings is None else settings
     if not isinstance(settings, SimulationSettings):
-        raise ParameterError(f"settings: expected a reachlab.settings.SimulationSettings, got "
+        raise ParameterError(f"settings: expected a reachlab.simulation.settings.SimulationSettings, got "
                              f"{type(settings).__name__}")
     known = {f.name for f in dataclasses.fields(SimulationSettings)}
     unknown = sorted(set(overrides) - known)
@@ -137,7 +137,7 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
         ``duration_s``).
     cost : strategy (``error``, ``power``, ``com``, ``power+com``, ``jerk``), a ``+``-joined
         list of terms (built-in, entry point, ``file.py:Name``, ``module:Name``) or term objects.
-    settings : :class:`reachlab.settings.SimulationSettings` (default: the defaults); any of its
+    settings : :class:`reachlab.simulation.settings.SimulationSettings` (default: the defaults); any of its
         fields may also be given as a keyword (``formulation="constrained"``, ``lambda0="rule"``,
         ``damping="marquardt"`` …), overriding it.
     initial_posture : (36,) rad (default: neutral, zeros).

@@ -46,8 +46,8 @@ import numpy as np
 import pandas as pd
 from scipy.signal import find_peaks
 
-from ..errors import ParameterError
-from .reference import STRATEGIES, TARGETS
+from reachlab.errors import ParameterError
+from reachlab.stats.reference import STRATEGIES, TARGETS
 
 CLAIM_IDS = ("C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8")
 CLAIM_COLUMNS = ("claim", "statement", "held", "evidence")

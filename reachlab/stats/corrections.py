@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 #: reachlab method name -> :func:`statsmodels.stats.multitest.multipletests` method
 METHODS = {"holm": "holm", "fdr": "fdr_bh", "none": None}

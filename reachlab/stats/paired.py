@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import ParameterError
-from .ttest import TTestResult, one_sample_ttest
+from reachlab.errors import ParameterError
+from reachlab.stats.ttest import TTestResult, one_sample_ttest
 
 
 def paired_ttest(observed, simulated, /, *, alpha: float = 0.05) -> TTestResult:

@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from .reference import load_paper_simulations, load_reference
-from .ttest import one_sample_ttest
+from reachlab.stats.reference import load_paper_simulations, load_reference
+from reachlab.stats.ttest import one_sample_ttest
 
 CHECK_COLUMNS = ("table", "target", "cost", "metric", "value", "ref_mean", "ref_sem", "n", "t", "df", "p",
                  "recomputed_marker", "printed_marker", "agrees", "p_if_sd", "marker_if_sd", "agrees_if_sd")

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..errors import FileFormatError, ParameterError
+from reachlab.errors import FileFormatError, ParameterError
 
 TARGETS = ("high", "middle", "low")
 STRATEGIES = ("error", "power", "com", "power+com")

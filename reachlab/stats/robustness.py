@@ -36,9 +36,9 @@ import numbers
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from .claims import truthy
-from .reference import STRATEGIES, TARGETS, ordered, unit_of
+from reachlab.errors import ParameterError
+from reachlab.stats.claims import truthy
+from reachlab.stats.reference import STRATEGIES, TARGETS, ordered, unit_of
 
 GROUP_KEYS = ("target", "cost", "formulation")
 SPREAD_METRICS = ("total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J")

@@ -20,12 +20,12 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from ..io.atomic import write_csv, write_text
-from .compare import rank_strategies
-from .paper_check import describe_check_row, paper_marker_check
-from .reference import STRATEGIES, TARGETS, load_paper_simulations, load_reference, ordered
-from .textfmt import DEFAULT_FLOAT_FORMAT, float_formatter, to_latex, to_markdown
+from reachlab.errors import ParameterError
+from reachlab.io.atomic import write_csv, write_text
+from reachlab.stats.sim_vs_reference import rank_strategies
+from reachlab.stats.paper_check import describe_check_row, paper_marker_check
+from reachlab.stats.reference import STRATEGIES, TARGETS, load_paper_simulations, load_reference, ordered
+from reachlab.stats.textfmt import DEFAULT_FLOAT_FORMAT, float_formatter, to_latex, to_markdown
 
 STRATEGY_LABELS = {"error": "min Error", "power": "min Power", "com": "min COM", "power+com": "min Power & COM"}
 MEASURE_LABELS = {"com_ap_mm": "Anterior-posterior", "com_ml_mm": "Mediolateral", "total_energy_J": "Total energy"}
@@ -203,7 +203,7 @@ def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     sim : pandas.DataFrame or None
         Simulation metrics (unused beyond ``comparisons``; kept for symmetry).
     comparisons : pandas.DataFrame
-        :func:`reachlab.stats.compare.compare_to_reference` output.
+        :func:`reachlab.stats.sim_vs_reference.compare_to_reference` output.
     reference : optional
         Source of the Experiment rows (default: the comparisons' reference).
     formulation : str, optional
@@ -245,7 +245,7 @@ def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
 
 
 def ranking_table(comparisons: pd.DataFrame, *, curves: pd.DataFrame | None = None) -> pd.DataFrame:
-    """Strategy ranking (:func:`reachlab.stats.compare.rank_strategies`) with labels.
+    """Strategy ranking (:func:`reachlab.stats.sim_vs_reference.rank_strategies`) with labels.
 
     Returns
     -------

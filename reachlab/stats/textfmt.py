@@ -15,7 +15,7 @@ import numbers
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 DEFAULT_FLOAT_FORMAT = "{:.6g}"
 _LATEX_SPECIAL = {"\\": r"\textbackslash{}", "_": r"\_", "%": r"\%", "&": r"\&", "#": r"\#", "$": r"\$",

@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy import stats
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 NAN_POLICIES = ("omit", "raise")
 

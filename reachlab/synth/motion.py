@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ParameterError
+from reachlab.errors import ParameterError
 
 
 @dataclass(frozen=True)

@@ -21,9 +21,9 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import least_squares
 
-from ..body.targets import TRUNK_FLEXION_DEG, target_position
-from ..dynamics.forward import landmarks_and_coms, whole_body_com
-from ..units import deg_to_rad
+from reachlab.body.targets import TRUNK_FLEXION_DEG, target_position
+from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
+from reachlab.units import deg_to_rad
 
 IK_DOFS = ("ankle_flex", "knee_flex", "hip_flex", "lumbar_flex", "thoracic_flex", "lumbar_rot",
            "thoracic_rot", "r_shoulder_flex", "r_shoulder_abd", "r_shoulder_rot", "r_elbow_flex")

@@ -18,11 +18,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics.forward import segment_poses
-from ..io.sensor_trial import TRANSMITTER_CONVENTIONS
-from ..kinematics.sensors import SENSOR_SEGMENT
-from ..rotations import decompose_euler_zyx
-from ..units import deg_to_rad, mm_to_m
+from reachlab.body.forward_kinematics import segment_poses
+from reachlab.io.sensor_trial import TRANSMITTER_CONVENTIONS
+from reachlab.kinematics.sensors import SENSOR_SEGMENT
+from reachlab.rotations import decompose_euler_zyx
+from reachlab.units import deg_to_rad, mm_to_m
 
 ORIENTATION_NOISE_RAD = float(deg_to_rad(0.5))
 POSITION_NOISE_M = float(mm_to_m(1.8))

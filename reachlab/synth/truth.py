@@ -26,11 +26,11 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..body.joints import DOF_NAMES
-from ..dynamics.forward import landmark_positions
-from ..errors import FileFormatError
-from ..events import detect_events
-from ..io import atomic
+from reachlab.body.joints import DOF_NAMES
+from reachlab.body.forward_kinematics import landmark_positions
+from reachlab.errors import FileFormatError
+from reachlab.signals.events import detect_events
+from reachlab.io import atomic
 
 META_KEY = b"reachlab_truth"
 
@@ -100,5 +100,5 @@ def read_truth(path, /) -> Truth:
 
 
 def true_events(speed, /, *, threshold: float = 0.05, peak_fraction: float = 0.5):
-    """The ingest event rule (:func:`reachlab.events.detect_events`) on the true hand speed."""
+    """The ingest event rule (:func:`reachlab.signals.events.detect_events`) on the true hand speed."""
     return detect_events(speed, threshold=threshold, peak_fraction=peak_fraction, source="ground truth")

@@ -3,7 +3,7 @@ import pytest
 
 import reachlab as rl
 from reachlab.body.targets import target_posture
-from reachlab.dynamics.forward import landmark_positions
+from reachlab.body.forward_kinematics import landmark_positions
 
 
 def test_targets_are_hand_in_protocol_posture(body):

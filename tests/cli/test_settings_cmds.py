@@ -1,7 +1,7 @@
 """One settings object: every setting, changed once, reaches the runs of every command.
 
 ``simulate``, ``compare`` (``--personalised`` included) and ``sweep`` read the ``[simulate]``
-section plus the options into one :class:`~reachlab.settings.SimulationSettings`; the runs
+section plus the options into one :class:`~reachlab.simulation.settings.SimulationSettings`; the runs
 they schedule are captured (not computed) and must all carry the changed setting.  ``report``
 re-reads what ``compare`` recorded.
 """
@@ -10,12 +10,12 @@ import dataclasses
 import pytest
 from typer.testing import CliRunner
 
-import reachlab.comparison
-import reachlab.sweep
+import reachlab.study.compare
+import reachlab.study.sweep
 from reachlab.cli.main import app
-from reachlab.comparison import CompareSettings, load_settings, save_settings
+from reachlab.study.compare import CompareSettings, load_settings, save_settings
 from reachlab.errors import ReachlabError
-from reachlab.settings import SimulationSettings
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation import runner as sim_runner
 
 runner = CliRunner()
@@ -37,7 +37,7 @@ def captured(monkeypatch):
         seen.extend(specs)
         raise Captured("captured")
 
-    for mod in (sim_runner, reachlab.comparison, reachlab.sweep):
+    for mod in (sim_runner, reachlab.study.compare, reachlab.study.sweep):
         monkeypatch.setattr(mod, "run_specs", fake_run_specs)
     return seen
 
@@ -94,7 +94,7 @@ def test_personalised_runs_see_the_settings(small_study, tmp_path, captured):
                             str(raw / "subjects.csv"), "--out", str(tmp_path), "--damping", "marquardt"])
     assert r.exit_code == 2, r.output
     captured.clear()
-    from reachlab.personalised import run_personalised
+    from reachlab.study.personalised import run_personalised
 
     with pytest.raises(Captured):
         run_personalised(raw / "subjects.csv", processed, out_dir=tmp_path,
@@ -109,7 +109,7 @@ def test_report_rereads_the_recorded_settings(tmp_path):
     sim = SimulationSettings(**{k: v for k, v in CHANGES.items()})
     path = save_settings(CompareSettings(simulation=sim), tmp_path / "compare.json", sim_dir=tmp_path / "x")
     assert load_settings(path).simulation == sim
-    assert reachlab.comparison.recorded_sim_dir(path) == tmp_path / "x"
+    assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"
 
 
 @pytest.mark.parametrize("args, word", [

@@ -5,7 +5,7 @@ import pypdf
 from typer.testing import CliRunner
 
 from reachlab.cli.main import app
-from reachlab.config import load_config
+from reachlab.study.config import load_config
 
 runner = CliRunner()
 
@@ -85,7 +85,7 @@ def test_simulate_from_ingested_initial_posture(small_study, tmp_path):
     import pandas as pd
 
     from reachlab.ingest import mean_initial_posture
-    from reachlab.trajectory import columns
+    from reachlab.trajectory.schema import columns
 
     _, processed = small_study
     r = runner.invoke(app, ["simulate", "--target", "middle", "--cost", "error", "--initial-posture", str(processed),

@@ -4,8 +4,8 @@ import pytest
 from scipy.integrate import simpson
 
 import reachlab as rl
-from reachlab.dynamics import forward
-from reachlab.dynamics import pinocchio_backend as backend
+from reachlab.body import forward_kinematics as forward
+from reachlab.body import pinocchio_backend as backend
 from tests.conftest import smooth_motion
 
 G = 9.81

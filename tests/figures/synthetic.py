@@ -11,8 +11,8 @@ import pandas as pd
 import reachlab as rl
 from reachlab.body.targets import target_posture
 from reachlab.figures import StudyCurves
-from reachlab.metrics import movement_metrics
-from reachlab.trajectory import columns, trajectory_table, vector
+from reachlab.signals.metrics import movement_metrics
+from reachlab.trajectory.schema import columns, trajectory_table, vector
 
 PLUGIN = "smooth_plugin"
 COSTS = ("error", "power", "com", "power+com", PLUGIN)

@@ -5,10 +5,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import reachlab.figures.curves as curves
+import reachlab.trajectory.curves as curves
 from reachlab.errors import ReachlabError
 from reachlab.figures import StudyCurves, draw_figure, experiment_summary, figure5, legend_labels, quantity, save_figure
-from reachlab.figures.study import finite_columns, has_columns
+from reachlab.figures.inputs import finite_columns, has_columns
 from reachlab.figures.style import DEFAULT_STYLES
 from tests.figures.synthetic import COSTS
 

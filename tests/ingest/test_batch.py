@@ -11,11 +11,11 @@ import pytest
 
 import reachlab
 from reachlab.body.joints import DOF_NAMES
-from reachlab.config import Config, IngestConfig
+from reachlab.study.config import Config, IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
 from reachlab.ingest import (ingest, load_subject_means, load_target_summary, load_trajectory, load_trials,
                              mean_initial_posture)
-from reachlab.metrics import METRIC_NAMES
+from reachlab.signals.metrics import METRIC_NAMES
 
 from .badfiles import BAD, make_bad
 
@@ -145,7 +145,7 @@ def test_duplicate_trial_is_a_failure(raw_dir, tmp_path):
 def test_interrupted_write_leaves_no_partial_file(raw_dir, tmp_path, monkeypatch):
     import pyarrow.parquet as pq
 
-    from reachlab.ingest import tables
+    from reachlab.ingest import layout as tables
 
     out = tmp_path / "out"
     real = pq.write_table

@@ -1,4 +1,4 @@
-"""reachlab.config: the [ingest] section of reachlab.toml."""
+"""reachlab.study.config: the [ingest] section of reachlab.toml."""
 from __future__ import annotations
 
 import dataclasses
@@ -6,7 +6,7 @@ import tomllib
 
 import pytest
 
-from reachlab.config import FIELD_DOCS, SECTIONS, Config, IngestConfig, default_toml, load_config
+from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, IngestConfig, default_toml, load_config
 from reachlab.errors import ParameterError, ReachlabError
 
 

@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.config import IngestConfig
+from reachlab.study.config import IngestConfig
 from reachlab.errors import ReachlabError
-from reachlab.events import detect_events
+from reachlab.signals.events import detect_events
 from reachlab.ingest import hand_kinematics, process_trial, smooth_angles, trial_id
 from reachlab.io import lookup_subject, read_sensor_trial, read_subjects
 from reachlab.kinematics import calibrate, joint_angles
-from reachlab.trajectory import columns
+from reachlab.trajectory.schema import columns
 
 
 @pytest.fixture(scope="module")

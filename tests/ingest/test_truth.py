@@ -22,10 +22,10 @@ import pytest
 
 import reachlab as rl
 from reachlab.body.joints import DOF_NAMES
-from reachlab.config import IngestConfig
+from reachlab.study.config import IngestConfig
 from reachlab.ingest import process_trial
 from reachlab.io import lookup_subject, read_sensor_trial, read_subjects
-from reachlab.metrics import movement_metrics
+from reachlab.signals.metrics import movement_metrics
 from reachlab.synth import read_truth
 
 FLEX = [DOF_NAMES.index(n) for n in ("ankle_flex", "knee_flex", "hip_flex", "lumbar_flex", "thoracic_flex",

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from reachlab.dynamics.forward import segment_poses
+from reachlab.body.forward_kinematics import segment_poses
 from reachlab.io import OPTIONAL_SENSORS, REQUIRED_SENSORS, SensorTrial
 from reachlab.rotations import decompose_euler_zyx
 

@@ -10,7 +10,7 @@ from reachlab.errors import InputShapeError, ParameterError
 from reachlab.kinematics import (Calibration, calibrate, joint_angles, joint_angles_from_segments,
                                  mean_rotation, static_window)
 from reachlab.rotations import rot_z
-from reachlab.smoothing import savgol
+from reachlab.signals.smoothing import savgol
 
 from .helpers import ALL_SENSORS, RATE, known_motion, make_trial
 

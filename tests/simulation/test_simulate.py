@@ -7,7 +7,7 @@ from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.simulation.problem import Problem, evaluate_terms
 from reachlab.simulation.quadrature import uniform
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
-from reachlab.trajectory import columns
+from reachlab.trajectory.schema import columns
 
 
 def test_min_error_reaches_every_target(paper_runs):

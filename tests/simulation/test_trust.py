@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.settings import SimulationSettings
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.runner import RunSpec, with_starts
 from reachlab.simulation.simulate import simulate
 

@@ -1,4 +1,4 @@
-"""reachlab.stats.compare: tidy comparisons, corrections and ranking."""
+"""reachlab.stats.sim_vs_reference: tidy comparisons, corrections and ranking."""
 from __future__ import annotations
 
 import math
@@ -10,7 +10,7 @@ from statsmodels.stats.multitest import multipletests
 
 from reachlab.errors import ParameterError
 from reachlab.stats import compare_to_reference, one_sample_ttest, rank_strategies
-from reachlab.stats.compare import COMPARISON_COLUMNS
+from reachlab.stats.sim_vs_reference import COMPARISON_COLUMNS
 
 
 def test_columns_and_rows(paper_sim):

@@ -1,4 +1,4 @@
-"""reachlab.stats.curves: time normalisation, agreement metrics, optional SPM."""
+"""reachlab.stats.agreement: time normalisation, agreement metrics, optional SPM."""
 from __future__ import annotations
 
 import sys
@@ -9,7 +9,7 @@ import pytest
 
 from reachlab.errors import ParameterError, ReachlabError
 from reachlab.stats import compare_curves, curve_agreement, time_normalise
-from reachlab.stats.curves import spm1d_ttest
+from reachlab.stats.agreement import spm1d_ttest
 
 
 def test_time_normalise_linear():

@@ -4,9 +4,9 @@ import pandas as pd
 import pytest
 from scipy import stats as sps
 
-from reachlab.comparison import CompareSettings, run_comparison
+from reachlab.study.compare import CompareSettings, run_comparison
 from reachlab.ingest import load_subject_means
-from reachlab.personalised import run_personalised
+from reachlab.study.personalised import run_personalised
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.dynamics.forward import landmarks_and_coms, whole_body_com
+from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
 from reachlab.errors import ParameterError
 from reachlab.io import read_sensor_trial, read_subjects
 from reachlab.synth import PAPER_SAMPLE, draw_subjects, min_jerk, read_truth, synth_cohort

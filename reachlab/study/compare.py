@@ -18,11 +18,11 @@ from pathlib import Path
 
 import pandas as pd
 
-from .body.anthropometry import Subject
-from .body.targets import TARGETS, target_position
-from .errors import ParameterError
-from .settings import FORMULATIONS, TARGET_PLANES, SimulationSettings
-from .simulation.runner import RunSpec, metrics_table, run_specs, succeeded, with_starts
+from reachlab.body.anthropometry import Subject
+from reachlab.body.targets import TARGETS, target_position
+from reachlab.errors import ParameterError
+from reachlab.simulation.settings import FORMULATIONS, TARGET_PLANES, SimulationSettings
+from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, succeeded, with_starts
 
 PAPER_STRATEGIES = ("error", "power", "com", "power+com")
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")
@@ -92,7 +92,7 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
         spec = str(reference) if reference is not None and str(reference) != "paper" else "zero"
     if spec == "zero":
         return dict.fromkeys(targets)
-    from .ingest import mean_initial_posture
+    from reachlab.ingest import mean_initial_posture
 
     return {t: tuple(float(v) for v in mean_initial_posture(Path(spec), target=t, subject=subject))
             for t in targets}
@@ -128,7 +128,7 @@ def claim_specs(settings: CompareSettings, *, postures=None) -> dict[tuple, list
 
 def experimental_trials_by_subject(processed_dir) -> dict[tuple, list[pd.DataFrame]]:
     """Per (subject, target), every ok trial's trajectory table cut from onset to contact."""
-    from .ingest import load_trajectory, load_trials
+    from reachlab.ingest import load_trajectory, load_trials
 
     trials = load_trials(processed_dir)
     out: dict[tuple, list] = {}
@@ -151,8 +151,8 @@ def experimental_trials(processed_dir) -> dict[str, list[pd.DataFrame]]:
 def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int = 101,
                           plane: str = "protocol") -> pd.DataFrame:
     """RMSE, NRMSE and r of every simulated curve against the experimental mean curve."""
-    from .figures.curves import available, experiment_summary, simulation_curve
-    from .stats import compare_curves
+    from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
+    from reachlab.stats import compare_curves
 
     rows = []
     for target, trials in experiment.items():
@@ -178,7 +178,7 @@ def _is_dir_reference(reference) -> bool:
 
 def build_tables(sim, records, comparisons, reference, curves, alpha) -> dict[str, pd.DataFrame]:
     """Tables 2–4, ranking, curve agreement and diagnostics as DataFrames."""
-    from . import stats
+    from reachlab import stats
 
     diag_in = sim.merge(records[["target", "cost", "formulation", "message"]], on=["target", "cost", "formulation"],
                         how="left")
@@ -199,7 +199,7 @@ SETTINGS_FILE = "compare.json"
 
 def save_settings(settings: CompareSettings, path, *, sim_dir=None) -> Path:
     """Write the settings of a comparison (``reachlab report`` re-reads them)."""
-    from .io.atomic import write_text
+    from reachlab.io.atomic import write_text
 
     d = dataclasses.asdict(settings)
     d["reference"] = str(settings.reference)
@@ -242,7 +242,7 @@ def _run_all(settings, sim_dir, jobs, progress, require_cached):
     Returns (records of every run, this configuration's specs — the first records —, and
     ``variant -> record indices``).  The start postures are read once for both.
     """
-    from .simulation.runner import load_cached
+    from reachlab.simulation.runner import load_cached
 
     postures = _postures(settings)
     own = with_starts(comparison_specs(settings, postures=postures))
@@ -276,8 +276,9 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     diagnostics.  ``require_cached``: use only simulations already on disk (error if one is
     missing).
     """
-    from . import reproduction, stats
-    from .body.model import build_body
+    from reachlab import stats
+    from reachlab.study import reproduction
+    from reachlab.body.model import build_body
 
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.signal import savgol_filter
 
-from .errors import InputShapeError, ParameterError
+from reachlab.errors import InputShapeError, ParameterError
 
 
 def _check(n: int, window: int, order: int, deriv: int, rate_hz: float, source) -> None:

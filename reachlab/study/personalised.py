@@ -16,8 +16,8 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .body.targets import TARGETS
-from .errors import ParameterError
+from reachlab.body.targets import TARGETS
+from reachlab.errors import ParameterError
 
 METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 
@@ -25,7 +25,7 @@ METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics=METRICS, alpha: float = 0.05,
                  correction: str = "none") -> pd.DataFrame:
     """Paired tests of each subject's simulation against their own mean (see module docstring)."""
-    from .stats import adjust_pvalues, paired_ttest
+    from reachlab.stats import adjust_pvalues, paired_ttest
 
     sims = sweep[(sweep["error"].fillna("") == "")].copy()
     if "start" in sims:  # each subject's start-0 solution (the paper's start)
@@ -60,12 +60,12 @@ def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics
 def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, n_points: int = 101,
                 plane: str = "protocol") -> pd.DataFrame:
     """Per subject × target × cost × curve: RMSE (SI) and NRMSE against the subject's mean curve."""
-    from .body.anthropometry import Subject
-    from .body.model import build_body
-    from .body.targets import target_position
-    from .comparison import CURVES, experimental_trials_by_subject
-    from .figures.curves import experiment_summary, simulation_curve
-    from .stats import compare_curves
+    from reachlab.body.anthropometry import Subject
+    from reachlab.body.model import build_body
+    from reachlab.body.targets import target_position
+    from reachlab.study.compare import CURVES, experimental_trials_by_subject
+    from reachlab.trajectory.curves import experiment_summary, simulation_curve
+    from reachlab.stats import compare_curves
 
     curves = curves or CURVES
     trials = experimental_trials_by_subject(processed_dir)
@@ -95,14 +95,14 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
     """Simulate every subject (paper strategies + ``costs``) with the one ``settings``, test, write the tables.
 
     Each subject starts from their own mean measured onset posture when
-    ``settings.initial_posture`` is ``auto`` (see :func:`reachlab.sweep.subject_postures`).
+    ``settings.initial_posture`` is ``auto`` (see :func:`reachlab.study.sweep.subject_postures`).
     """
-    from .comparison import strategies
-    from .ingest import load_subject_means
-    from .io.subjects import read_subjects
-    from .settings import SimulationSettings
-    from .stats import write_table
-    from .sweep import run_sweep, subject_postures, sweep_specs
+    from reachlab.study.compare import strategies
+    from reachlab.ingest import load_subject_means
+    from reachlab.io.subjects import read_subjects
+    from reachlab.simulation.settings import SimulationSettings
+    from reachlab.stats import write_table
+    from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
 
     settings = settings or SimulationSettings()
     out_dir = Path(out_dir)

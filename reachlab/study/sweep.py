@@ -1,7 +1,7 @@
 """Parameter sweeps: personalised bodies × targets × costs × λ₀ grid points.
 
 Every run is an independent :class:`~reachlab.simulation.runner.RunSpec`, executed on a local
-process pool or a Dask cluster (:mod:`reachlab.cluster`), stored as soon as it finishes (so an
+process pool or a Dask cluster (:mod:`reachlab.study.cluster`), stored as soon as it finishes (so an
 interrupted sweep resumes with only what is missing) and collected into one tidy table: a row
 per run with its inputs (subject, anthropometrics, target, cost, λ₀ of each term) and every
 ``metrics.csv`` metric.
@@ -24,13 +24,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .comparison import initial_postures
-from .errors import ParameterError
-from .io.atomic import write_parquet
-from .simulation.plugins import resolve_cost
-from .settings import SimulationSettings
-from .simulation.runner import RunSpec, run_specs, with_starts
-from .simulation.simulate import METRICS_COLUMNS
+from reachlab.study.compare import initial_postures
+from reachlab.errors import ParameterError
+from reachlab.io.atomic import write_parquet
+from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.runner import RunSpec, run_specs, with_starts
+from reachlab.simulation.simulate import METRICS_COLUMNS
 
 SWEEP_FILE = "sweep.parquet"
 
@@ -74,7 +74,7 @@ def _grid_points(cost: str, grid, default):
 def subject_postures(spec: str, processed_dir=None):
     """``(subject, target) -> start posture`` for ``initial_posture = spec`` in personalised runs.
 
-    The option is resolved as in :func:`reachlab.comparison.initial_postures`, restricted to
+    The option is resolved as in :func:`reachlab.study.compare.initial_postures`, restricted to
     the subject's own trials: ``auto`` with an ingest output, each subject's own mean onset
     posture at that target (the paper started from measured standing posture); ``auto`` without
     one, or ``zero``: neutral; a directory: the subject's own mean there.
@@ -142,7 +142,7 @@ def run_sweep(specs, out_dir, /, *, jobs: int | None = None, scheduler=None, kee
     """Run (or resume) a sweep and write ``out_dir/sweep.parquet``; returns the tidy table."""
     mapper = None
     if scheduler is not None:
-        from .cluster import dask_map
+        from reachlab.study.cluster import dask_map
 
         mapper = dask_map(scheduler)
     jobs = (os.cpu_count() or 1) if jobs is None else jobs

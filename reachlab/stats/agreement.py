@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ..errors import InputShapeError, ParameterError, check_finite_array
+from reachlab.errors import InputShapeError, ParameterError, check_finite_array
 
 SPM_INSTALL = 'pip install "reachlab[spm]"'
 

@@ -12,9 +12,9 @@ from types import MappingProxyType
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from ..stats.reference import TARGETS, ordered
-from ..trajectory import XYZ
+from reachlab.errors import ParameterError
+from reachlab.stats.reference import TARGETS, ordered
+from reachlab.trajectory.schema import XYZ
 
 #: Strategy key of the experimental data in styles and legends.
 EXPERIMENT = "experiment"
@@ -146,10 +146,10 @@ class StudyCurves:
     def summary(self, target: str, name: str, /, *, n_points: int = 101, target_position=None):
         """Experimental mean ± SE of quantity ``name`` over the trials of ``target``, memoised.
 
-        :func:`reachlab.figures.curves.experiment_summary` of :meth:`trials` (``where`` naming
+        :func:`reachlab.trajectory.curves.experiment_summary` of :meth:`trials` (``where`` naming
         ``experiment[target]``), with ``target_position`` defaulting to the study's.  Computed
         once per ``(target, name, n_points, target position)``; the arrays of the returned
-        :class:`~reachlab.figures.curves.CurveSummary` are read-only.  The study's tables are
+        :class:`~reachlab.trajectory.curves.CurveSummary` are read-only.  The study's tables are
         treated as immutable: modifying one after the first call is not noticed.
 
         Raises
@@ -161,7 +161,7 @@ class StudyCurves:
         -----
         Units: % for ``pct``, s for ``mean_duration_s``, the quantity's SI unit otherwise.
         """
-        from .curves import experiment_summary
+        from reachlab.trajectory.curves import experiment_summary
 
         pos = self.target_position(target) if target_position is None else np.asarray(target_position, float)
         key = ("summary", target, name, int(n_points), None if pos is None else tuple(float(v) for v in pos))

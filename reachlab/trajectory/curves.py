@@ -10,7 +10,7 @@ the first sample (m); ``total_power`` Σ|τᵢq̇ᵢ| (W).  Missing hand derivat
 obtained from the lower ones by differentiation in time (``numpy.gradient``).
 
 The experimental summary time-normalises every trial to 0–100 % of its movement
-(:func:`reachlab.stats.curves.time_normalise`) and returns, per node, the mean and the
+(:func:`reachlab.stats.agreement.time_normalise`) and returns, per node, the mean and the
 standard error SE = SD / √n across subjects when every trial table carries
 ``df.attrs['subject']`` (trials averaged within subject first), else across the tables given.
 
@@ -25,9 +25,9 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from ..stats.curves import time_normalise
-from .study import finite_columns, landmark_names, xyz_columns
+from reachlab.errors import ParameterError
+from reachlab.stats.agreement import time_normalise
+from reachlab.figures.inputs import finite_columns, landmark_names, xyz_columns
 
 QUANTITIES = ("hand_dist", "hand_speed", "hand_acc", "hand_jerk", "hand_acc_mag", "hand_jerk_mag",
               "hand_pos", "com_disp", "total_power")

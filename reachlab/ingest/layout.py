@@ -22,11 +22,11 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ..body.joints import DOF_NAMES
-from ..body.targets import TARGETS
-from ..errors import FileFormatError, ParameterError
-from ..io import atomic
-from ..metrics import METRIC_NAMES
+from reachlab.body.joints import DOF_NAMES
+from reachlab.body.targets import TARGETS
+from reachlab.errors import FileFormatError, ParameterError
+from reachlab.io import atomic
+from reachlab.signals.metrics import METRIC_NAMES
 
 TRIALS_FILE = "trials.parquet"
 SUBJECT_MEANS_FILE = "subject_means.parquet"
@@ -144,7 +144,7 @@ def write_trajectory(df: pd.DataFrame, path, /) -> Path:
 
 
 def load_trajectory(processed_dir, trial_id: str, /) -> pd.DataFrame:
-    """The per-sample trajectory table (``reachlab.trajectory`` columns) of one ingested trial.
+    """The per-sample trajectory table (``reachlab.trajectory.schema`` columns) of one ingested trial.
 
     Raises
     ------

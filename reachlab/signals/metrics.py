@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import trapezoid
 
-from .units import MM_PER_M
+from reachlab.units import MM_PER_M
 
 METRIC_NAMES = (
     "movement_time_s", "final_error_mm", "total_power_sq_J2", "final_com_sq_m2",

@@ -26,10 +26,10 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..errors import ParameterError
-from .corrections import METHODS, adjust_pvalues
-from .reference import STRATEGIES, TARGETS, load_reference, ordered
-from .ttest import one_sample_ttest, tost_equivalence
+from reachlab.errors import ParameterError
+from reachlab.stats.corrections import METHODS, adjust_pvalues
+from reachlab.stats.reference import STRATEGIES, TARGETS, load_reference, ordered
+from reachlab.stats.ttest import one_sample_ttest, tost_equivalence
 
 DEFAULT_METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 FAMILIES = {"com_ap_mm": "table3", "com_ml_mm": "table3", "total_energy_J": "table4"}
@@ -220,7 +220,7 @@ def rank_strategies(comparisons: pd.DataFrame, *, curves: pd.DataFrame | None = 
         Output of :func:`compare_to_reference`.
     curves : pandas.DataFrame, optional
         Curve agreement rows with columns ``cost`` and ``nrmse`` (e.g.
-        :func:`reachlab.stats.curves.compare_curves` output with a ``cost`` column).
+        :func:`reachlab.stats.agreement.compare_curves` output with a ``cost`` column).
 
     Returns
     -------

@@ -22,13 +22,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .body.targets import TARGETS, movement_duration_s, target_position
-from .simulation.controller import PolynomialController
-from .simulation.plugins import resolve_cost
-from .simulation.problem import unweighted_terms
-from .simulation.runner import metrics_table, starts_table, succeeded
-from .stats.claims import paper_claims
-from .stats.robustness import spread_summary, start_spread, weighted_cost_spread
+from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+from reachlab.simulation.controller import PolynomialController
+from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.problem import unweighted_terms
+from reachlab.simulation.runner import metrics_table, starts_table, succeeded
+from reachlab.stats.claims import paper_claims
+from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
 
 TABLE_METRICS = ("total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J")
 #: trajectory columns the claims need (C7: hand speed profile and path)
@@ -131,7 +131,7 @@ def _why(claim: str, formulation: str, held) -> str:
 
 def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference, sim_dir) -> pd.DataFrame:
     """The paper's claims C1–C8 under every variant ``(formulation, target_plane) -> record indices``."""
-    from . import stats
+    from reachlab import stats
 
     own = (settings.simulation.formulation, settings.simulation.target_plane)
     parts = []

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .errors import ParameterError
+from reachlab.errors import ParameterError
 
 LAYOUT = ("data/raw", "data/processed", "reports")
 CONFIG_FILE = "reachlab.toml"
@@ -11,8 +11,8 @@ CONFIG_FILE = "reachlab.toml"
 
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
     """Create a study workspace; an existing ``reachlab.toml`` is never overwritten."""
-    from .config import default_toml
-    from .io.atomic import write_text
+    from reachlab.study.config import default_toml
+    from reachlab.io.atomic import write_text
 
     ws = Path(directory)
     if ws.exists() and not ws.is_dir():

@@ -24,8 +24,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .errors import ParameterError, ReachlabError
-from .settings import TARGET_PLANES, SimulationSettings, doc_field, simulation_settings
+from reachlab.errors import ParameterError, ReachlabError
+from reachlab.simulation.settings import TARGET_PLANES, SimulationSettings, doc_field, simulation_settings
 
 LEGS = ("mean", "right", "left")
 
@@ -98,7 +98,7 @@ def _section_of(cfg) -> str:
 
 @dataclass(frozen=True)
 class SimulateConfig(SimulationSettings):
-    """Section ``[simulate]``: the :class:`~reachlab.settings.SimulationSettings` plus the simulated subject."""
+    """Section ``[simulate]``: the :class:`~reachlab.simulation.settings.SimulationSettings` plus the simulated subject."""
 
     mass_kg: float = _f(68.59, "simulated body mass, kg (the paper's mean subject)")
     height_m: float = _f(1.6912, "simulated stature, m")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import functools
 
-from .errors import ParameterError
+from reachlab.errors import ParameterError
 
 _TUNED = False
 

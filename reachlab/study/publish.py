@@ -15,14 +15,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from .body.targets import TARGETS, target_position
-from .comparison import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
-from .errors import ParameterError
+from reachlab.body.targets import TARGETS, target_position
+from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.errors import ParameterError
 
 
 def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
     """Tables 3–4 and the ranking of the same simulations against the paper's published summary."""
-    from . import stats
+    from reachlab import stats
 
     ref = stats.load_reference("paper", targets=TARGETS)
     comp = stats.compare_to_reference(result.sim, ref, correction=settings.correction, alpha=settings.alpha)
@@ -31,7 +31,7 @@ def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
 
 
 def _study_curves(result, settings, sim_dir, body, processed):
-    from .figures import StudyCurves
+    from reachlab.figures import StudyCurves
 
     sims = {}
     for rec in result.records[result.records["error"].fillna("") == ""].itertuples(index=False):
@@ -50,8 +50,8 @@ def flagged_styles(records: pd.DataFrame):
     """The figure styles with every strategy that did not converge somewhere marked in its legend label."""
     from dataclasses import replace
 
-    from .figures import DEFAULT_STYLES
-    from .simulation.runner import succeeded
+    from reachlab.figures import DEFAULT_STYLES
+    from reachlab.simulation.runner import succeeded
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
@@ -66,7 +66,7 @@ def _flags(processed) -> tuple[bool, dict]:
     """(synthetic?, inputs to hash) of an ingest output."""
     if processed is None:
         return False, {}
-    from .ingest import load_trials
+    from reachlab.ingest import load_trials
 
     trials = load_trials(processed)
     inputs = {p.name: p for p in sorted(Path(processed).glob("*.parquet"))}
@@ -95,8 +95,8 @@ def methods_config(settings, result, processed, body) -> dict:
     """The configuration actually used, grouped for the report's Methods section."""
     import json
 
-    from .body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
-    from .body.targets import movement_duration_s
+    from reachlab.body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
+    from reachlab.body.targets import movement_duration_s
 
     ingest_cfg = {}
     manifest = Path(processed) / "manifest.json" if processed is not None else None
@@ -138,10 +138,10 @@ def methods_config(settings, result, processed, body) -> dict:
 def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,
                        extra_tables: dict | None = None) -> Path:
     """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring)."""
-    from .body.model import build_body
-    from .figures import draw_figure, make_all_figures
-    from .report import ReportInputs, build_report, make_provenance
-    from .selfcheck import self_checks
+    from reachlab.body.model import build_body
+    from reachlab.figures import draw_figure, make_all_figures
+    from reachlab.report import ReportInputs, build_report, make_provenance
+    from reachlab.study.selfcheck import self_checks
 
     reports = Path(reports_dir)
     settings = load_settings(reports / SETTINGS_FILE)

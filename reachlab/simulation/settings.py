@@ -16,7 +16,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
-from .errors import ParameterError
+from reachlab.errors import ParameterError
 
 LAMBDA0_RULES = ("paper", "rule", "auto")   # 'auto' is the old name of 'rule'
 JACOBIANS = ("analytic", "fd")

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InputShapeError, ParameterError, ReachlabError
+from reachlab.errors import InputShapeError, ParameterError, ReachlabError
 
 
 class EventError(ReachlabError):

@@ -1,0 +1,6 @@
+"""Studies: the orchestration above the pipeline stages.
+
+``compare`` (simulations vs experiment, the paper's claims), ``personalised`` and ``sweep`` (+
+``cluster``), ``publish`` (figures + PDF report of a study), ``selfcheck``, ``workspace``,
+``config`` (the ``reachlab.toml`` of a study) and ``demo``.
+"""
