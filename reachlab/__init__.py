@@ -11,13 +11,13 @@ Public API::
     rl.stats.one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
 """
 from reachlab.body.anthropometry import Subject
-from reachlab.body.joints import DOF_NAMES, JOINTS
 from reachlab.body.model import Body, build_body
-from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.dynamics.inverse import InverseDynamicsResult, differentiate, inverse_dynamics
 from reachlab.errors import ReachlabError
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import SimulationResult, simulate
+from reachlab.vocabulary import DOF_NAMES, JOINTS, TARGETS
 
 __version__ = "0.1.0"
 

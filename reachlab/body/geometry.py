@@ -17,10 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachlab.body.anthropometry import (
-    Subject, ankle_height_m, segment_inertia, shoulder_width_m, suprasternale_drop_m,
+    Subject,
     _relative_params,
+    ankle_height_m,
+    segment_inertia,
+    shoulder_width_m,
+    suprasternale_drop_m,
 )
-from reachlab.body.joints import JOINTS, LEG_JOINTS
+from reachlab.body.joints import LEG_JOINTS
+from reachlab.vocabulary import JOINTS
 
 SEGMENTS: tuple[str, ...] = (
     "shank", "thigh", "pelvis", "abdomen", "thorax", "head",

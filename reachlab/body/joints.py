@@ -17,14 +17,7 @@ import numpy as np
 import pandas as pd
 
 from reachlab.units import DEG_PER_RAD, RAD_PER_DEG
-
-JOINTS: tuple[str, ...] = (
-    "ankle", "knee", "hip", "lumbar", "thoracic", "cervical",
-    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist",
-)
-AXES: tuple[str, ...] = ("flex", "abd", "rot")
-DOF_NAMES: tuple[str, ...] = tuple(f"{j}_{a}" for j in JOINTS for a in AXES)
-N_DOF = len(DOF_NAMES)
+from reachlab.vocabulary import DOF_NAMES
 
 #: Joints of the single leg, traversed ankle → hip inside the kinematic tree (distal to
 #: proximal); their tree rotation is the inverse of the anatomical one.

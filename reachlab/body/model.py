@@ -23,10 +23,11 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from reachlab.errors import ParameterError
 from reachlab.body.anthropometry import Subject
 from reachlab.body.geometry import END_EFFECTORS, SEGMENT_ENDPOINTS, SEGMENTS, SegmentSpec, build_segments
-from reachlab.body.joints import AXES, DOF_NAMES, limits_rad, viscoelastic
+from reachlab.body.joints import limits_rad, viscoelastic
+from reachlab.errors import ParameterError
+from reachlab.vocabulary import AXES, DOF_NAMES
 
 GRAVITY_M_S2 = 9.81
 

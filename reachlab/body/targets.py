@@ -17,10 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from reachlab.errors import ParameterError
-from reachlab.simulation.settings import TARGET_PLANES
 from reachlab.units import deg_to_rad
+from reachlab.vocabulary import TARGET_PLANES, TARGETS
 
-TARGETS = ("high", "middle", "low")
 TRUNK_FLEXION_DEG = {"high": 15.0, "middle": 30.0, "low": 60.0}
 SHOULDER_FLEXION_DEG = 90.0
 DURATION_S = {"high": 0.56, "middle": 0.575, "low": 0.68}

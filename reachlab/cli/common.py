@@ -8,6 +8,7 @@ from rich.console import Console
 
 from reachlab.errors import ReachlabError
 
+
 def _width() -> int:
     """Terminal width, but never so narrow that the metric tables fold (pipes, CliRunner)."""
     import shutil

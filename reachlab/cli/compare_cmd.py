@@ -7,11 +7,24 @@ import typer
 from rich.markup import escape
 from rich.table import Table
 
-from reachlab.cli.common import (console, damping_option, err_console, formulation_option, initial_posture_option, jacobian_option,
-                     lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option, starts_option,
-                     subject_from_options, target_plane_option, user_errors)
-
-LABELS = {"com_ap_mm": "final COM AP (mm)", "com_ml_mm": "final COM ML (mm)", "total_energy_J": "total energy (J)"}
+from reachlab.cli.common import (
+    console,
+    damping_option,
+    err_console,
+    formulation_option,
+    initial_posture_option,
+    jacobian_option,
+    lambda0_option,
+    lambda0_value,
+    seed_option,
+    simulate_settings,
+    start_noise_option,
+    starts_option,
+    subject_from_options,
+    target_plane_option,
+    user_errors,
+)
+from reachlab.vocabulary import METRIC_LABELS
 
 
 def _print_display(df, title):
@@ -30,7 +43,7 @@ def print_summary(result, out: Path) -> None:
     _print_display(result.tables["table4"], "Table 4 — total energy (J)")
     _print_display(result.tables["ranking"], "Ranking")
     for w in result.winners().itertuples(index=False):
-        console.print(f"closest to experiment for {LABELS.get(w.metric, w.metric)}: [bold]{w.cost}[/] "
+        console.print(f"closest to experiment for {METRIC_LABELS.get(w.metric, w.metric)}: [bold]{w.cost}[/] "
                       f"(mean |t| {w.mean_abs_t:.2f}; {w.n_ns}/{w.n} not significantly different)")
     rec = result.records
     for r in rec.itertuples(index=False):

@@ -37,8 +37,8 @@ def command(
 
     A bad trial is listed with its reason and the batch goes on; exit code 1 if any trial failed.
     """
-    from reachlab.study.config import load_config
     from reachlab.ingest import ingest
+    from reachlab.study.config import load_config
 
     with user_errors():
         cfg = load_config(config)

@@ -11,8 +11,9 @@ def model_summary(body) -> dict:
     """Numbers shown by ``reachlab model``: segments, total mass, COM height, targets."""
     import numpy as np
 
-    from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+    from reachlab.body.targets import movement_duration_s, target_position
     from reachlab.dynamics.inverse import inverse_dynamics
+    from reachlab.vocabulary import TARGETS
 
     z = np.zeros((1, body.n_dof))
     com = inverse_dynamics(body, z, z, z).com[0]

@@ -3,18 +3,32 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import typer
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 import numpy as np
 import pandas as pd
+import typer
 from rich.markup import escape
+from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
-from reachlab.cli.common import (console, damping_option, expand, err_console, formulation_option, initial_posture_option, jacobian_option,
-                     lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option, starts_option,
-                     subject_from_options, target_plane_option, user_errors)
-
-PAPER_COSTS = ("error", "power", "com", "power+com", "jerk")
+from reachlab.cli.common import (
+    console,
+    damping_option,
+    err_console,
+    expand,
+    formulation_option,
+    initial_posture_option,
+    jacobian_option,
+    lambda0_option,
+    lambda0_value,
+    seed_option,
+    simulate_settings,
+    start_noise_option,
+    starts_option,
+    subject_from_options,
+    target_plane_option,
+    user_errors,
+)
+from reachlab.vocabulary import PAPER_COSTS
 
 
 def print_metrics(records, *, title: str) -> int:
@@ -77,10 +91,10 @@ def command(
     strict: bool = typer.Option(False, "--strict", help="Exit 1 if any run did not converge."),
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
-    from reachlab.body.targets import TARGETS
-    from reachlab.study.compare import initial_postures
     from reachlab.io.atomic import write_csv
     from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
+    from reachlab.study.compare import initial_postures
+    from reachlab.vocabulary import TARGETS
 
     with user_errors():
         cfg = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,

@@ -6,9 +6,23 @@ from pathlib import Path
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-from reachlab.cli.common import (console, damping_option, err_console, expand, formulation_option, initial_posture_option,
-                     jacobian_option, lambda0_option, lambda0_value, seed_option, simulate_settings, start_noise_option,
-                     starts_option, target_plane_option, user_errors)
+from reachlab.cli.common import (
+    console,
+    damping_option,
+    err_console,
+    expand,
+    formulation_option,
+    initial_posture_option,
+    jacobian_option,
+    lambda0_option,
+    lambda0_value,
+    seed_option,
+    simulate_settings,
+    start_noise_option,
+    starts_option,
+    target_plane_option,
+    user_errors,
+)
 
 
 def split_costs(values: list[str]) -> list[str]:
@@ -47,9 +61,9 @@ def command(
     trajectories: bool = typer.Option(False, "--trajectories", help="Also keep each run's 1 ms trajectory."),
 ):
     """Sweep personalised simulations; resumable; one tidy Parquet table of inputs and metrics."""
-    from reachlab.body.targets import TARGETS
     from reachlab.io.subjects import read_subjects
     from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
+    from reachlab.vocabulary import TARGETS
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reachlab.errors import check_finite_array
 from reachlab.body import pinocchio_backend as backend
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
+from reachlab.errors import check_finite_array
 
 
 @dataclass(frozen=True, eq=False)

@@ -16,15 +16,25 @@ Units
 -----
 SI inputs; mm on position/distance axes, m/s, m/s², m/s³, W, s.
 """
-from reachlab.trajectory.curves import (QUANTITIES, CurveSummary, contact_posture, experiment_summary, mean_contact_posture,
-                     normalise_curve, posture_points, quantity, simulation_curve)
+from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import legend_labels
 from reachlab.figures.output import DEFAULT_DIR, FIGURES, draw_figure, make_all_figures, save_figure
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import draw_stick, figure5
-from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
 from reachlab.figures.style import DEFAULT_STYLES, PLUGIN_PALETTE, StrategyStyle, StyleRegistry, strategy_label
 from reachlab.figures.timeseries import figure2, figure6
+from reachlab.trajectory.curves import (
+                     QUANTITIES,
+                     CurveSummary,
+                     contact_posture,
+                     experiment_summary,
+                     mean_contact_posture,
+                     normalise_curve,
+                     posture_points,
+                     quantity,
+                     simulation_curve,
+)
+from reachlab.vocabulary import EXPERIMENT, JERK
 
 __all__ = [
     "StudyCurves", "EXPERIMENT", "JERK",

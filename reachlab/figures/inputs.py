@@ -13,13 +13,9 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
-from reachlab.stats.reference import TARGETS, ordered
+from reachlab.stats.reference import ordered
 from reachlab.trajectory.schema import XYZ
-
-#: Strategy key of the experimental data in styles and legends.
-EXPERIMENT = "experiment"
-#: The cost name of the minimum-jerk reference trajectory (hand columns only).
-JERK = "jerk"
+from reachlab.vocabulary import TARGETS
 
 
 def _check_table(df, where: str) -> pd.DataFrame:

@@ -18,8 +18,8 @@ from matplotlib.figure import Figure, SubFigure
 from matplotlib.patches import Patch
 
 from reachlab.errors import ParameterError
-from reachlab.figures.inputs import EXPERIMENT
 from reachlab.figures.style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry
+from reachlab.vocabulary import EXPERIMENT
 
 BAND_COLOR = "0.75"
 BAND_ALPHA = 0.6

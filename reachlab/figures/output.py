@@ -11,12 +11,12 @@ from pathlib import Path
 from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 from reachlab.errors import ParameterError
-from reachlab.io.atomic import atomic_path
+from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import figure5
-from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.timeseries import figure2, figure6
+from reachlab.io.atomic import atomic_path
 
 DEFAULT_DIR = Path("reports") / "figures"
 FORMATS = ("pdf", "png")

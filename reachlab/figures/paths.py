@@ -14,11 +14,12 @@ import numpy as np
 from matplotlib.patches import Ellipse, Patch
 
 from reachlab.errors import ParameterError
-from reachlab.units import m_to_mm
-from reachlab.trajectory.curves import available, quantity
+from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import BAND_ALPHA, BAND_COLOR, LegendEntries, figure_rc, new_figure, note, target_title
-from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
 from reachlab.figures.timeseries import _check_study
+from reachlab.trajectory.curves import available, quantity
+from reachlab.units import m_to_mm
+from reachlab.vocabulary import EXPERIMENT, JERK
 
 #: plane -> (horizontal axis, vertical axis, their labels) of the path panels.
 PLANES = {

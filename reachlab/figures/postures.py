@@ -18,11 +18,12 @@ import numpy as np
 
 from reachlab.body.geometry import SEGMENT_ENDPOINTS
 from reachlab.errors import ParameterError
-from reachlab.units import m_to_mm
-from reachlab.trajectory.curves import contact_posture, mean_contact_posture, posture_points
+from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import LegendEntries, figure_rc, new_figure, note, target_title
-from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
 from reachlab.figures.timeseries import _check_study
+from reachlab.trajectory.curves import contact_posture, mean_contact_posture, posture_points
+from reachlab.units import m_to_mm
+from reachlab.vocabulary import EXPERIMENT, JERK
 
 LAYOUTS = ("side_by_side", "overlay", "shifted")
 REQUIRED_LANDMARKS = tuple(dict.fromkeys(n for pair in SEGMENT_ENDPOINTS.values() for n in pair))

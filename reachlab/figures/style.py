@@ -16,9 +16,10 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from reachlab.errors import ParameterError
+from reachlab.vocabulary import EXPERIMENT, PAPER_COSTS, STRATEGY_LABELS
 
 #: Built-in strategy order in legends and tables.
-BUILTIN_ORDER = ("experiment", "error", "power", "com", "power+com", "jerk")
+BUILTIN_ORDER = (EXPERIMENT, *PAPER_COSTS)
 
 
 @dataclass(frozen=True)
@@ -38,12 +39,12 @@ class StrategyStyle:
 
 
 _BUILTIN = MappingProxyType({
-    "experiment": StrategyStyle("Experiment", "#000000", "-", 2.0, 3.0),
-    "error": StrategyStyle("min Error", "#D55E00", "-"),
-    "power": StrategyStyle("min Power", "#0072B2", "--"),
-    "com": StrategyStyle("min COM", "#009E73", "-."),
-    "power+com": StrategyStyle("min Power+COM", "#CC79A7", "-", 1.8),
-    "jerk": StrategyStyle("min Jerk", "#E69F00", ":", 1.8),
+    "experiment": StrategyStyle(STRATEGY_LABELS["experiment"], "#000000", "-", 2.0, 3.0),
+    "error": StrategyStyle(STRATEGY_LABELS["error"], "#D55E00", "-"),
+    "power": StrategyStyle(STRATEGY_LABELS["power"], "#0072B2", "--"),
+    "com": StrategyStyle(STRATEGY_LABELS["com"], "#009E73", "-."),
+    "power+com": StrategyStyle(STRATEGY_LABELS["power+com"], "#CC79A7", "-", 1.8),
+    "jerk": StrategyStyle(STRATEGY_LABELS["jerk"], "#E69F00", ":", 1.8),
 })
 #: Colours for plug-in costs (none used by a built-in strategy).
 PLUGIN_PALETTE = ("#56B4E9", "#8C564B", "#9467BD", "#17BECF", "#BCBD22", "#7F7F7F", "#1F3A93",

@@ -14,10 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from reachlab.errors import ParameterError
-from reachlab.units import m_to_mm
-from reachlab.trajectory.curves import available, simulation_curve
+from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import LegendEntries, band, figure_rc, new_figure, note, target_title
-from reachlab.figures.inputs import EXPERIMENT, JERK, StudyCurves
+from reachlab.trajectory.curves import available, simulation_curve
+from reachlab.units import m_to_mm
+from reachlab.vocabulary import EXPERIMENT, JERK
 
 X_LABELS = {"time": "Time from movement onset (s)", "percent": "Movement (%)"}
 ACCELERATION_MODES = {

@@ -8,10 +8,25 @@ Stages (each usable alone): :func:`reachlab.kinematics.calibrate` /
 :func:`load_trajectory` and :func:`mean_initial_posture`.
 """
 from reachlab.ingest.batch import IngestReport, ingest
-from reachlab.ingest.pipeline import (HandKinematics, Smoothed, TrialResult, hand_kinematics, process_trial, smooth_angles,
-                       trial_id)
-from reachlab.ingest.layout import (load_subject_means, load_target_summary, load_trajectory, load_trials, mean_initial_posture,
-                     subject_means, target_summary, trials_table)
+from reachlab.ingest.layout import (
+                       load_subject_means,
+                       load_target_summary,
+                       load_trajectory,
+                       load_trials,
+                       mean_initial_posture,
+                       subject_means,
+                       target_summary,
+                       trials_table,
+)
+from reachlab.ingest.pipeline import (
+                       HandKinematics,
+                       Smoothed,
+                       TrialResult,
+                       hand_kinematics,
+                       process_trial,
+                       smooth_angles,
+                       trial_id,
+)
 
 __all__ = [
     "HandKinematics", "IngestReport", "Smoothed", "TrialResult", "hand_kinematics", "ingest", "load_subject_means",

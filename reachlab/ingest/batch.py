@@ -19,6 +19,7 @@ SI; see :mod:`reachlab.ingest.layout` for the table units.
 """
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
@@ -27,17 +28,27 @@ from pathlib import Path
 from reachlab import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
-from reachlab.study.config import Config, IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
+from reachlab.ingest import manifest as mf
+from reachlab.ingest.layout import (
+    SUBJECT_MEANS_FILE,
+    TARGET_SUMMARY_FILE,
+    TRAJECTORY_DIR,
+    TRIALS_FILE,
+    failed_row,
+    load_trials,
+    subject_means,
+    target_summary,
+    trajectory_path,
+    trials_table,
+    write_trajectory,
+)
+from reachlab.ingest.pipeline import process_trial, trial_id
+from reachlab.ingest.settings import IngestConfig
+from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha256_file, static_hashes, static_path
 from reachlab.io import FileFormatWarning, lookup_subject, read_sensor_trial, read_subjects
 from reachlab.io.atomic import write_parquet
 from reachlab.kinematics import calibrate
-from reachlab.ingest import manifest as mf
-from reachlab.ingest.pipeline import process_trial, trial_id
-from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha256_file, static_hashes, static_path
-from reachlab.ingest.layout import (SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE, TRAJECTORY_DIR, TRIALS_FILE, failed_row,
-                     load_trials, subject_means, target_summary, trajectory_path, trials_table,
-                     write_trajectory)
 
 DEFAULT_OUT = Path("data/processed")
 OUTPUTS = (TRIALS_FILE, SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE)
@@ -73,10 +84,10 @@ class IngestReport:
 def _ingest_config(config) -> IngestConfig:
     if config is None:
         return IngestConfig()
-    if isinstance(config, Config):
-        return config.ingest
     if isinstance(config, IngestConfig):
         return config
+    if isinstance(getattr(config, "ingest", None), IngestConfig):   # a whole reachlab.study.config.Config
+        return config.ingest
     raise ParameterError(f"config: expected a reachlab.study.config.Config or IngestConfig, got {type(config).__name__}")
 
 
@@ -193,7 +204,8 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     ----------
     raw_dir : directory with the sensor-trial files and ``subjects.csv``.
     out_dir : output directory (created).
-    config : :class:`~reachlab.study.config.Config` or :class:`~reachlab.study.config.IngestConfig`.
+    config : :class:`~reachlab.study.config.Config` (its ``ingest`` section is used) or
+        :class:`~reachlab.ingest.settings.IngestConfig`.
     jobs : worker processes (per-subject chunks) when > 1.
     force : recompute everything even if inputs are unchanged.
     progress : optional ``progress(source_name, ok)`` called after each processed trial.
@@ -215,7 +227,7 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     out.mkdir(parents=True, exist_ok=True)
     (out / TRAJECTORY_DIR).mkdir(exist_ok=True)
     mf.remove_stale_temporaries(out)
-    new = {"format": mf.FORMAT, "reachlab_version": __version__, "config": Config(ingest=cfg).to_dict(),
+    new = {"format": mf.FORMAT, "reachlab_version": __version__, "config": {"ingest": dataclasses.asdict(cfg)},
            "inputs": {cfg.subjects_file: sha256_file(subjects_file), **static_hashes(raw, cfg)},
            "outputs": list(OUTPUTS)}
     every, old_sources, old_rows = _previous(out, new, force)

@@ -22,11 +22,9 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from reachlab.body.joints import DOF_NAMES
-from reachlab.body.targets import TARGETS
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
-from reachlab.signals.metrics import METRIC_NAMES
+from reachlab.vocabulary import DOF_NAMES, METRIC_NAMES, TARGETS
 
 TRIALS_FILE = "trials.parquet"
 SUBJECT_MEANS_FILE = "subject_means.parquet"

@@ -15,15 +15,15 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from reachlab.body.joints import DOF_NAMES
 from reachlab.body.targets import target_position
-from reachlab.study.config import IngestConfig
 from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
-from reachlab.signals.events import EventError, Events, detect_events
+from reachlab.ingest.settings import IngestConfig
 from reachlab.kinematics import Calibration, JointAngles, calibrate, joint_angles
+from reachlab.signals.events import EventError, Events, detect_events
 from reachlab.signals.metrics import movement_metrics
 from reachlab.signals.smoothing import savgol, savgol_derivatives
 from reachlab.trajectory.schema import trajectory_table
+from reachlab.vocabulary import DOF_NAMES
 
 
 @dataclass(frozen=True, eq=False)

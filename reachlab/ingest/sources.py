@@ -11,8 +11,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from reachlab.study.config import IngestConfig
 from reachlab.errors import ParameterError
+from reachlab.ingest.settings import IngestConfig
 
 _CHUNK = 1 << 20
 

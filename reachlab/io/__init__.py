@@ -5,12 +5,12 @@ from reachlab.io.sensor_trial import (
     FORMAT_VERSION,
     OPTIONAL_SENSORS,
     REQUIRED_SENSORS,
-    TARGETS,
     SensorTrial,
     read_sensor_trial,
     write_sensor_trial,
 )
 from reachlab.io.subjects import SUBJECT_COLUMNS, lookup_subject, read_subjects, write_subjects
+from reachlab.vocabulary import TARGETS
 
 __all__ = [
     "FORMAT_VERSION",

@@ -101,7 +101,8 @@ def check_angle_unit(path, data: np.ndarray, columns, unit: str, *, row: int) ->
 
 def validate_trial_fields(trial) -> dict:
     """Check a :class:`SensorTrial`'s fields; return normalised (read-only) values."""
-    from reachlab.io.sensor_trial import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS, TARGETS
+    from reachlab.io.sensor_trial import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS
+    from reachlab.vocabulary import TARGETS
 
     if not isinstance(trial.subject, str) or not trial.subject.strip() or "\n" in trial.subject:
         raise ParameterError(f"subject: expected a non-empty one-line string, got {trial.subject!r}")

@@ -16,8 +16,8 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.units import deg_to_rad
 from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines, split_fields, table_rows
+from reachlab.units import deg_to_rad
 
 #: Column names treated as translations (never converted from degrees): OpenSim's
 #: ``*_tx/_ty/_tz`` coordinates and anything containing ``trans`` (e.g. ``box_transX``).
@@ -105,7 +105,7 @@ class MotionFile:
 
 
 def _dof_names() -> list[str]:
-    from reachlab.body.joints import DOF_NAMES  # lazy: body is optional for plain file reading
+    from reachlab.vocabulary import DOF_NAMES
 
     return list(DOF_NAMES)
 

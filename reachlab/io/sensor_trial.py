@@ -14,13 +14,13 @@ from typing import Any, Mapping
 import numpy as np
 
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.units import angle_factor, length_factor
 from reachlab.io import atomic
 from reachlab.io._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps
 from reachlab.io._text import detect_delimiter, emit, parse_number, parse_table, read_lines, split_fields
+from reachlab.units import angle_factor, length_factor
+from reachlab.vocabulary import TARGETS
 
 FORMAT_VERSION = "reachlab-sensor-trial 1"
-TARGETS = ("high", "middle", "low")
 REQUIRED_SENSORS = ("r_shank", "l_shank", "r_thigh", "l_thigh", "r_upper_arm", "l_upper_arm",
                     "r_forearm", "l_forearm", "t1", "l1", "sacrum")
 OPTIONAL_SENSORS = ("head", "r_hand", "l_hand")

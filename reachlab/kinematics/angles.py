@@ -20,11 +20,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from reachlab.body.joints import DOF_NAMES, JOINTS, LEG_JOINTS
+from reachlab.body.joints import LEG_JOINTS
 from reachlab.errors import ParameterError
-from reachlab.rotations import decompose_joint_rotation
 from reachlab.kinematics.calibration import Calibration
 from reachlab.kinematics.sensors import segment_rotations, sensor_world_rotations
+from reachlab.rotations import decompose_joint_rotation
+from reachlab.vocabulary import DOF_NAMES, JOINTS
 
 #: joint → (parent segment, child segment); ``{side}`` is r/l for the leg; ``foot`` = world.
 JOINT_SEGMENTS: dict[str, tuple[str, str]] = {

@@ -13,8 +13,14 @@ Units
 -----
 Tables as built by :mod:`reachlab.stats.tables`; Table 1 in deg, N·m/deg, N·m·s/deg.
 """
-from reachlab.report.build import (DEFAULT_PATH, PAPER_REFERENCE_NOTICE, SYNTHETIC_NOTICE, build_report, plan_report,
-                    table1_frame)
+from reachlab.report.build import (
+                    DEFAULT_PATH,
+                    PAPER_REFERENCE_NOTICE,
+                    SYNTHETIC_NOTICE,
+                    build_report,
+                    plan_report,
+                    table1_frame,
+)
 from reachlab.report.inputs import FIGURE_SECTIONS, OPTIONAL_TABLE_SECTIONS, SECTIONS, TABLE_SECTIONS, ReportInputs
 from reachlab.report.methods import methods_blocks
 from reachlab.report.provenance import file_sha256, make_provenance, package_versions

@@ -20,12 +20,12 @@ from reachlab.errors import ParameterError
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import FIGURES, draw_figure
 from reachlab.io.atomic import atomic_path
-from reachlab.units import RAD_PER_DEG
 from reachlab.report.inputs import FIGURE_SECTIONS, OPTIONAL_TABLE_SECTIONS, SECTIONS, TABLE_SECTIONS, ReportInputs
 from reachlab.report.methods import methods_blocks
 from reachlab.report.pages import A4_IN, ALERT, MARGIN_PT, Flow, Page, render_page, table_layout
 from reachlab.report.provenance import flatten
 from reachlab.report.tabletext import text_table
+from reachlab.units import RAD_PER_DEG
 
 DEFAULT_PATH = Path("reports") / "reachlab-report.pdf"
 #: figures drawn on a landscape page (wide layouts; Figure 5's panel grid is tall and fits portrait)

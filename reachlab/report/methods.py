@@ -61,7 +61,7 @@ def methods_blocks(config: dict, /) -> list[tuple[str, str]]:
     if not isinstance(config, dict):
         raise ParameterError(f"config: expected a dict, got {type(config).__name__}")
     from reachlab.body.geometry import SEGMENTS
-    from reachlab.body.joints import N_DOF
+    from reachlab.vocabulary import N_DOF
 
     blocks = [("text", INTRO.format(n_seg=len(SEGMENTS), n_dof=N_DOF))]
     costs = _costs_sentence(config)

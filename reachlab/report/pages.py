@@ -17,7 +17,15 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Rectangle
 
-from reachlab.report.tabletext import MONO_EM, TextTable, header_lines, natural_widths, row_lines, shrink_to, total_width
+from reachlab.report.tabletext import (
+    MONO_EM,
+    TextTable,
+    header_lines,
+    natural_widths,
+    row_lines,
+    shrink_to,
+    total_width,
+)
 
 A4_IN = (8.27, 11.69)
 MARGIN_PT = 46.0

@@ -27,11 +27,6 @@ from scipy.integrate import trapezoid
 
 from reachlab.units import MM_PER_M
 
-METRIC_NAMES = (
-    "movement_time_s", "final_error_mm", "total_power_sq_J2", "final_com_sq_m2",
-    "com_ap_mm", "com_ml_mm", "total_energy_J", "peak_hand_speed_m_s",
-)
-
 
 def movement_metrics(time_s, power, com, hand, target, /, *, onset: int = 0, contact: int | None = None,
                      hand_speed=None) -> dict[str, float]:

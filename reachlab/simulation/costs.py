@@ -118,8 +118,6 @@ class ComIntegral(ComFinal):
 REGISTRY: dict[str, type] = {c.name: c for c in (JointPower, JointTorque, TorqueChange, HandJerk,
                                                   ComFinal, ComIntegral)}
 
-#: the paper's four strategies (plus min jerk, handled without optimisation)
-STRATEGIES = {"error": (), "power": ("power",), "com": ("com",), "power+com": ("power", "com")}
 
 
 def check_term(term) -> object:

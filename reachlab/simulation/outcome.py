@@ -20,14 +20,15 @@ import pandas as pd
 
 from reachlab.body.forward_kinematics import landmark_positions
 from reachlab.dynamics.inverse import differentiate, inverse_dynamics
-from reachlab.signals.metrics import METRIC_NAMES, movement_metrics
-from reachlab.trajectory.schema import trajectory_table
-from reachlab.units import MM_PER_M
+from reachlab.signals.metrics import movement_metrics
 from reachlab.simulation.constrained import STOP_REASONS as CONSTRAINED_STOPS
 from reachlab.simulation.controller import S_COEFFS
 from reachlab.simulation.optimiser import STOP_REASONS as LM_STOPS
 from reachlab.simulation.problem import evaluate_terms
 from reachlab.simulation.quadrature import uniform
+from reachlab.trajectory.schema import trajectory_table
+from reachlab.units import MM_PER_M
+from reachlab.vocabulary import METRIC_NAMES
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",

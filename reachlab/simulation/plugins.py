@@ -18,7 +18,8 @@ from importlib.metadata import entry_points
 from pathlib import Path
 
 from reachlab.errors import ParameterError
-from reachlab.simulation.costs import REGISTRY, STRATEGIES, check_term
+from reachlab.simulation.costs import REGISTRY, check_term
+from reachlab.vocabulary import STRATEGY_TERMS
 
 ENTRY_POINT_GROUP = "reachlab.costs"
 
@@ -63,8 +64,8 @@ def resolve_token(token: str) -> list:
     """Term objects for one token of a cost specification."""
     if token == "error":
         return []
-    if token in STRATEGIES:
-        return [REGISTRY[n]() for n in STRATEGIES[token]]
+    if token in STRATEGY_TERMS:
+        return [REGISTRY[n]() for n in STRATEGY_TERMS[token]]
     if token in REGISTRY:
         return [REGISTRY[token]()]
     if ":" in token:
@@ -72,7 +73,7 @@ def resolve_token(token: str) -> list:
     obj = _entry_point(token)
     if obj is not None:
         return [_instantiate(obj, token)]
-    known = sorted(set(REGISTRY) | set(STRATEGIES) | {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)})
+    known = sorted(set(REGISTRY) | set(STRATEGY_TERMS) | {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)})
     raise ParameterError(f"cost: unknown term {token!r}; expected one of {known}, "
                          "'jerk' (min jerk path), or 'path/file.py:Name' / 'package.module:Name'")
 
@@ -84,7 +85,7 @@ def resolve_cost(cost) -> tuple[str, list]:
         return "+".join(["error", *(t.name for t in terms)]), terms
     if not isinstance(cost, str) or not cost.strip():
         raise ParameterError(f"cost: expected a name such as 'power+com', got {cost!r}")
-    if cost in STRATEGIES:
+    if cost in STRATEGY_TERMS:
         return cost, resolve_token(cost)
     # split on '+' but keep 'power+com' style strategies intact only at the whole-string level
     terms, seen, shown = [], set(), []

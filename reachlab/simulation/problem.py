@@ -27,8 +27,8 @@ import numpy as np
 
 from reachlab.body import pinocchio_backend as backend
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
-from reachlab.simulation.kkt import LinearRows
 from reachlab.simulation.evaluate import Evaluation
+from reachlab.simulation.kkt import LinearRows
 from reachlab.simulation.quadrature import Grid, uniform
 
 

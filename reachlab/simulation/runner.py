@@ -26,9 +26,9 @@ import pandas as pd
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.io.atomic import write_parquet, write_text
-from reachlab.signals.metrics import METRIC_NAMES
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
+from reachlab.vocabulary import METRIC_NAMES
 
 
 @dataclass(frozen=True)

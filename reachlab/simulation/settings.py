@@ -14,24 +14,20 @@ SI: ``error_tol_m`` m, ``dt_s`` s, ``start_noise_rad`` rad; tolerances dimension
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from reachlab.errors import ParameterError
+from reachlab.fields import doc_field
+from reachlab.vocabulary import TARGET_PLANES
 
 LAMBDA0_RULES = ("paper", "rule", "auto")   # 'auto' is the old name of 'rule'
 JACOBIANS = ("analytic", "fd")
 FORMULATIONS = ("paper", "constrained")
 DAMPINGS = ("identity", "marquardt")
-TARGET_PLANES = ("protocol", "midsagittal")
 INITIAL_POSTURES = ("auto", "zero")         # … or an ingest output directory
 
 #: settings that do not change a single run's result (left out of its cache key)
 NOT_PER_RUN = ("starts", "initial_posture")
-
-
-def doc_field(default, doc: str, **meta):
-    """A dataclass field with a one-line ``doc`` (and optional ``example`` for unset values)."""
-    return field(default=default, metadata={"doc": doc, **meta})
 
 
 def _number(name, v, *, lo=None, hi=None, strict_lo=True, integer=False):

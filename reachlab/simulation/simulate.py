@@ -34,16 +34,29 @@ from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import check_target, movement_duration_s, target_position
 from reachlab.errors import ParameterError, check_finite_array
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
 from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.costs import paper_lambda0
 from reachlab.simulation.optimiser import LMOptions, levenberg_marquardt
-from reachlab.simulation.outcome import METRICS_COLUMNS, SimulationResult, SolverOutcome, final_trajectory, min_jerk_result  # noqa: F401
+from reachlab.simulation.outcome import (  # noqa: F401
+    METRICS_COLUMNS,
+    SimulationResult,
+    SolverOutcome,
+    final_trajectory,
+    min_jerk_result,
+)
 from reachlab.simulation.plugins import resolve_cost
-from reachlab.simulation.problem import Problem, analytic_model, constrained_callables, fd_model, hand_error, unweighted_terms
+from reachlab.simulation.problem import (
+    Problem,
+    analytic_model,
+    constrained_callables,
+    fd_model,
+    hand_error,
+    unweighted_terms,
+)
 from reachlab.simulation.quadrature import gauss_legendre, uniform
+from reachlab.simulation.settings import SimulationSettings
 
 
 def _lambda0(terms, spec, target, rule_values):

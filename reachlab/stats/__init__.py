@@ -11,14 +11,14 @@ Each function documents its units; values are compared in the metric's unit
 """
 from __future__ import annotations
 
-from reachlab.stats.claims import CLAIM_IDS, CLAIM_STATEMENTS, claims_summary, paper_claims
-from reachlab.stats.sim_vs_reference import compare_to_reference, rank_strategies
-from reachlab.stats.corrections import adjust_pvalues
 from reachlab.stats.agreement import compare_curves, curve_agreement, spm1d_ttest, time_normalise
+from reachlab.stats.claims import CLAIM_IDS, CLAIM_STATEMENTS, claims_summary, paper_claims
+from reachlab.stats.corrections import adjust_pvalues
 from reachlab.stats.paired import paired_ttest
 from reachlab.stats.paper_check import paper_marker_check
 from reachlab.stats.reference import load_paper_simulations, load_reference
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
+from reachlab.stats.sim_vs_reference import compare_to_reference, rank_strategies
 from reachlab.stats.tables import diagnostics_table, ranking_table, table2, table3, table4, write_table
 from reachlab.stats.ttest import TOSTResult, TTestResult, one_sample_ttest, tost_equivalence
 

@@ -47,7 +47,7 @@ import pandas as pd
 from scipy.signal import find_peaks
 
 from reachlab.errors import ParameterError
-from reachlab.stats.reference import STRATEGIES, TARGETS
+from reachlab.vocabulary import PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
 
 CLAIM_IDS = ("C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8")
 CLAIM_COLUMNS = ("claim", "statement", "held", "evidence")
@@ -56,7 +56,6 @@ P6_RATIO_MIN = 100.0
 PEAK_FRACTION = 0.1
 NOISE_REL = 1e-9
 STRAIGHT_REL = 1e-6
-LABELS = {"error": "E", "power": "P", "com": "C", "power+com": "P+C"}
 CLAIM_STATEMENTS = {
     "C1": "Total power squared is smallest under min Power+COM at every target (of the four strategies).",
     "C2": "Final COM squared is smallest under min COM at every target (of the four strategies).",
@@ -71,7 +70,7 @@ CLAIM_STATEMENTS = {
           "hand path.",
     "C8": "Total energy rises high → middle → low for every strategy (of the four).",
 }
-_SIM_KEYS = tuple((t, c) for t in TARGETS for c in STRATEGIES)
+_SIM_KEYS = tuple((t, c) for t in TARGETS for c in PAPER_STRATEGIES)
 
 
 def _g(x) -> str:
@@ -105,7 +104,7 @@ def _sim_rows(sim) -> dict:
         if len(forms) > 1:
             raise ParameterError(f"sim: expected ONE configuration (one formulation), got formulations {forms}")
     df = sim.assign(target=sim["target"].astype(str), cost=sim["cost"].astype(str))
-    df = df[df["target"].isin(TARGETS) & df["cost"].isin(STRATEGIES)]
+    df = df[df["target"].isin(TARGETS) & df["cost"].isin(PAPER_STRATEGIES)]
     dup = df.duplicated(["target", "cost"])
     if dup.any():
         first = df.loc[dup, ["target", "cost"]].iloc[0].to_dict()
@@ -134,12 +133,12 @@ def _smallest(ctx, metric: str, winner: str, unit: str):
         return pd.NA, why, _SIM_KEYS
     held, parts = True, []
     for t in TARGETS:
-        others = [c for c in STRATEGIES if c != winner]
+        others = [c for c in PAPER_STRATEGIES if c != winner]
         w, rest = vals[(t, winner)], [vals[(t, c)] for c in others]
         ok = w < min(rest)
         held &= ok
-        listed = ", ".join(f"{LABELS[c]} {_g(v)}" for c, v in zip(others, rest))
-        parts.append(f"{t}: {LABELS[winner]} {_g(w)} {'<' if ok else '≥'} min({listed})")
+        listed = ", ".join(f"{STRATEGY_ABBREVIATIONS[c]} {_g(v)}" for c, v in zip(others, rest))
+        parts.append(f"{t}: {STRATEGY_ABBREVIATIONS[winner]} {_g(w)} {'<' if ok else '≥'} min({listed})")
     return held, "; ".join(parts) + f" {unit}", _SIM_KEYS
 
 
@@ -179,11 +178,11 @@ def _c4(ctx):
         return pd.NA, why, _SIM_KEYS
     held, parts = True, []
     for t in TARGETS:
-        others = [c for c in STRATEGIES if c != "error"]
+        others = [c for c in PAPER_STRATEGIES if c != "error"]
         e, rest = abs(vals[(t, "error")]), [abs(vals[(t, c)]) for c in others]
         ok = e > max(rest)
         held &= ok
-        listed = ", ".join(f"{LABELS[c]} {_g(v)}" for c, v in zip(others, rest))
+        listed = ", ".join(f"{STRATEGY_ABBREVIATIONS[c]} {_g(v)}" for c, v in zip(others, rest))
         parts.append(f"{t}: E {_g(e)} {'>' if ok else '≤'} max({listed})")
     rise, chain = _rising([abs(vals[(t, "error")]) for t in TARGETS])
     return held and rise, "|AP| " + "; ".join(parts) + f"; E high→low {chain} mm", _SIM_KEYS
@@ -251,10 +250,10 @@ def _c8(ctx):
     if why:
         return pd.NA, why, _SIM_KEYS
     held, parts = True, []
-    for c in STRATEGIES:
+    for c in PAPER_STRATEGIES:
         ok, chain = _rising([vals[(t, c)] for t in TARGETS])
         held &= ok
-        parts.append(f"{LABELS[c]} {chain}")
+        parts.append(f"{STRATEGY_ABBREVIATIONS[c]} {chain}")
     return held, "high→low " + "; ".join(parts) + " J", _SIM_KEYS
 
 

@@ -22,9 +22,6 @@ import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
 
-TARGETS = ("high", "middle", "low")
-STRATEGIES = ("error", "power", "com", "power+com")
-PAPER_METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 REFERENCE_COLUMNS = ("target", "metric", "mean", "sd", "sem", "n", "unit", "source", "values")
 SUBJECT_MEANS = "subject_means.parquet"
 _UNIT_SUFFIXES = (("_m_s", "m/s"), ("_J2", "J^2"), ("_m2", "m^2"), ("_mm", "mm"), ("_J", "J"), ("_s", "s"))

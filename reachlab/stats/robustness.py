@@ -38,10 +38,10 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.stats.claims import truthy
-from reachlab.stats.reference import STRATEGIES, TARGETS, ordered, unit_of
+from reachlab.stats.reference import ordered, unit_of
+from reachlab.vocabulary import PAPER_STRATEGIES, TABLE_METRICS, TARGETS
 
 GROUP_KEYS = ("target", "cost", "formulation")
-SPREAD_METRICS = ("total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J")
 SPREAD_COLUMNS = (*GROUP_KEYS, "metric", "n_starts", "value_start0", "min", "max", "max_abs_dev", "rel_dev",
                   "within", "n_not_converged", "n_missing")
 WEIGHTED_COLUMNS = (*GROUP_KEYS, "n_starts", "value_start0", "min", "max", "best_start", "rel_spread", "within",
@@ -81,7 +81,7 @@ def _checked(starts, needed) -> pd.DataFrame:
 def _groups(df: pd.DataFrame):
     """``(key, group)`` in paper order (targets, costs), each group sorted by start; start 0 required."""
     t_rank = {t: i for i, t in enumerate(ordered(df["target"], TARGETS))}
-    c_rank = {c: i for i, c in enumerate(ordered(df["cost"], STRATEGIES))}
+    c_rank = {c: i for i, c in enumerate(ordered(df["cost"], PAPER_STRATEGIES))}
     keys = sorted(df.groupby(list(GROUP_KEYS), sort=False).groups,
                   key=lambda k: (t_rank[k[0]], c_rank[k[1]], k[2]))
     grouped = df.groupby(list(GROUP_KEYS), sort=False)
@@ -131,7 +131,7 @@ def _spread_row(key, g: pd.DataFrame, metric: str, rel_tol: float, abs_tol_mm: f
                 n_missing=s["n_missing"])
 
 
-def start_spread(starts: pd.DataFrame, /, *, metrics=SPREAD_METRICS, rel_tol: float = 0.02,
+def start_spread(starts: pd.DataFrame, /, *, metrics=TABLE_METRICS, rel_tol: float = 0.02,
                  abs_tol_mm: float = 2.0) -> pd.DataFrame:
     """Spread of each metric over starts, relative to the paper's start 0.
 

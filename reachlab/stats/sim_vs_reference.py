@@ -28,10 +28,10 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.stats.corrections import METHODS, adjust_pvalues
-from reachlab.stats.reference import STRATEGIES, TARGETS, load_reference, ordered
+from reachlab.stats.reference import load_reference, ordered
 from reachlab.stats.ttest import one_sample_ttest, tost_equivalence
+from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, TARGETS
 
-DEFAULT_METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 FAMILIES = {"com_ap_mm": "table3", "com_ml_mm": "table3", "total_energy_J": "table4"}
 COMPARISON_COLUMNS = ("target", "cost", "metric", "simulated", "ref_mean", "ref_sd", "ref_sem", "n", "t", "df",
                       "p", "p_adj", "mean_diff", "ci_low", "ci_high", "d", "marker", "dispersion_given", "route")
@@ -124,7 +124,7 @@ def _row(sim_row: dict, metric: str, ref: dict, alpha: float, margins: dict) -> 
 
 def _sorted(df: pd.DataFrame, metrics: list[str]) -> pd.DataFrame:
     """Rows in target (high, middle, low), cost (paper order), metric order."""
-    orders = {"target": ordered(df["target"], TARGETS), "cost": ordered(df["cost"], STRATEGIES), "metric": metrics}
+    orders = {"target": ordered(df["target"], TARGETS), "cost": ordered(df["cost"], PAPER_STRATEGIES), "metric": metrics}
     ranks = {k: {v: i for i, v in enumerate(vals)} for k, vals in orders.items()}
     df = df.sort_values(["formulation", "target", "cost", "metric"], kind="stable",
                         key=lambda s: s.map(ranks[s.name]) if s.name in ranks else s)
@@ -141,7 +141,7 @@ def _apply_correction(df: pd.DataFrame, correction: str, alpha: float) -> pd.Dat
     return df
 
 
-def compare_to_reference(sim: pd.DataFrame, reference, *, metrics=DEFAULT_METRICS, correction: str = "none",
+def compare_to_reference(sim: pd.DataFrame, reference, *, metrics=PAPER_METRICS, correction: str = "none",
                          alpha: float = 0.05, equivalence_margins: dict | None = None) -> pd.DataFrame:
     """Test every simulated target × cost × metric against the experimental reference.
 

@@ -22,13 +22,12 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.io.atomic import write_csv, write_text
-from reachlab.stats.sim_vs_reference import rank_strategies
 from reachlab.stats.paper_check import describe_check_row, paper_marker_check
-from reachlab.stats.reference import STRATEGIES, TARGETS, load_paper_simulations, load_reference, ordered
+from reachlab.stats.reference import load_paper_simulations, load_reference, ordered
+from reachlab.stats.sim_vs_reference import rank_strategies
 from reachlab.stats.textfmt import DEFAULT_FLOAT_FORMAT, float_formatter, to_latex, to_markdown
+from reachlab.vocabulary import MEASURE_LABELS, PAPER_STRATEGIES, STRATEGY_LABELS, TARGETS
 
-STRATEGY_LABELS = {"error": "min Error", "power": "min Power", "com": "min COM", "power+com": "min Power & COM"}
-MEASURE_LABELS = {"com_ap_mm": "Anterior-posterior", "com_ml_mm": "Mediolateral", "total_energy_J": "Total energy"}
 TABLE2_COLUMNS = ("total_power_sq_J2", "final_com_sq_m2", "cpu_s", "iterations", "final_error_mm", "converged")
 NOT_CONVERGED = "\u2020"  # dagger appended to displays of simulations that did not converge
 
@@ -125,7 +124,7 @@ def table2(sim: pd.DataFrame, *, with_paper: bool = False) -> pd.DataFrame:
         out = out.merge(paper[["target", "cost", "paper_total_power_sq_J2", "paper_final_com_sq_m2",
                                "paper_cpu_s"]], on=["target", "cost"], how="left")
     order_t = {t: i for i, t in enumerate(ordered(out["target"], TARGETS))}
-    order_c = {c: i for i, c in enumerate(ordered(out["cost"], STRATEGIES))}
+    order_c = {c: i for i, c in enumerate(ordered(out["cost"], PAPER_STRATEGIES))}
     out = out.sort_values(["target", "cost"], key=lambda s: s.map(order_t if s.name == "target" else order_c))
     out = out.reset_index(drop=True)
     out.attrs["caption"] = "Table 2 - Computational costs per target and optimal control strategy."
@@ -171,7 +170,7 @@ def _marker_table(comparisons, reference, metrics, *, formulation, digits, capti
     targets = ordered(comp["target"], TARGETS)
     lookup = {(r["cost"], r["metric"], r["target"]): r for r in comp.to_dict("records")}
     rows = []
-    for cost in ordered(comp["cost"], STRATEGIES):
+    for cost in ordered(comp["cost"], PAPER_STRATEGIES):
         for m in metrics:
             row = dict(strategy=STRATEGY_LABELS.get(cost, cost), cost=cost, measure=MEASURE_LABELS.get(m, m), metric=m)
             for t in targets:

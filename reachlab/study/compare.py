@@ -19,12 +19,12 @@ from pathlib import Path
 import pandas as pd
 
 from reachlab.body.anthropometry import Subject
-from reachlab.body.targets import TARGETS, target_position
+from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
-from reachlab.simulation.settings import FORMULATIONS, TARGET_PLANES, SimulationSettings
 from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, succeeded, with_starts
+from reachlab.simulation.settings import FORMULATIONS, SimulationSettings
+from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
 
-PAPER_STRATEGIES = ("error", "power", "com", "power+com")
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")
 CURVES = ("hand_dist", "hand_speed", "hand_acc_mag", "hand_jerk_mag", "hand_pos", "com_disp")
 TABLE_NAMES = ("claims", "table2", "table3", "table4", "ranking", "lambda0", "robustness", "curves", "diagnostics")
@@ -43,7 +43,7 @@ class CompareSettings:
     subject: Subject = PAPER_SUBJECT
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     equivalence_margins: dict | None = None
-    metrics: tuple = ("com_ap_mm", "com_ml_mm", "total_energy_J")
+    metrics: tuple = PAPER_METRICS
     claim_variants: tuple = CLAIM_VARIANTS
 
 
@@ -151,8 +151,8 @@ def experimental_trials(processed_dir) -> dict[str, list[pd.DataFrame]]:
 def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int = 101,
                           plane: str = "protocol") -> pd.DataFrame:
     """RMSE, NRMSE and r of every simulated curve against the experimental mean curve."""
-    from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
     from reachlab.stats import compare_curves
+    from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
 
     rows = []
     for target, trials in experiment.items():
@@ -277,8 +277,8 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     missing).
     """
     from reachlab import stats
-    from reachlab.study import reproduction
     from reachlab.body.model import build_body
+    from reachlab.study import reproduction
 
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"

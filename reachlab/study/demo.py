@@ -33,12 +33,12 @@ class DemoResult:
 def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0, jobs: int = 2,
              on_stage=None) -> DemoResult:
     """Run the demo study in ``workspace``; ``on_stage(name, seconds)`` is called after each stage."""
-    from reachlab.study.compare import CompareSettings, run_comparison
-    from reachlab.simulation.settings import SimulationSettings
     from reachlab.ingest import ingest
+    from reachlab.simulation.settings import SimulationSettings
+    from reachlab.study.compare import CompareSettings, run_comparison
     from reachlab.study.publish import build_study_report
-    from reachlab.synth import synth_cohort
     from reachlab.study.workspace import init_workspace
+    from reachlab.synth import synth_cohort
 
     ws = init_workspace(workspace, exist_ok=True)
     raw, processed, reports = ws / "data" / "raw" / "synthetic", ws / "data" / "processed", ws / "reports"

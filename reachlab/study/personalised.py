@@ -16,13 +16,11 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from reachlab.body.targets import TARGETS
 from reachlab.errors import ParameterError
+from reachlab.vocabulary import PAPER_METRICS, TARGETS
 
-METRICS = ("com_ap_mm", "com_ml_mm", "total_energy_J")
 
-
-def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics=METRICS, alpha: float = 0.05,
+def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics=PAPER_METRICS, alpha: float = 0.05,
                  correction: str = "none") -> pd.DataFrame:
     """Paired tests of each subject's simulation against their own mean (see module docstring)."""
     from reachlab.stats import adjust_pvalues, paired_ttest
@@ -63,9 +61,9 @@ def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, 
     from reachlab.body.anthropometry import Subject
     from reachlab.body.model import build_body
     from reachlab.body.targets import target_position
+    from reachlab.stats import compare_curves
     from reachlab.study.compare import CURVES, experimental_trials_by_subject
     from reachlab.trajectory.curves import experiment_summary, simulation_curve
-    from reachlab.stats import compare_curves
 
     curves = curves or CURVES
     trials = experimental_trials_by_subject(processed_dir)
@@ -97,11 +95,11 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
     Each subject starts from their own mean measured onset posture when
     ``settings.initial_posture`` is ``auto`` (see :func:`reachlab.study.sweep.subject_postures`).
     """
-    from reachlab.study.compare import strategies
     from reachlab.ingest import load_subject_means
     from reachlab.io.subjects import read_subjects
     from reachlab.simulation.settings import SimulationSettings
     from reachlab.stats import write_table
+    from reachlab.study.compare import strategies
     from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
 
     settings = settings or SimulationSettings()

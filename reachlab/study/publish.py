@@ -15,9 +15,10 @@ from pathlib import Path
 
 import pandas as pd
 
-from reachlab.body.targets import TARGETS, target_position
-from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
+from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
 
 def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
@@ -119,7 +120,7 @@ def methods_config(settings, result, processed, body) -> dict:
         "savgol_filter_and_events": {k: ingest_cfg[k] for k in ("window", "order", "speed_threshold",
                                                                  "peak_fraction", "leg", "static_s")
                                      if k in ingest_cfg} or "no ingested data",
-        "costs": ["error", "power", "com", "power+com", *settings.costs, "jerk"],
+        "costs": [*PAPER_STRATEGIES, *settings.costs, JERK],
         "lambda0": {"setting": "rule (1/J of min Error)" if o.lambda0 in ("rule", "auto") else o.lambda0, **lam},
         "optimiser": {"method": _method_text(o), "jacobian": o.jacobian, "formulation": o.formulation,
                       "damping": o.damping, "polynomial_order": o.order, "quadrature_nodes": o.n_nodes,

@@ -22,15 +22,15 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from reachlab.body.targets import TARGETS, movement_duration_s, target_position
+from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.runner import metrics_table, starts_table, succeeded
 from reachlab.stats.claims import paper_claims
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
+from reachlab.vocabulary import TABLE_METRICS, TARGETS
 
-TABLE_METRICS = ("total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J")
 #: trajectory columns the claims need (C7: hand speed profile and path)
 CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
 

@@ -24,13 +24,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from reachlab.study.compare import initial_postures
 from reachlab.errors import ParameterError
 from reachlab.io.atomic import write_parquet
 from reachlab.simulation.plugins import resolve_cost
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.runner import RunSpec, run_specs, with_starts
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS
+from reachlab.study.compare import initial_postures
 
 SWEEP_FILE = "sweep.parquet"
 

@@ -11,8 +11,8 @@ CONFIG_FILE = "reachlab.toml"
 
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
     """Create a study workspace; an existing ``reachlab.toml`` is never overwritten."""
-    from reachlab.study.config import default_toml
     from reachlab.io.atomic import write_text
+    from reachlab.study.config import default_toml
 
     ws = Path(directory)
     if ws.exists() and not ws.is_dir():

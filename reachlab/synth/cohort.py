@@ -23,15 +23,16 @@ import pandas as pd
 
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
-from reachlab.body.targets import TARGETS, movement_duration_s
+from reachlab.body.targets import movement_duration_s
 from reachlab.errors import ParameterError
 from reachlab.io import atomic, write_sensor_trial, write_subjects
 from reachlab.io.sensor_trial import OPTIONAL_SENSORS, REQUIRED_SENSORS
-from reachlab.units import deg_to_rad
 from reachlab.synth.motion import draw_timing, trial_motion
 from reachlab.synth.posture import reach_posture
 from reachlab.synth.sensors import draw_mounting, sensor_fields
 from reachlab.synth.truth import true_events, true_hand_speed, truth_table, write_truth
+from reachlab.units import deg_to_rad
+from reachlab.vocabulary import TARGETS
 
 PAPER_SAMPLE = {"n_male": 7, "n_female": 8, "age_yr": (22.93, 1.79), "mass_kg": (68.59, 10.69),
                 "height_m": (1.6912, 0.0774)}

@@ -21,8 +21,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import least_squares
 
-from reachlab.body.targets import TRUNK_FLEXION_DEG, target_position
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
+from reachlab.body.targets import TRUNK_FLEXION_DEG, target_position
 from reachlab.units import deg_to_rad
 
 IK_DOFS = ("ankle_flex", "knee_flex", "hip_flex", "lumbar_flex", "thoracic_flex", "lumbar_rot",

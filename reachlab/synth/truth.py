@@ -26,11 +26,11 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from reachlab.body.joints import DOF_NAMES
 from reachlab.body.forward_kinematics import landmark_positions
 from reachlab.errors import FileFormatError
-from reachlab.signals.events import detect_events
 from reachlab.io import atomic
+from reachlab.signals.events import detect_events
+from reachlab.vocabulary import DOF_NAMES
 
 META_KEY = b"reachlab_truth"
 

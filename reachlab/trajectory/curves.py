@@ -26,8 +26,8 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
-from reachlab.stats.agreement import time_normalise
 from reachlab.figures.inputs import finite_columns, landmark_names, xyz_columns
+from reachlab.stats.agreement import time_normalise
 
 QUANTITIES = ("hand_dist", "hand_speed", "hand_acc", "hand_jerk", "hand_acc_mag", "hand_jerk_mag",
               "hand_pos", "com_disp", "total_power")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from reachlab.body.joints import DOF_NAMES
+from reachlab.vocabulary import DOF_NAMES
 
 XYZ = ("x", "y", "z")
 

@@ -1,0 +1,80 @@
+"""Settings of ``reachlab ingest`` (section ``[ingest]`` of ``reachlab.toml``): :class:`IngestConfig`.
+
+Every field carries a one-line ``doc`` (:func:`reachlab.fields.doc_field`), which ``reachlab init``
+renders as a comment.
+
+Units
+-----
+Each field's unit is in its name or its doc (s, samples, fraction of peak speed).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from reachlab.errors import ParameterError
+from reachlab.fields import doc_field
+from reachlab.vocabulary import TARGET_PLANES
+
+LEGS = ("mean", "right", "left")
+
+
+_f = doc_field
+
+
+@dataclass(frozen=True)
+class IngestConfig:
+    """Settings of ``reachlab ingest`` (section ``[ingest]``); see :data:`FIELD_DOCS`."""
+
+    window: int = _f(61, "Savitzky-Golay window length, samples (odd; the paper's 61 points at 120 Hz)")
+    order: int = _f(4, "Savitzky-Golay polynomial order (3..window-1; the paper's 4th order)")
+    static_s: float = _f(0.5, "duration of quiet standing at the start of each trial used for the "
+                              "sensor-mounting calibration, s")
+    static_file: str | None = _f(None, "static-trial file (relative to the input directory, '{subject}' "
+                                       "is replaced by the subject id) used for calibration instead of "
+                                       "the first static_s of each trial; unset = first static_s",
+                                 example="{subject}_static.txt")
+    leg: str = _f("mean", "which leg drives the one-leg model: 'mean' of left and right angles, "
+                          "'right' or 'left'")
+    speed_threshold: float = _f(0.05, "onset/contact threshold as a fraction of the reach's peak hand speed")
+    peak_fraction: float = _f(0.5, "the reach's peak is the first local maximum of hand speed above this "
+                                   "fraction of the trial's maximum speed (so the return is not taken)")
+    max_gap_samples: int = _f(6, "longest run of missing samples repaired by linear interpolation, samples")
+    min_samples: int = _f(61, "shortest acceptable trial, samples")
+    pattern: str = _f("*.txt", "glob pattern of the sensor-trial files in the input directory")
+    subjects_file: str = _f("subjects.csv", "subjects table in the input directory")
+    end_effector: str = _f("r_fingertip", "hand landmark: r_fingertip, r_met3 or r_wrist_jc")
+    target_plane: str = _f("protocol", "target plane of the hand-to-target distance: 'protocol' (the right hand "
+                                       "in the protocol posture) or 'midsagittal' (projected to y = 0)")
+
+    def __post_init__(self):
+        _check_int(self, "window", 3)
+        _check_int(self, "order", 3)
+        _check_int(self, "max_gap_samples", 0)
+        _check_int(self, "min_samples", 2)
+        if self.window % 2 == 0:
+            raise ParameterError(f"ingest.window: expected an odd number of samples, got {self.window}")
+        if self.order >= self.window:
+            raise ParameterError(f"ingest.order: expected < window ({self.window}), got {self.order}")
+        for name, lo, hi in (("static_s", 0.0, None), ("speed_threshold", 0.0, 1.0), ("peak_fraction", 0.0, 1.0)):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not (v > lo and (hi is None or v < hi)):
+                rng = f"in ({lo}, {hi})" if hi is not None else f"> {lo}"
+                raise ParameterError(f"ingest.{name}: expected a number {rng}, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        if self.leg not in LEGS:
+            raise ParameterError(f"ingest.leg: expected one of {LEGS}, got {self.leg!r}")
+        if self.static_file == "":
+            object.__setattr__(self, "static_file", None)
+        for name in ("static_file", "pattern", "subjects_file", "end_effector", "target_plane"):
+            v = getattr(self, name)
+            if v is not None and not isinstance(v, str):
+                raise ParameterError(f"ingest.{name}: expected a string, got {v!r}")
+        if self.target_plane not in TARGET_PLANES:
+            raise ParameterError(f"ingest.target_plane: expected one of {', '.join(TARGET_PLANES)}, "
+                                 f"got {self.target_plane!r}")
+
+
+def _check_int(cfg, name: str, lo: int) -> None:
+    v = getattr(cfg, name)
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise ParameterError(f"ingest.{name}: expected an integer >= {lo}, got {v!r}")

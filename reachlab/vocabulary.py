@@ -1,0 +1,68 @@
+"""The shared vocabulary: targets, degrees of freedom, strategies, metric names and their labels.
+
+Every module that needs one of these names imports it from here; nothing else defines them.
+Names are plain strings (they appear as-is in files, tables and on the command line); labels are
+what a reader sees in tables, figures and console output.
+
+Units
+-----
+Metric names carry their unit as a suffix (``_mm``, ``_J``, ``_J2``, ``_m2``, ``_s``, ``_m_s``).
+"""
+from __future__ import annotations
+
+from types import MappingProxyType
+
+# -- targets ---------------------------------------------------------------------------------------
+#: the paper's three targets, in the order of its tables
+TARGETS: tuple[str, ...] = ("high", "middle", "low")
+#: where a target lies: ``protocol`` (the right hand in the protocol posture) or ``midsagittal``
+#: (that point projected to y = 0)
+TARGET_PLANES: tuple[str, ...] = ("protocol", "midsagittal")
+
+# -- degrees of freedom (docs/CONTRACTS.md) ----------------------------------------------------------
+JOINTS: tuple[str, ...] = (
+    "ankle", "knee", "hip", "lumbar", "thoracic", "cervical",
+    "r_shoulder", "r_elbow", "r_wrist", "l_shoulder", "l_elbow", "l_wrist",
+)
+#: flexion/extension, ab/adduction, internal/external rotation (the ISB order)
+AXES: tuple[str, ...] = ("flex", "abd", "rot")
+#: the 36 DoF, joint by joint, ``<joint>_<axis>``
+DOF_NAMES: tuple[str, ...] = tuple(f"{j}_{a}" for j in JOINTS for a in AXES)
+N_DOF = len(DOF_NAMES)
+
+# -- strategies -------------------------------------------------------------------------------------
+#: the paper's four strategies → the physiological cost terms each adds to the final hand error
+STRATEGY_TERMS = MappingProxyType({"error": (), "power": ("power",), "com": ("com",),
+                                   "power+com": ("power", "com")})
+PAPER_STRATEGIES: tuple[str, ...] = tuple(STRATEGY_TERMS)
+#: the cost name of the minimum-jerk reference trajectory (closed form, no optimisation)
+JERK = "jerk"
+#: the four strategies and min jerk: what ``--cost all`` runs
+PAPER_COSTS: tuple[str, ...] = (*PAPER_STRATEGIES, JERK)
+#: key of the experimental data beside the strategies (figure styles, legends)
+EXPERIMENT = "experiment"
+STRATEGY_LABELS = MappingProxyType({
+    EXPERIMENT: "Experiment", "error": "min Error", "power": "min Power", "com": "min COM",
+    "power+com": "min Power+COM", JERK: "min Jerk",
+})
+#: one- or two-letter abbreviations (claims evidence)
+STRATEGY_ABBREVIATIONS = MappingProxyType({"error": "E", "power": "P", "com": "C", "power+com": "P+C"})
+
+# -- metrics ----------------------------------------------------------------------------------------
+#: per-movement metrics, the same for trials and simulations (``reachlab.signals.metrics``)
+METRIC_NAMES: tuple[str, ...] = (
+    "movement_time_s", "final_error_mm", "total_power_sq_J2", "final_com_sq_m2",
+    "com_ap_mm", "com_ml_mm", "total_energy_J", "peak_hand_speed_m_s",
+)
+#: the quantities the paper tests against its experiment (Tables 3 and 4)
+PAPER_METRICS: tuple[str, ...] = ("com_ap_mm", "com_ml_mm", "total_energy_J")
+#: every simulated quantity of Tables 2–4
+TABLE_METRICS: tuple[str, ...] = ("total_power_sq_J2", "final_com_sq_m2", *PAPER_METRICS)
+#: metric → label with unit (console output, figures)
+METRIC_LABELS = MappingProxyType({
+    "com_ap_mm": "final COM AP (mm)", "com_ml_mm": "final COM ML (mm)", "total_energy_J": "total energy (J)",
+})
+#: metric → the row heading of the paper's Tables 3 and 4
+MEASURE_LABELS = MappingProxyType({
+    "com_ap_mm": "Anterior-posterior", "com_ml_mm": "Mediolateral", "total_energy_J": "Total energy",
+})
