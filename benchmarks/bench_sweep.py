@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from reachlab.body.targets import TARGETS
+from reachlab.vocabulary import TARGETS
 from reachlab.study.sweep import run_sweep, sweep_specs
 from reachlab.synth.cohort import draw_subjects
 

@@ -1,7 +1,8 @@
 import numpy as np
 import pytest
 
-from reachlab.signals.metrics import METRIC_NAMES, movement_metrics
+from reachlab.signals.metrics import movement_metrics
+from reachlab.vocabulary import METRIC_NAMES
 
 
 def test_known_answers():

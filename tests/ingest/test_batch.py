@@ -10,12 +10,13 @@ import pandas as pd
 import pytest
 
 import reachlab
-from reachlab.body.joints import DOF_NAMES
-from reachlab.study.config import Config, IngestConfig
+from reachlab.vocabulary import DOF_NAMES
+from reachlab.study.config import Config
+from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
 from reachlab.ingest import (ingest, load_subject_means, load_target_summary, load_trajectory, load_trials,
                              mean_initial_posture)
-from reachlab.signals.metrics import METRIC_NAMES
+from reachlab.vocabulary import METRIC_NAMES
 
 from .badfiles import BAD, make_bad
 

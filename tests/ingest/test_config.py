@@ -6,7 +6,8 @@ import tomllib
 
 import pytest
 
-from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, IngestConfig, default_toml, load_config
+from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, default_toml, load_config
+from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.study.config import IngestConfig
+from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ReachlabError
 from reachlab.signals.events import detect_events
 from reachlab.ingest import hand_kinematics, process_trial, smooth_angles, trial_id

@@ -21,8 +21,8 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.body.joints import DOF_NAMES
-from reachlab.study.config import IngestConfig
+from reachlab.vocabulary import DOF_NAMES
+from reachlab.ingest.settings import IngestConfig
 from reachlab.ingest import process_trial
 from reachlab.io import lookup_subject, read_sensor_trial, read_subjects
 from reachlab.signals.metrics import movement_metrics

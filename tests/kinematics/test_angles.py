@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from reachlab.body.joints import DOF_NAMES
+from reachlab.vocabulary import DOF_NAMES
 from reachlab.errors import InputShapeError, ParameterError
 from reachlab.kinematics import (Calibration, calibrate, joint_angles, joint_angles_from_segments,
                                  mean_rotation, static_window)

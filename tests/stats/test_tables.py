@@ -57,7 +57,7 @@ def test_write_table_round_trip(tmp_path, paper_sim, comparisons):
     md, tex = paths["md"].read_text(), paths["tex"].read_text()
     for text in t3["high_display"]:
         assert text in md
-    assert "49.1 (ns)" in tex and r"58.7$\pm$17.9" in tex and r"min Power \& COM" in tex
+    assert "49.1 (ns)" in tex and r"58.7$\pm$17.9" in tex and "min Power+COM" in tex
     assert r"\toprule" in tex and r"\bottomrule" in tex
 
 
@@ -92,7 +92,7 @@ def test_formatters():
 
 def test_ranking_table(comparisons, tmp_path):
     rt = ranking_table(comparisons)
-    assert rt.iloc[0]["strategy"] == "min Power & COM" and rt.iloc[0]["ns_display"] == "9/9"
+    assert rt.iloc[0]["strategy"] == "min Power+COM" and rt.iloc[0]["ns_display"] == "9/9"
     paths = write_table(rt, tmp_path, "ranking")
     assert "n_ns" in paths["md"].read_text()  # definition in caption
 
