@@ -10,18 +10,18 @@ Public API::
     res = rl.simulate(body, target="high", cost="power+com")
     rl.stats.one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
 """
+from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import Body, build_body
 from reachlab.body.targets import movement_duration_s, target_position
-from reachlab.dynamics.inverse import InverseDynamicsResult, differentiate, inverse_dynamics
+from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
 from reachlab.errors import ReachlabError
+from reachlab.signals.smoothing import differentiate
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import SimulationResult, simulate
 from reachlab.vocabulary import DOF_NAMES, JOINTS, TARGETS
 
-__version__ = "0.1.0"
-
-_LAZY = ("stats", "ingest", "figures", "report", "synth", "comparison", "sweep")
+_LAZY = ("stats", "ingest", "figures", "report", "synth", "study")
 
 
 def __getattr__(name):  # rl.stats, rl.ingest … imported on first use (keeps `import reachlab` light)

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from reachlab.errors import ParameterError
+
 DEG_PER_RAD = 180.0 / np.pi
 RAD_PER_DEG = np.pi / 180.0
 MM_PER_M = 1000.0
@@ -39,8 +41,6 @@ def mm_to_m(x):
 
 def length_factor(unit: str) -> float:
     """Factor converting ``unit`` (m, cm, mm) to metres."""
-    from reachlab.errors import ParameterError
-
     try:
         return _LENGTH_TO_M[unit.strip().lower()]
     except KeyError:
@@ -49,8 +49,6 @@ def length_factor(unit: str) -> float:
 
 def angle_factor(unit: str) -> float:
     """Factor converting ``unit`` (deg, rad) to radians."""
-    from reachlab.errors import ParameterError
-
     try:
         return _ANGLE_TO_RAD[unit.strip().lower()]
     except KeyError:

@@ -5,7 +5,7 @@ import pytest
 
 import reachlab as rl
 from reachlab.study.compare import CLAIM_VARIANTS, CompareSettings, run_comparison
-from reachlab.study.reproduction import claims_matrix
+from reachlab.stats.claims import claims_matrix
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.stats.claims import CLAIM_IDS

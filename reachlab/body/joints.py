@@ -16,6 +16,7 @@ from importlib import resources
 import numpy as np
 import pandas as pd
 
+from reachlab.errors import ParameterError
 from reachlab.units import DEG_PER_RAD, RAD_PER_DEG
 from reachlab.vocabulary import DOF_NAMES
 
@@ -26,8 +27,6 @@ LEG_JOINTS: tuple[str, ...] = ("ankle", "knee", "hip")
 
 def dof_index(name: str) -> int:
     """Index of DoF ``name`` in :data:`DOF_NAMES`."""
-    from reachlab.errors import ParameterError
-
     try:
         return DOF_NAMES.index(name)
     except ValueError:

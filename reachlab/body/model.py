@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
+from reachlab.body import pinocchio_backend as backend
 from reachlab.body.anthropometry import Subject
 from reachlab.body.geometry import END_EFFECTORS, SEGMENT_ENDPOINTS, SEGMENTS, SegmentSpec, build_segments
 from reachlab.body.joints import limits_rad, viscoelastic
@@ -126,8 +127,6 @@ def build_body(subject: Subject, /, *, end_effector: str = "r_fingertip",
         finger, de Leva WJC–DAC3), ``"r_met3"`` (third metacarpale) or ``"r_wrist_jc"``.
     gravity_m_s2 : gravity magnitude along −z (9.81).
     """
-    from reachlab.body import pinocchio_backend as backend
-
     if not isinstance(subject, Subject):
         raise ParameterError(f"subject: expected a reachlab.Subject, got {type(subject).__name__}")
     if end_effector not in END_EFFECTORS:

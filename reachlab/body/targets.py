@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from reachlab.body.forward_kinematics import landmark_positions
 from reachlab.errors import ParameterError
 from reachlab.units import deg_to_rad
 from reachlab.vocabulary import TARGET_PLANES, TARGETS
@@ -52,8 +53,6 @@ def target_position(body, target: str, /, *, plane: str = "protocol") -> np.ndar
     ``plane``: ``"protocol"`` (the hand in the protocol posture, the default) or
     ``"midsagittal"`` (that point projected to y = 0).
     """
-    from reachlab.body.forward_kinematics import landmark_positions
-
     if plane not in TARGET_PLANES:
         raise ParameterError(f"plane: expected one of {', '.join(TARGET_PLANES)}, got {plane!r}")
     pos = landmark_positions(body, target_posture(body, target)[None], [body.end_effector])[0, 0]

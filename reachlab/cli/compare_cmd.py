@@ -83,7 +83,7 @@ def _personalised(settings, subjects, out, sim_dir, jobs):
 
 def print_reproduction(result) -> None:
     """The paper's claims under this configuration, and the spread over starts if measured."""
-    from reachlab.study.reproduction import held_text
+    from reachlab.stats.claims import held_text
 
     claims = result.tables.get("claims")
     if claims is not None and len(claims):

@@ -5,7 +5,7 @@ viscoelastic term V = Kθ + Bθ̇ (no external forces: the feet are the fixed ro
 
 Hand velocity, acceleration and jerk are *not* returned here: they are obtained by
 differentiating the sampled hand position — with the Savitzky-Golay derivative filter for
-experimental trials (:mod:`reachlab.signals.smoothing`) and with :func:`differentiate` (a short
+experimental trials and with :func:`reachlab.signals.smoothing.differentiate` (a short
 local-polynomial derivative on the fine 1 ms grid) for simulated trajectories.
 
 Units
@@ -88,32 +88,3 @@ def inverse_dynamics(body, q, qd, qdd, /, *, data=None) -> InverseDynamicsResult
     names = body.landmark_names
     hand = lm[:, names.index(body.end_effector)]
     return InverseDynamicsResult(tau, tau_passive, power, np.abs(power).sum(axis=1), com, hand, lm, names)
-
-
-#: local-polynomial differentiation on uniform grids (exact for polynomials of degree ≤ 6,
-#: edges included: scipy's ``mode="interp"`` fits the edge windows)
-DIFF_WINDOW, DIFF_ORDER = 15, 6
-
-
-def differentiate(x, /, *, dt: float, order: int = 1) -> np.ndarray:
-    """Time derivative of order 1–3 of a uniformly sampled signal ``(T, ...)``.
-
-    A 15-point, 6th-order Savitzky-Golay derivative (``mode="interp"``): exact for polynomials
-    up to degree 6 at every sample, edges included (repeated central differences lose ~60 % of a
-    third derivative at the edges).  Signals shorter than the window fall back to repeated
-    ``numpy.gradient``.
-    """
-    from scipy.signal import savgol_filter
-
-    from reachlab.errors import ParameterError
-
-    if order not in (1, 2, 3):
-        raise ParameterError(f"order: expected 1, 2 or 3, got {order!r}")
-    if not dt > 0:
-        raise ParameterError(f"dt: expected a positive time step in s, got {dt!r}")
-    y = np.asarray(x, dtype=float)
-    if y.shape[0] >= DIFF_WINDOW:
-        return savgol_filter(y, DIFF_WINDOW, DIFF_ORDER, deriv=order, delta=dt, axis=0, mode="interp")
-    for _ in range(order):
-        y = np.gradient(y, dt, axis=0, edge_order=2 if y.shape[0] > 2 else 1)
-    return y

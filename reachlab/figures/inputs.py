@@ -14,7 +14,7 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.stats.reference import ordered
-from reachlab.trajectory.schema import XYZ
+from reachlab.trajectory import curves
 from reachlab.vocabulary import TARGETS
 
 
@@ -157,13 +157,11 @@ class StudyCurves:
         -----
         Units: % for ``pct``, s for ``mean_duration_s``, the quantity's SI unit otherwise.
         """
-        from reachlab.trajectory.curves import experiment_summary
-
         pos = self.target_position(target) if target_position is None else np.asarray(target_position, float)
         key = ("summary", target, name, int(n_points), None if pos is None else tuple(float(v) for v in pos))
 
         def compute():
-            s = experiment_summary(self.trials(target), name, n_points=n_points, target_position=pos,
+            s = curves.experiment_summary(self.trials(target), name, n_points=n_points, target_position=pos,
                                    where=f"experiment[{target!r}]")
             for a in (s.pct, s.mean, s.se):
                 a.flags.writeable = False
@@ -179,39 +177,3 @@ class StudyCurves:
         if key not in memo:
             memo[key] = compute()
         return memo[key]
-
-
-def finite_columns(df: pd.DataFrame, cols) -> np.ndarray | None:
-    """Columns ``cols`` of ``df`` as a float ``(T, k)`` array, or None if one is missing or not all finite.
-
-    Each column is converted on its own (no DataFrame sub-selection), which is much cheaper
-    than ``df[cols]`` on wide trajectory tables.
-    """
-    columns = df.columns
-    if not all(c in columns for c in cols):
-        return None
-    arrays = []
-    for c in cols:
-        a = df[c].to_numpy(dtype=float)
-        if not np.isfinite(a).all():
-            return None
-        arrays.append(a)
-    return np.column_stack(arrays) if arrays else np.empty((len(df), 0))
-
-
-def has_columns(df: pd.DataFrame, cols) -> bool:
-    """Whether every column of ``cols`` is present and entirely finite."""
-    columns = df.columns
-    return all(c in columns for c in cols) and all(np.isfinite(df[c].to_numpy(dtype=float)).all() for c in cols)
-
-
-def xyz_columns(name: str, unit: str = "m") -> list[str]:
-    """``hand`` → ``hand_x_m``…; ``hand_v`` with ``m_s`` → ``hand_vx_m_s``…; landmarks ``lm_<n>``."""
-    sep = "" if name.endswith(("_v", "_a", "_j")) else "_"
-    return [f"{name}{sep}{a}_{unit}" for a in XYZ]
-
-
-def landmark_names(df: pd.DataFrame) -> list[str]:
-    """Landmark names present as ``lm_<name>_{x,y,z}_m`` columns of a table."""
-    names = [c[3:-4] for c in df.columns if c.startswith("lm_") and c.endswith("_x_m")]
-    return [n for n in names if all(f"lm_{n}_{a}_m" in df.columns for a in XYZ)]

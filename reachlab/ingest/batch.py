@@ -25,7 +25,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
-from reachlab import __version__
+from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.errors import ParameterError, ReachlabError

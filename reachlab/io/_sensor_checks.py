@@ -12,6 +12,8 @@ import numpy as np
 
 from reachlab.errors import FileFormatError, InputShapeError, ParameterError, check_finite_array
 from reachlab.io._text import rows_text
+from reachlab.io.sensor_format import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS
+from reachlab.vocabulary import TARGETS
 
 #: With ``angle_unit: deg``, if every angle cell satisfies |value| <= this (and some
 #: column varies) the file is taken to hold radians.  Recorded angles in radians lie in
@@ -101,8 +103,6 @@ def check_angle_unit(path, data: np.ndarray, columns, unit: str, *, row: int) ->
 
 def validate_trial_fields(trial) -> dict:
     """Check a :class:`SensorTrial`'s fields; return normalised (read-only) values."""
-    from reachlab.io.sensor_trial import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS
-    from reachlab.vocabulary import TARGETS
 
     if not isinstance(trial.subject, str) or not trial.subject.strip() or "\n" in trial.subject:
         raise ParameterError(f"subject: expected a non-empty one-line string, got {trial.subject!r}")

@@ -18,6 +18,7 @@ import pandas as pd
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines, split_fields, table_rows
 from reachlab.units import deg_to_rad
+from reachlab.vocabulary import DOF_NAMES
 
 #: Column names treated as translations (never converted from degrees): OpenSim's
 #: ``*_tx/_ty/_tz`` coordinates and anything containing ``trans`` (e.g. ``box_transX``).
@@ -105,8 +106,6 @@ class MotionFile:
 
 
 def _dof_names() -> list[str]:
-    from reachlab.vocabulary import DOF_NAMES
-
     return list(DOF_NAMES)
 
 

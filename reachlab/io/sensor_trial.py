@@ -15,36 +15,26 @@ import numpy as np
 
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
-from reachlab.io._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps
+from reachlab.io._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps, validate_trial_fields
 from reachlab.io._text import detect_delimiter, emit, parse_number, parse_table, read_lines, split_fields
+from reachlab.io.sensor_format import (
+    ANGLE_UNITS,
+    EULER_SEQUENCES,
+    FIXED_COLUMNS,
+    FORMAT_VERSION,
+    OPTIONAL_SENSORS,
+    POSITION_UNITS,
+    REQUIRED_KEYS,
+    REQUIRED_SENSORS,
+    SENSORS,
+    TRANSMITTER_CONVENTIONS,
+    sensor_columns,
+)
 from reachlab.units import angle_factor, length_factor
 from reachlab.vocabulary import TARGETS
 
-FORMAT_VERSION = "reachlab-sensor-trial 1"
-REQUIRED_SENSORS = ("r_shank", "l_shank", "r_thigh", "l_thigh", "r_upper_arm", "l_upper_arm",
-                    "r_forearm", "l_forearm", "t1", "l1", "sacrum")
-OPTIONAL_SENSORS = ("head", "r_hand", "l_hand")
-SENSORS = REQUIRED_SENSORS + OPTIONAL_SENSORS
-ANGLE_FIELDS = ("azimuth", "elevation", "roll")
-POSITION_FIELDS = ("x", "y", "z")
-ANGLE_UNITS = ("deg", "rad")
-POSITION_UNITS = ("m", "cm", "mm")
-EULER_SEQUENCES = ("ZYX",)
-#: Named transmitter frames → rotation taking transmitter coordinates to world (x ant, y left, z up).
-TRANSMITTER_CONVENTIONS = {
-    "x_anterior_y_left_z_up": np.eye(3),
-    "x_anterior_y_right_z_down": np.diag([1.0, -1.0, -1.0]),
-}
-REQUIRED_KEYS = ("format_version", "subject", "target", "trial", "rate_hz", "angle_unit",
-                 "position_unit", "euler_sequence", "transmitter_to_world")
-FIXED_COLUMNS = ("Sample #", "time")
 _EXPECTED = f"a '# format_version: {FORMAT_VERSION}' preamble, a header row and samples"
 _META_KEY = re.compile(r"^[a-z_][a-z0-9_.\-]*$")
-
-
-def sensor_columns(sensor: str) -> tuple[str, ...]:
-    """The six column names of ``sensor``: angles (azimuth, elevation, roll) then x, y, z."""
-    return tuple(f"{sensor}_{f}" for f in ANGLE_FIELDS + POSITION_FIELDS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -94,8 +84,6 @@ class SensorTrial:
     warnings: tuple[str, ...] = ()
 
     def __post_init__(self):
-        from reachlab.io._sensor_checks import validate_trial_fields
-
         for name, value in validate_trial_fields(self).items():
             object.__setattr__(self, name, value)
 

@@ -25,6 +25,7 @@ from reachlab.report.methods import methods_blocks
 from reachlab.report.pages import A4_IN, ALERT, MARGIN_PT, Flow, Page, render_page, table_layout
 from reachlab.report.provenance import flatten
 from reachlab.report.tabletext import text_table
+from reachlab.stats.claims import claims_matrix, held_text
 from reachlab.units import RAD_PER_DEG
 
 DEFAULT_PATH = Path("reports") / "reachlab-report.pdf"
@@ -141,8 +142,6 @@ def _table_flow(section: str, df: pd.DataFrame | None, *, caption: str | None = 
 
 def _claims_flow(section: str, df: pd.DataFrame | None) -> Flow:
     """The paper's claims: held per variant, then this configuration's evidence and the reasons."""
-    from reachlab.study.reproduction import claims_matrix, held_text
-
     if df is None:
         return _table_flow(section, None)
     flow = Flow(section, landscape=True)

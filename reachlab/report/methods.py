@@ -10,8 +10,11 @@ As the configuration keys say (e.g. ``window_s`` s, ``mass_kg`` kg).
 """
 from __future__ import annotations
 
+from reachlab.body.geometry import SEGMENTS
 from reachlab.errors import ParameterError
+from reachlab.figures.style import strategy_label
 from reachlab.report.provenance import flatten
+from reachlab.vocabulary import N_DOF
 
 #: topic title -> key fragments (case-insensitive) that select top-level configuration keys.
 TOPICS = {
@@ -40,8 +43,6 @@ def _topic(key: str) -> str:
 
 
 def _costs_sentence(config: dict) -> str | None:
-    from reachlab.figures.style import strategy_label
-
     for key, value in config.items():
         if _topic(key) != "Cost functions":
             continue
@@ -60,8 +61,6 @@ def methods_blocks(config: dict, /) -> list[tuple[str, str]]:
     """
     if not isinstance(config, dict):
         raise ParameterError(f"config: expected a dict, got {type(config).__name__}")
-    from reachlab.body.geometry import SEGMENTS
-    from reachlab.vocabulary import N_DOF
 
     blocks = [("text", INTRO.format(n_seg=len(SEGMENTS), n_dof=N_DOF))]
     costs = _costs_sentence(config)

@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import trapezoid
 
+from reachlab.signals.smoothing import gradient
 from reachlab.units import MM_PER_M
 
 
@@ -40,7 +41,7 @@ def movement_metrics(time_s, power, com, hand, target, /, *, onset: int = 0, con
     hand : (T, 3) end-effector position, m.
     target : (3,) target position, m.
     onset, contact : sample indices (contact defaults to the last sample).
-    hand_speed : (T,) hand speed, m/s (default: from central differences of ``hand``).
+    hand_speed : (T,) hand speed, m/s (default: :func:`~reachlab.signals.smoothing.gradient` of ``hand``).
     """
     t = np.asarray(time_s, dtype=float)
     contact = t.size - 1 if contact is None else int(contact)
@@ -48,7 +49,7 @@ def movement_metrics(time_s, power, com, hand, target, /, *, onset: int = 0, con
     p = np.asarray(power, dtype=float)[sl]
     d_com = np.asarray(com, dtype=float)[contact] - np.asarray(com, dtype=float)[onset]
     if hand_speed is None:
-        hand_speed = np.linalg.norm(np.gradient(np.asarray(hand, dtype=float), t, axis=0), axis=1)
+        hand_speed = np.linalg.norm(gradient(hand, t), axis=1)
     err = np.asarray(hand, dtype=float)[contact] - np.asarray(target, dtype=float)
     return {
         "movement_time_s": float(t[contact] - t[onset]),

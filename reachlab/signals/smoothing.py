@@ -1,4 +1,11 @@
-"""Savitzky-Golay smoothing and differentiation of sampled signals (the paper's 61-point, 4th order).
+"""Smoothing and differentiation of sampled signals — the one place time derivatives are taken.
+
+* :func:`savgol` / :func:`savgol_derivatives`: the paper's Savitzky-Golay filter (61 points, 4th
+  order at 120 Hz) for experimental trials;
+* :func:`differentiate`: a short (15-point, 6th-order) Savitzky-Golay derivative for the fine
+  1 ms grid of simulations, exact for polynomials of degree ≤ 6;
+* :func:`gradient`: central differences, for tables whose derivative columns are missing and
+  signals shorter than a filter window.
 
 The filter fits a polynomial of degree ``order`` to each ``window``-sample neighbourhood (least
 squares) and returns its value or derivative at the centre; near the ends the polynomial fitted
@@ -12,7 +19,6 @@ Signals in any unit ``u``; derivative ``k`` comes out in ``u / s**k`` (``delta =
 from __future__ import annotations
 
 import numpy as np
-from scipy.signal import savgol_filter
 
 from reachlab.errors import InputShapeError, ParameterError
 
@@ -63,6 +69,8 @@ def savgol(x, /, *, window: int = 61, order: int = 4, deriv: int = 0, rate_hz: f
     if a.ndim == 0:
         raise InputShapeError(f"x: expected an array with a time axis, got a scalar {x!r}")
     _check(a.shape[0], window, order, deriv, float(rate_hz), source)
+    from scipy.signal import savgol_filter  # scipy.signal takes ~0.8 s to import: only when filtering
+
     return savgol_filter(a, int(window), int(order), deriv=int(deriv), delta=1.0 / float(rate_hz),
                          axis=0, mode="interp")
 
@@ -77,3 +85,48 @@ def savgol_derivatives(x, /, *, window: int = 61, order: int = 4, rate_hz: float
     """
     return tuple(savgol(x, window=window, order=order, deriv=k, rate_hz=rate_hz, source=source)
                  for k in range(n + 1))
+
+
+#: local-polynomial differentiation on uniform grids (exact for polynomials of degree ≤ 6,
+#: edges included: scipy's ``mode="interp"`` fits the edge windows)
+DIFF_WINDOW, DIFF_ORDER = 15, 6
+
+
+def differentiate(x, /, *, dt: float, order: int = 1) -> np.ndarray:
+    """Time derivative of order 1–3 of a uniformly sampled signal ``(T, ...)``.
+
+    A 15-point, 6th-order Savitzky-Golay derivative (``mode="interp"``): exact for polynomials
+    up to degree 6 at every sample, edges included (repeated central differences lose ~60 % of a
+    third derivative at the edges).  Signals shorter than the window fall back to repeated
+    :func:`gradient`.
+
+    Units
+    -----
+    ``x`` in ``u``, ``dt`` in s → ``u / s**order``.
+    """
+    if order not in (1, 2, 3):
+        raise ParameterError(f"order: expected 1, 2 or 3, got {order!r}")
+    if not dt > 0:
+        raise ParameterError(f"dt: expected a positive time step in s, got {dt!r}")
+    y = np.asarray(x, dtype=float)
+    if y.shape[0] >= DIFF_WINDOW:
+        from scipy.signal import savgol_filter  # scipy.signal takes ~0.8 s to import: only when filtering
+
+        return savgol_filter(y, DIFF_WINDOW, DIFF_ORDER, deriv=order, delta=dt, axis=0, mode="interp")
+    for _ in range(order):
+        y = gradient(y, dt)
+    return y
+
+
+def gradient(x, spacing, /) -> np.ndarray:
+    """First time derivative by central differences along axis 0 (second order one-sided at the ends).
+
+    ``spacing``: the sample step (s) or the ``(T,)`` sample times (s).  Two-sample signals use
+    first-order differences.
+
+    Units
+    -----
+    ``x`` in ``u`` → ``u / s``.
+    """
+    y = np.asarray(x, dtype=float)
+    return np.gradient(y, spacing, axis=0, edge_order=2 if y.shape[0] > 2 else 1)

@@ -19,8 +19,9 @@ import numpy as np
 import pandas as pd
 
 from reachlab.body.forward_kinematics import landmark_positions
-from reachlab.dynamics.inverse import differentiate, inverse_dynamics
+from reachlab.dynamics.inverse import inverse_dynamics
 from reachlab.signals.metrics import movement_metrics
+from reachlab.signals.smoothing import differentiate
 from reachlab.simulation.constrained import STOP_REASONS as CONSTRAINED_STOPS
 from reachlab.simulation.controller import S_COEFFS
 from reachlab.simulation.optimiser import STOP_REASONS as LM_STOPS

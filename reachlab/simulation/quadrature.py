@@ -16,6 +16,8 @@ from functools import cached_property
 
 import numpy as np
 
+from reachlab.signals.smoothing import differentiate
+
 
 @dataclass(frozen=True, eq=False)
 class Grid:
@@ -37,8 +39,6 @@ class Grid:
         operator as :func:`reachlab.differentiate` (so reported and optimised values agree).
         """
         if self.kind == "uniform":
-            from reachlab.dynamics.inverse import differentiate
-
             return differentiate(np.eye(self.t.size), dt=self.t[1] - self.t[0], order=order)
         return np.linalg.matrix_power(differentiation_matrix(self.t), order)
 

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.io.atomic import write_parquet, write_text
@@ -55,8 +56,6 @@ class RunSpec:
 
     def key(self) -> str:
         """Content hash of everything that determines the run (the label does not count)."""
-        from reachlab import __version__
-
         d = {"mass_kg": self.mass_kg, "height_m": self.height_m, "sex": self.sex, "target": self.target,
              "cost": self.cost, "initial_posture": self.initial_posture, "start": self.start,
              "settings": self.settings.run_fields(self.start) if self.cost != "jerk" else

@@ -11,7 +11,8 @@ Each function documents its units; values are compared in the metric's unit
 """
 from __future__ import annotations
 
-from reachlab.stats.agreement import compare_curves, curve_agreement, spm1d_ttest, time_normalise
+from reachlab.signals.resample import time_normalise
+from reachlab.stats.agreement import compare_curves, curve_agreement, spm1d_ttest
 from reachlab.stats.claims import CLAIM_IDS, CLAIM_STATEMENTS, claims_summary, paper_claims
 from reachlab.stats.corrections import adjust_pvalues
 from reachlab.stats.paired import paired_ttest

@@ -464,3 +464,21 @@ def claims_summary(df: pd.DataFrame, /) -> str:
     if na:
         text += f"; not evaluable: {', '.join(map(str, na))}"
     return text
+
+
+def held_text(held) -> str:
+    """'held', 'NOT held' or 'n/a' (not evaluable) for a claim's ``held`` value."""
+    return "n/a" if held is pd.NA or held is None else ("held" if bool(held) else "NOT held")
+
+
+def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
+    """One row per claim, one column per variant (``formulation / plane``): held / NOT held / n/a."""
+    variants = list(dict.fromkeys(zip(claims["formulation"], claims["target_plane"])))
+    rows = []
+    for claim, g in claims.groupby("claim", sort=False):
+        row = {"Claim": claim, "Statement": g["statement"].iloc[0]}
+        for f, p in variants:
+            sel = g[(g["formulation"] == f) & (g["target_plane"] == p)]
+            row[f"{f} / {p}"] = held_text(sel["held"].iloc[0]) if len(sel) else ""
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -18,11 +18,18 @@ from pathlib import Path
 
 import pandas as pd
 
+from reachlab import stats
 from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
-from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, succeeded, with_starts
+from reachlab.ingest import load_trajectory, load_trials, mean_initial_posture
+from reachlab.io.atomic import write_text
+from reachlab.simulation.runner import RunSpec, load_cached, metrics_table, run_specs, succeeded, with_starts
 from reachlab.simulation.settings import FORMULATIONS, SimulationSettings
+from reachlab.stats import compare_curves
+from reachlab.study import reproduction
+from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
 from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
 
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")
@@ -92,7 +99,6 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
         spec = str(reference) if reference is not None and str(reference) != "paper" else "zero"
     if spec == "zero":
         return dict.fromkeys(targets)
-    from reachlab.ingest import mean_initial_posture
 
     return {t: tuple(float(v) for v in mean_initial_posture(Path(spec), target=t, subject=subject))
             for t in targets}
@@ -128,8 +134,6 @@ def claim_specs(settings: CompareSettings, *, postures=None) -> dict[tuple, list
 
 def experimental_trials_by_subject(processed_dir) -> dict[tuple, list[pd.DataFrame]]:
     """Per (subject, target), every ok trial's trajectory table cut from onset to contact."""
-    from reachlab.ingest import load_trajectory, load_trials
-
     trials = load_trials(processed_dir)
     out: dict[tuple, list] = {}
     for row in trials[trials["ok"]].itertuples(index=False):
@@ -151,9 +155,6 @@ def experimental_trials(processed_dir) -> dict[str, list[pd.DataFrame]]:
 def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int = 101,
                           plane: str = "protocol") -> pd.DataFrame:
     """RMSE, NRMSE and r of every simulated curve against the experimental mean curve."""
-    from reachlab.stats import compare_curves
-    from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
-
     rows = []
     for target, trials in experiment.items():
         if not trials:
@@ -178,8 +179,6 @@ def _is_dir_reference(reference) -> bool:
 
 def build_tables(sim, records, comparisons, reference, curves, alpha) -> dict[str, pd.DataFrame]:
     """Tables 2–4, ranking, curve agreement and diagnostics as DataFrames."""
-    from reachlab import stats
-
     diag_in = sim.merge(records[["target", "cost", "formulation", "message"]], on=["target", "cost", "formulation"],
                         how="left")
     tables = {
@@ -199,8 +198,6 @@ SETTINGS_FILE = "compare.json"
 
 def save_settings(settings: CompareSettings, path, *, sim_dir=None) -> Path:
     """Write the settings of a comparison (``reachlab report`` re-reads them)."""
-    from reachlab.io.atomic import write_text
-
     d = dataclasses.asdict(settings)
     d["reference"] = str(settings.reference)
     d["simulation"] = settings.simulation.to_dict()
@@ -242,8 +239,6 @@ def _run_all(settings, sim_dir, jobs, progress, require_cached):
     Returns (records of every run, this configuration's specs — the first records —, and
     ``variant -> record indices``).  The start postures are read once for both.
     """
-    from reachlab.simulation.runner import load_cached
-
     postures = _postures(settings)
     own = with_starts(comparison_specs(settings, postures=postures))
     specs, where = list(own), {}
@@ -276,10 +271,6 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     diagnostics.  ``require_cached``: use only simulations already on disk (error if one is
     missing).
     """
-    from reachlab import stats
-    from reachlab.body.model import build_body
-    from reachlab.study import reproduction
-
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
     reference = stats.load_reference(settings.reference, targets=TARGETS, metrics=tuple(settings.metrics))

@@ -12,6 +12,13 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from reachlab.ingest import ingest
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.study.compare import CompareSettings, run_comparison
+from reachlab.study.publish import build_study_report
+from reachlab.study.workspace import init_workspace
+from reachlab.synth import synth_cohort
+
 #: optimiser starts per run in the demo (start 0 the paper's, three perturbed by 1e-4 rad): the
 #: report then shows how far each Table 2–4 quantity moves with the start
 DEMO_STARTS = 4
@@ -33,13 +40,6 @@ class DemoResult:
 def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0, jobs: int = 2,
              on_stage=None) -> DemoResult:
     """Run the demo study in ``workspace``; ``on_stage(name, seconds)`` is called after each stage."""
-    from reachlab.ingest import ingest
-    from reachlab.simulation.settings import SimulationSettings
-    from reachlab.study.compare import CompareSettings, run_comparison
-    from reachlab.study.publish import build_study_report
-    from reachlab.study.workspace import init_workspace
-    from reachlab.synth import synth_cohort
-
     ws = init_workspace(workspace, exist_ok=True)
     raw, processed, reports = ws / "data" / "raw" / "synthetic", ws / "data" / "processed", ws / "reports"
     times: dict[str, float] = {}

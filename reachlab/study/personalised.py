@@ -16,15 +16,23 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
+from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
+from reachlab.ingest import load_subject_means
+from reachlab.io.subjects import read_subjects
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.stats import adjust_pvalues, compare_curves, paired_ttest, write_table
+from reachlab.study.compare import CURVES, experimental_trials_by_subject, strategies
+from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
+from reachlab.trajectory.curves import experiment_summary, simulation_curve
 from reachlab.vocabulary import PAPER_METRICS, TARGETS
 
 
 def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics=PAPER_METRICS, alpha: float = 0.05,
                  correction: str = "none") -> pd.DataFrame:
     """Paired tests of each subject's simulation against their own mean (see module docstring)."""
-    from reachlab.stats import adjust_pvalues, paired_ttest
-
     sims = sweep[(sweep["error"].fillna("") == "")].copy()
     if "start" in sims:  # each subject's start-0 solution (the paper's start)
         sims = sims[sims["start"] == 0]
@@ -58,13 +66,6 @@ def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics
 def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, n_points: int = 101,
                 plane: str = "protocol") -> pd.DataFrame:
     """Per subject × target × cost × curve: RMSE (SI) and NRMSE against the subject's mean curve."""
-    from reachlab.body.anthropometry import Subject
-    from reachlab.body.model import build_body
-    from reachlab.body.targets import target_position
-    from reachlab.stats import compare_curves
-    from reachlab.study.compare import CURVES, experimental_trials_by_subject
-    from reachlab.trajectory.curves import experiment_summary, simulation_curve
-
     curves = curves or CURVES
     trials = experimental_trials_by_subject(processed_dir)
     rows = []
@@ -95,13 +96,6 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
     Each subject starts from their own mean measured onset posture when
     ``settings.initial_posture`` is ``auto`` (see :func:`reachlab.study.sweep.subject_postures`).
     """
-    from reachlab.ingest import load_subject_means
-    from reachlab.io.subjects import read_subjects
-    from reachlab.simulation.settings import SimulationSettings
-    from reachlab.stats import write_table
-    from reachlab.study.compare import strategies
-    from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
-
     settings = settings or SimulationSettings()
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"

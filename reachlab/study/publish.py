@@ -15,16 +15,22 @@ from pathlib import Path
 
 import pandas as pd
 
-from reachlab.body.targets import target_position
+from reachlab import stats
+from reachlab.body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
+from reachlab.body.model import build_body
+from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import ParameterError
+from reachlab.figures import DEFAULT_STYLES, StudyCurves, draw_figure, make_all_figures
+from reachlab.ingest import load_trials
+from reachlab.report import ReportInputs, build_report, make_provenance
+from reachlab.simulation.runner import succeeded
 from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.study.selfcheck import self_checks
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
 
 def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
     """Tables 3–4 and the ranking of the same simulations against the paper's published summary."""
-    from reachlab import stats
-
     ref = stats.load_reference("paper", targets=TARGETS)
     comp = stats.compare_to_reference(result.sim, ref, correction=settings.correction, alpha=settings.alpha)
     return {"table3_paper": stats.table3(result.sim, comp, ref), "table4_paper": stats.table4(result.sim, comp, ref),
@@ -32,8 +38,6 @@ def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
 
 
 def _study_curves(result, settings, sim_dir, body, processed):
-    from reachlab.figures import StudyCurves
-
     sims = {}
     for rec in result.records[result.records["error"].fillna("") == ""].itertuples(index=False):
         sims[(rec.target, rec.cost)] = pd.read_parquet(Path(sim_dir) / rec.trajectory)
@@ -51,8 +55,6 @@ def flagged_styles(records: pd.DataFrame):
     """The figure styles with every strategy that did not converge somewhere marked in its legend label."""
     from dataclasses import replace
 
-    from reachlab.figures import DEFAULT_STYLES
-    from reachlab.simulation.runner import succeeded
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
@@ -67,7 +69,6 @@ def _flags(processed) -> tuple[bool, dict]:
     """(synthetic?, inputs to hash) of an ingest output."""
     if processed is None:
         return False, {}
-    from reachlab.ingest import load_trials
 
     trials = load_trials(processed)
     inputs = {p.name: p for p in sorted(Path(processed).glob("*.parquet"))}
@@ -96,8 +97,6 @@ def methods_config(settings, result, processed, body) -> dict:
     """The configuration actually used, grouped for the report's Methods section."""
     import json
 
-    from reachlab.body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
-    from reachlab.body.targets import movement_duration_s
 
     ingest_cfg = {}
     manifest = Path(processed) / "manifest.json" if processed is not None else None
@@ -139,11 +138,6 @@ def methods_config(settings, result, processed, body) -> dict:
 def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,
                        extra_tables: dict | None = None) -> Path:
     """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring)."""
-    from reachlab.body.model import build_body
-    from reachlab.figures import draw_figure, make_all_figures
-    from reachlab.report import ReportInputs, build_report, make_provenance
-    from reachlab.study.selfcheck import self_checks
-
     reports = Path(reports_dir)
     settings = load_settings(reports / SETTINGS_FILE)
     processed = Path(processed_dir) if processed_dir is not None else (

@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from reachlab import stats
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
@@ -131,8 +132,6 @@ def _why(claim: str, formulation: str, held) -> str:
 
 def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference, sim_dir) -> pd.DataFrame:
     """The paper's claims C1–C8 under every variant ``(formulation, target_plane) -> record indices``."""
-    from reachlab import stats
-
     own = (settings.simulation.formulation, settings.simulation.target_plane)
     parts = []
     for (formulation, plane), idx in variants.items():
@@ -153,24 +152,6 @@ def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference,
                             f"target planes (α = {settings.alpha:g}, correction: {settings.correction}).")
     out.attrs["text_columns"] = ["formulation", "target_plane", "claim", "held", "evidence"]
     return out
-
-
-def held_text(held) -> str:
-    """'held', 'NOT held' or 'n/a' (not evaluable) for a claim's ``held`` value."""
-    return "n/a" if held is pd.NA or held is None else ("held" if bool(held) else "NOT held")
-
-
-def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
-    """One row per claim, one column per variant (``formulation / plane``): held / NOT held / n/a."""
-    variants = list(dict.fromkeys(zip(claims["formulation"], claims["target_plane"])))
-    rows = []
-    for claim, g in claims.groupby("claim", sort=False):
-        row = {"Claim": claim, "Statement": g["statement"].iloc[0]}
-        for f, p in variants:
-            sel = g[(g["formulation"] == f) & (g["target_plane"] == p)]
-            row[f"{f} / {p}"] = held_text(sel["held"].iloc[0]) if len(sel) else ""
-        rows.append(row)
-    return pd.DataFrame(rows)
 
 
 def robustness_tables(settings, own_all: pd.DataFrame) -> dict[str, pd.DataFrame]:

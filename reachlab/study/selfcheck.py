@@ -18,7 +18,12 @@ import numpy as np
 from scipy.integrate import simpson
 
 from reachlab.body import pinocchio_backend as backend
+from reachlab.body.targets import target_position
 from reachlab.dynamics.inverse import inverse_dynamics
+from reachlab.simulation.controller import PolynomialController
+from reachlab.simulation.costs import REGISTRY
+from reachlab.simulation.problem import Problem, residual
+from reachlab.simulation.quadrature import gauss_legendre
 from reachlab.trajectory.schema import columns
 
 
@@ -35,12 +40,6 @@ def energy_balance_residual(body, trajectory) -> float:
 
 def jacobian_error(body, *, seed: int = 0) -> float:
     """Worst relative analytic-vs-finite-difference Jacobian error over the built-in terms."""
-    from reachlab.body.targets import target_position
-    from reachlab.simulation.controller import PolynomialController
-    from reachlab.simulation.costs import REGISTRY
-    from reachlab.simulation.problem import Problem, residual
-    from reachlab.simulation.quadrature import gauss_legendre
-
     ctrl = PolynomialController(0.575, np.zeros(body.n_dof))
     x = np.random.default_rng(seed).normal(scale=0.2, size=ctrl.n_params)
     worst = 0.0

@@ -30,6 +30,7 @@ from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.runner import RunSpec, run_specs, with_starts
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS
+from reachlab.study.cluster import dask_map
 from reachlab.study.compare import initial_postures
 
 SWEEP_FILE = "sweep.parquet"
@@ -142,8 +143,6 @@ def run_sweep(specs, out_dir, /, *, jobs: int | None = None, scheduler=None, kee
     """Run (or resume) a sweep and write ``out_dir/sweep.parquet``; returns the tidy table."""
     mapper = None
     if scheduler is not None:
-        from reachlab.study.cluster import dask_map
-
         mapper = dask_map(scheduler)
     jobs = (os.cpu_count() or 1) if jobs is None else jobs
     records = run_specs(specs, out_dir, jobs=jobs, mapper=mapper, progress=progress,

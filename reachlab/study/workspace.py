@@ -4,6 +4,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from reachlab.errors import ParameterError
+from reachlab.io.atomic import write_text
+from reachlab.study.config import default_toml
 
 LAYOUT = ("data/raw", "data/processed", "reports")
 CONFIG_FILE = "reachlab.toml"
@@ -11,9 +13,6 @@ CONFIG_FILE = "reachlab.toml"
 
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
     """Create a study workspace; an existing ``reachlab.toml`` is never overwritten."""
-    from reachlab.io.atomic import write_text
-    from reachlab.study.config import default_toml
-
     ws = Path(directory)
     if ws.exists() and not ws.is_dir():
         raise ParameterError(f"workspace: {ws} exists and is not a directory")

@@ -26,7 +26,7 @@ from reachlab.body.model import build_body
 from reachlab.body.targets import movement_duration_s
 from reachlab.errors import ParameterError
 from reachlab.io import atomic, write_sensor_trial, write_subjects
-from reachlab.io.sensor_trial import OPTIONAL_SENSORS, REQUIRED_SENSORS
+from reachlab.io.sensor_format import OPTIONAL_SENSORS, REQUIRED_SENSORS
 from reachlab.synth.motion import draw_timing, trial_motion
 from reachlab.synth.posture import reach_posture
 from reachlab.synth.sensors import draw_mounting, sensor_fields

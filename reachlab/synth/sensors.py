@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachlab.body.forward_kinematics import segment_poses
-from reachlab.io.sensor_trial import TRANSMITTER_CONVENTIONS
+from reachlab.io.sensor_format import TRANSMITTER_CONVENTIONS
 from reachlab.kinematics.sensors import SENSOR_SEGMENT
 from reachlab.rotations import decompose_euler_zyx
 from reachlab.units import deg_to_rad, mm_to_m

@@ -7,7 +7,7 @@ hand acceleration/jerk projected on the movement direction (unit vector from the
 onset to the hand at contact; signed, m/s², m/s³); ``hand_acc_mag``/``hand_jerk_mag`` their
 magnitudes; ``hand_pos`` (T, 3) hand position (m); ``com_disp`` (T, 3) COM displacement from
 the first sample (m); ``total_power`` Σ|τᵢq̇ᵢ| (W).  Missing hand derivative columns are
-obtained from the lower ones by differentiation in time (``numpy.gradient``).
+obtained from the lower ones by differentiation in time (:func:`reachlab.signals.smoothing.gradient`).
 
 The experimental summary time-normalises every trial to 0–100 % of its movement
 (:func:`reachlab.stats.agreement.time_normalise`) and returns, per node, the mean and the
@@ -26,8 +26,9 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
-from reachlab.figures.inputs import finite_columns, landmark_names, xyz_columns
-from reachlab.stats.agreement import time_normalise
+from reachlab.signals.resample import time_normalise
+from reachlab.signals.smoothing import gradient
+from reachlab.trajectory.schema import finite_columns, landmark_names, xyz_columns
 
 QUANTITIES = ("hand_dist", "hand_speed", "hand_acc", "hand_jerk", "hand_acc_mag", "hand_jerk_mag",
               "hand_pos", "com_disp", "total_power")
@@ -64,7 +65,7 @@ def hand_derivative(df: pd.DataFrame, order: int, /, *, where: str = "table") ->
     if order == 0:
         raise _missing(df, cols, where)
     lower = hand_derivative(df, order - 1, where=where)
-    return np.gradient(lower, _time(df), axis=0, edge_order=2 if len(df) > 2 else 1)
+    return gradient(lower, _time(df))
 
 
 def _direction(df, where) -> np.ndarray:

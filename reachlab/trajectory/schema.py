@@ -52,10 +52,45 @@ def columns(df: pd.DataFrame, prefix: str) -> np.ndarray:
 
 def vector(df: pd.DataFrame, name: str, unit: str = "m") -> np.ndarray:
     """The ``(T, 3)`` array of a vector quantity, e.g. ``vector(df, "com")``, ``vector(df, "hand_v", "m_s")``."""
-    return df[[f"{name}_{a}_{unit}" if not name.endswith(("_v", "_a", "_j")) else f"{name}{a}_{unit}"
-               for a in XYZ]].to_numpy()
+    return df[xyz_columns(name, unit)].to_numpy()
 
 
 def landmark(df: pd.DataFrame, name: str) -> np.ndarray:
     """The ``(T, 3)`` trajectory of landmark ``name``."""
-    return df[[f"lm_{name}_{a}_m" for a in XYZ]].to_numpy()
+    return df[xyz_columns(f"lm_{name}")].to_numpy()
+
+
+def finite_columns(df: pd.DataFrame, cols) -> np.ndarray | None:
+    """Columns ``cols`` of ``df`` as a float ``(T, k)`` array, or None if one is missing or not all finite.
+
+    Each column is converted on its own (no DataFrame sub-selection), which is much cheaper
+    than ``df[cols]`` on wide trajectory tables.
+    """
+    columns = df.columns
+    if not all(c in columns for c in cols):
+        return None
+    arrays = []
+    for c in cols:
+        a = df[c].to_numpy(dtype=float)
+        if not np.isfinite(a).all():
+            return None
+        arrays.append(a)
+    return np.column_stack(arrays) if arrays else np.empty((len(df), 0))
+
+
+def has_columns(df: pd.DataFrame, cols) -> bool:
+    """Whether every column of ``cols`` is present and entirely finite."""
+    columns = df.columns
+    return all(c in columns for c in cols) and all(np.isfinite(df[c].to_numpy(dtype=float)).all() for c in cols)
+
+
+def xyz_columns(name: str, unit: str = "m") -> list[str]:
+    """``hand`` → ``hand_x_m``…; ``hand_v`` with ``m_s`` → ``hand_vx_m_s``…; landmarks ``lm_<n>``."""
+    sep = "" if name.endswith(("_v", "_a", "_j")) else "_"
+    return [f"{name}{sep}{a}_{unit}" for a in XYZ]
+
+
+def landmark_names(df: pd.DataFrame) -> list[str]:
+    """Landmark names present as ``lm_<name>_{x,y,z}_m`` columns of a table."""
+    names = [c[3:-4] for c in df.columns if c.startswith("lm_") and c.endswith("_x_m")]
+    return [n for n in names if all(f"lm_{n}_{a}_m" in df.columns for a in XYZ)]

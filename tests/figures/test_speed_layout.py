@@ -8,7 +8,7 @@ import pytest
 import reachlab.trajectory.curves as curves
 from reachlab.errors import ReachlabError
 from reachlab.figures import StudyCurves, draw_figure, experiment_summary, figure5, legend_labels, quantity, save_figure
-from reachlab.figures.inputs import finite_columns, has_columns
+from reachlab.trajectory.schema import finite_columns, has_columns
 from reachlab.figures.style import DEFAULT_STYLES
 from tests.figures.synthetic import COSTS
 

@@ -20,7 +20,7 @@ from reachlab.io import (
     read_sensor_trial,
     write_sensor_trial,
 )
-from reachlab.io.sensor_trial import REQUIRED_KEYS, TRANSMITTER_CONVENTIONS, sensor_columns
+from reachlab.io.sensor_format import REQUIRED_KEYS, TRANSMITTER_CONVENTIONS, sensor_columns
 from tests.io.helpers import raises_at
 
 
