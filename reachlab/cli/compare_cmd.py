@@ -24,7 +24,7 @@ from reachlab.cli.common import (
     target_plane_option,
     user_errors,
 )
-from reachlab.vocabulary import METRIC_LABELS
+from reachlab.vocabulary import JERK, METRIC_LABELS
 
 
 def _print_display(df, title):
@@ -49,7 +49,7 @@ def print_summary(result, out: Path) -> None:
     for r in rec.itertuples(index=False):
         if getattr(r, "error", ""):
             err_console.print(f"[red]FAILED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.error))}")
-        elif r.cost != "jerk" and not bool(r.converged):
+        elif r.cost != JERK and not bool(r.converged):
             err_console.print(f"[yellow]NOT CONVERGED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.message))}")
     runs = result.all_records if result.all_records is not None else rec
     n_new = int((~runs["cached"].astype(bool)).sum())
@@ -131,6 +131,7 @@ def command(
     config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] and \\[compare] settings."),
 ):
     """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
+    from reachlab.simulation.runner import succeeded
     from reachlab.study.compare import CompareSettings, run_comparison
     from reachlab.study.config import load_config
 
@@ -156,5 +157,5 @@ def command(
     print_reproduction(result)
     for name, df in extra.items():
         console.print(f"{name}: {len(df)} rows → {out / 'tables' / name}.csv")
-    if "error" in result.records and (result.records["error"].fillna("") != "").any():
+    if not succeeded(result.records).all():
         raise typer.Exit(1)

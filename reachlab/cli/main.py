@@ -22,19 +22,13 @@ COMMANDS = {
 }
 
 
-
 @app.callback()
 def _root():
     """reachlab: optimisation-based full-body reaching (Sha & Thomas) on Pinocchio."""
 
 
 for _name, _module in COMMANDS.items():
-    try:
-        _mod = importlib.import_module(f"reachlab.cli.{_module}")
-    except ModuleNotFoundError as exc:  # a command module not written yet must not break the others
-        if exc.name != f"reachlab.cli.{_module}":
-            raise
-        continue
+    _mod = importlib.import_module(f"reachlab.cli.{_module}")
     app.command(_name, help=_mod.command.__doc__)(_mod.command)
 
 

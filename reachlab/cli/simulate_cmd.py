@@ -92,7 +92,16 @@ def command(
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
     from reachlab.io.atomic import write_csv
-    from reachlab.simulation.runner import RunSpec, metrics_table, run_specs, starts_table, succeeded, with_starts
+    from reachlab.simulation.runner import (
+        METRICS_FILE,
+        STARTS_FILE,
+        RunSpec,
+        metrics_table,
+        run_specs,
+        starts_table,
+        succeeded,
+        with_starts,
+    )
     from reachlab.study.compare import initial_postures
     from reachlab.vocabulary import TARGETS
 
@@ -114,14 +123,14 @@ def command(
                       TimeElapsedColumn(), console=err_console, transient=True) as bar:
             task = bar.add_task("simulating", total=len(specs))
             records = run_specs(specs, out, jobs=jobs, progress=lambda rec: bar.advance(task))
-        write_csv(metrics_table(records), out / "metrics.csv")
-        write_csv(starts_table(records), out / "starts.csv")
+        write_csv(metrics_table(records), out / METRICS_FILE)
+        write_csv(starts_table(records), out / STARTS_FILE)
     problems = print_metrics(records, title=f"reachlab simulate — {len(specs)} runs → {out}")
     ok = succeeded(records)
     cached = records["cached"].astype(bool) if "cached" in records else pd.Series(False, index=records.index)
     n_new, n_cached = int((ok & ~cached).sum()), int((ok & cached).sum())
     console.print(f"wrote {out / 'metrics.csv'}, {out / 'starts.csv'} and {n_new} new trajectories "
                   f"({n_cached} reused) under {out / 'runs'}")
-    failed = "error" in records and (records["error"].fillna("") != "").any()
+    failed = not succeeded(records).all()
     if failed or (strict and problems):
         raise typer.Exit(1)

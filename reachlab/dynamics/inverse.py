@@ -52,6 +52,19 @@ class InverseDynamicsResult:
         """Rigid-body part of the moments (τ − τ_passive), N·m."""
         return self.tau - self.tau_passive
 
+    @classmethod
+    def hand_only(cls, hand, /, *, n_dof: int, landmark_names) -> "InverseDynamicsResult":
+        """A result that knows only the hand path ``(T, 3)``: joint, torque, power, COM and landmarks NaN.
+
+        For trajectories that are not the output of a body's dynamics — the minimum-jerk hand path —
+        so they still fill the one trajectory table (:func:`reachlab.trajectory.schema.trajectory_table`).
+        """
+        hand = np.asarray(hand, dtype=float)
+        n, names = hand.shape[0], tuple(landmark_names)
+        nan_dof = np.full((n, n_dof), np.nan)
+        return cls(nan_dof, nan_dof, nan_dof, np.full(n, np.nan), np.full((n, 3), np.nan), hand,
+                   np.full((n, len(names), 3), np.nan), names)
+
     def landmark(self, name: str) -> np.ndarray:
         """Trajectory ``(T, 3)`` of one landmark."""
         return self.landmarks[:, self.landmark_names.index(name)]

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from types import MappingProxyType
 
 from reachlab.errors import ParameterError
-from reachlab.vocabulary import EXPERIMENT, PAPER_COSTS, STRATEGY_LABELS
+from reachlab.vocabulary import EXPERIMENT, JERK, PAPER_COSTS, STRATEGY_LABELS
 
 #: Built-in strategy order in legends and tables.
 BUILTIN_ORDER = (EXPERIMENT, *PAPER_COSTS)
@@ -44,7 +44,7 @@ _BUILTIN = MappingProxyType({
     "power": StrategyStyle(STRATEGY_LABELS["power"], "#0072B2", "--"),
     "com": StrategyStyle(STRATEGY_LABELS["com"], "#009E73", "-."),
     "power+com": StrategyStyle(STRATEGY_LABELS["power+com"], "#CC79A7", "-", 1.8),
-    "jerk": StrategyStyle(STRATEGY_LABELS["jerk"], "#E69F00", ":", 1.8),
+    JERK: StrategyStyle(STRATEGY_LABELS[JERK], "#E69F00", ":", 1.8),
 })
 #: Colours for plug-in costs (none used by a built-in strategy).
 PLUGIN_PALETTE = ("#56B4E9", "#8C564B", "#9467BD", "#17BECF", "#BCBD22", "#7F7F7F", "#1F3A93",
@@ -93,10 +93,10 @@ class StyleRegistry:
     def order(self, names) -> list[str]:
         """Distinct ``names``: built-ins in :data:`BUILTIN_ORDER`, plug-ins sorted, ``jerk`` last."""
         names = list(dict.fromkeys(str(n) for n in names))
-        builtin = [n for n in BUILTIN_ORDER if n in names and n != "jerk"]
+        builtin = [n for n in BUILTIN_ORDER if n in names and n != JERK]
         fixed = sorted(n for n in names if n in self._fixed and n not in BUILTIN_ORDER)
         plugins = sorted(n for n in names if n not in self._fixed)
-        return builtin + fixed + plugins + (["jerk"] if "jerk" in names else [])
+        return builtin + fixed + plugins + ([JERK] if JERK in names else [])
 
     def resolve(self, names) -> dict[str, StrategyStyle]:
         """Styles of all ``names`` at once; plug-ins distinct from each other (see module doc)."""

@@ -26,9 +26,11 @@ from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
 from reachlab.vocabulary import DOF_NAMES, METRIC_NAMES, TARGETS
 
+#: the processed folder: these tables, one trajectory file per trial, and the ingest manifest
 TRIALS_FILE = "trials.parquet"
 SUBJECT_MEANS_FILE = "subject_means.parquet"
 TARGET_SUMMARY_FILE = "target_summary.parquet"
+MANIFEST_FILE = "manifest.json"
 TRAJECTORY_DIR = "trajectories"
 EXTRA_COLUMNS = ("onset_idx", "contact_idx", "peak_idx", "trial_id", "n_samples", "zero_joints", "leg",
                  "synthetic", "warnings", "error")

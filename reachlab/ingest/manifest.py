@@ -20,9 +20,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from reachlab.ingest.layout import MANIFEST_FILE, TRAJECTORY_DIR
 from reachlab.io import atomic
 
-MANIFEST_FILE = "manifest.json"
 FORMAT = "reachlab-ingest-manifest 1"
 
 
@@ -50,7 +50,7 @@ def write_manifest(out_dir, manifest: dict, /) -> Path:
 def remove_stale_temporaries(out_dir, /) -> list[Path]:
     """Delete temporary files left by an interrupted run (``.<name>.*.tmp`` from :mod:`reachlab.io.atomic`)."""
     removed = []
-    for d in (Path(out_dir), Path(out_dir) / "trajectories"):
+    for d in (Path(out_dir), Path(out_dir) / TRAJECTORY_DIR):
         if d.is_dir():
             for p in d.glob(".*.tmp"):
                 p.unlink(missing_ok=True)

@@ -44,7 +44,7 @@ import numpy as np
 from scipy.optimize import Bounds, minimize
 
 from reachlab.errors import ParameterError
-from reachlab.simulation.kkt import LinearRows, kkt_residual, split_bounds  # noqa: F401  (LinearRows, kkt_residual: re-exported API)
+from reachlab.simulation.kkt import Envelope, LinearRows, kkt_residual, split_bounds
 
 METHODS = ("slsqp",)
 STOP_REASONS = ("kkt_tolerance", "iteration_limit", "stalled", "infeasible")
@@ -139,43 +139,6 @@ class ConstrainedResult:
     def converged(self) -> bool:
         """A KKT point was reached."""
         return self.stop_reason == "kkt_tolerance"
-
-
-class _Envelope:
-    """min over each series' samples of the slack, per side: one smooth-almost-everywhere row each."""
-
-    def __init__(self, rows: LinearRows, general):
-        self.rows, self.Gs = rows, rows.sparse
-        self.p = rows.n_series or max(rows.G.shape[0], 1)
-        self.K = rows.G.shape[0] // self.p
-        self.sides = []
-        for sign, bound in ((1.0, rows.lower), (-1.0, rows.upper)):
-            usable = (general & np.isfinite(bound)).reshape(self.K, self.p)
-            self.sides.append((sign, bound, usable, np.flatnonzero(usable.any(axis=0))))
-        self.key, self.value = None, None
-
-    @property
-    def size(self) -> int:
-        return sum(cols.size for *_, cols in self.sides)
-
-    def _eval(self, x):
-        key = x.tobytes()
-        if key != self.key:
-            gx = self.Gs @ x
-            vals, grads = [], []
-            for sign, bound, usable, cols in self.sides:
-                S = np.where(usable, sign * (gx - bound).reshape(self.K, self.p), np.inf)[:, cols]
-                k = S.argmin(axis=0)
-                vals.append(S[k, np.arange(cols.size)])
-                grads.append(sign * self.rows.G[k * self.p + cols])
-            self.key, self.value = key, (np.concatenate(vals), np.vstack(grads))
-        return self.value
-
-    def c(self, x):
-        return self._eval(np.asarray(x, dtype=float))[0]
-
-    def dc(self, x):
-        return self._eval(np.asarray(x, dtype=float))[1]
 
 
 # --------------------------------------------------------------------------------------------
@@ -441,7 +404,7 @@ def solve_constrained(objective, error, linear, x0, /, *, options: ConstrainedOp
         raise ParameterError(f"options: expected ConstrainedOptions, got {type(options).__name__}")
     rows = LinearRows.create(linear, x.size)
     lb, ub, general = split_bounds(rows)
-    model = _Model(objective, error, _Envelope(rows, general), options.error_tol_m)
+    model = _Model(objective, error, Envelope(rows, general), options.error_tol_m)
     runner = _Runner(model, lb, ub, options)
     state = _optimise(runner, rows, np.clip(x, lb, ub), options)
     return _result(model, rows, state, runner, options)

@@ -147,3 +147,45 @@ def kkt_residual(grad, e, E, rows: LinearRows, x, *, error_tol: float, active_to
         else:
             mult["linear"][i] += sign * m
     return float(rnorm) / scale, mult
+
+
+class Envelope:
+    """The rows of a :class:`LinearRows` with ``n_series`` as one constraint per series and side.
+
+    The constraint value is the minimum slack over the series' samples (smooth almost everywhere;
+    its gradient is the row of the active sample, Danskin), so "every row holds" ⇔ every
+    envelope value ≥ 0.  ``general``: mask of the rows that enter (the others are bounds).
+    """
+
+    def __init__(self, rows: LinearRows, general):
+        self.rows, self.Gs = rows, rows.sparse
+        self.p = rows.n_series or max(rows.G.shape[0], 1)
+        self.K = rows.G.shape[0] // self.p
+        self.sides = []
+        for sign, bound in ((1.0, rows.lower), (-1.0, rows.upper)):
+            usable = (general & np.isfinite(bound)).reshape(self.K, self.p)
+            self.sides.append((sign, bound, usable, np.flatnonzero(usable.any(axis=0))))
+        self.key, self.value = None, None
+
+    @property
+    def size(self) -> int:
+        return sum(cols.size for *_, cols in self.sides)
+
+    def _eval(self, x):
+        key = x.tobytes()
+        if key != self.key:
+            gx = self.Gs @ x
+            vals, grads = [], []
+            for sign, bound, usable, cols in self.sides:
+                S = np.where(usable, sign * (gx - bound).reshape(self.K, self.p), np.inf)[:, cols]
+                k = S.argmin(axis=0)
+                vals.append(S[k, np.arange(cols.size)])
+                grads.append(sign * self.rows.G[k * self.p + cols])
+            self.key, self.value = key, (np.concatenate(vals), np.vstack(grads))
+        return self.value
+
+    def c(self, x):
+        return self._eval(np.asarray(x, dtype=float))[0]
+
+    def dc(self, x):
+        return self._eval(np.asarray(x, dtype=float))[1]

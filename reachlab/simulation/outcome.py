@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from types import SimpleNamespace
 
 import numpy as np
 import pandas as pd
 
 from reachlab.body.forward_kinematics import landmark_positions
-from reachlab.dynamics.inverse import inverse_dynamics
+from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
 from reachlab.signals.metrics import movement_metrics
 from reachlab.signals.smoothing import differentiate
 from reachlab.simulation.constrained import STOP_REASONS as CONSTRAINED_STOPS
@@ -29,7 +28,7 @@ from reachlab.simulation.problem import evaluate_terms
 from reachlab.simulation.quadrature import uniform
 from reachlab.trajectory.schema import trajectory_table
 from reachlab.units import MM_PER_M
-from reachlab.vocabulary import METRIC_NAMES
+from reachlab.vocabulary import JERK, METRIC_NAMES
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",
@@ -135,16 +134,19 @@ def final_trajectory(problem, projector, outcome, *, target, cost, settings, lam
     if projector.widened.size:
         names = ", ".join(body.dof_names[i] for i in projector.widened)
         message += f"; initial posture outside Table 1 range for {names} (range widened to include it)"
-    return SimulationResult(target, cost, settings.formulation, settings.jacobian, converged, outcome.stop_reason,
-                            message, outcome.iterations, outcome.n_evals, time.process_time() - t_cpu, outcome.x,
-                            ctrl, lambda0, terms, metrics, traj, settings, start)
+    return SimulationResult(target=target, cost=cost, formulation=settings.formulation, jacobian=settings.jacobian,
+                            converged=converged, stop_reason=outcome.stop_reason, message=message,
+                            iterations=outcome.iterations, n_evals=outcome.n_evals,
+                            cpu_s=time.process_time() - t_cpu, x=outcome.x, controller=ctrl, lambda0=lambda0,
+                            cost_terms=terms, metrics=metrics, trajectory=traj, settings=settings, start=start)
 
 
-def min_jerk_result(body, target, pos, q0, duration, settings, cpu_s) -> SimulationResult:
+def min_jerk_result(body, /, *, target: str, position, q0, duration_s: float, settings, cpu_s: float) -> SimulationResult:
     """Flash & Hogan's minimum-jerk hand path (Eq. 8), computed directly (no optimisation).
 
     Only hand quantities exist for this strategy; joint, torque and COM columns are NaN.
     """
+    pos, duration = np.asarray(position, dtype=float), float(duration_s)
     grid = uniform(duration, settings.dt_s)
     x0 = landmark_positions(body, q0[None], [body.end_effector])[0, 0]
     P = np.polynomial.polynomial
@@ -152,15 +154,15 @@ def min_jerk_result(body, target, pos, q0, duration, settings, cpu_s) -> Simulat
     s = [P.polyval(tau, P.polyder(S_COEFFS, k)) / duration**k for k in range(4)]
     hand, vel, acc, jerk = (np.outer(sk, pos - x0) for sk in s)
     hand = hand + x0
-    n, nan36 = grid.t.size, np.full((grid.t.size, body.n_dof), np.nan)
-    dyn = SimpleNamespace(tau=nan36, power=nan36, total_abs_power=np.full(n, np.nan), com=np.full((n, 3), np.nan),
-                          hand=hand, landmarks=np.full((n, len(body.landmark_names), 3), np.nan),
-                          landmark_names=body.landmark_names)
+    dyn = InverseDynamicsResult.hand_only(hand, n_dof=body.n_dof, landmark_names=body.landmark_names)
+    nan36 = dyn.tau
     traj = trajectory_table(grid.t, nan36, nan36, nan36, dyn, pos, hand_velocity=vel, hand_acceleration=acc,
                             hand_jerk=jerk)
     metrics = dict.fromkeys(METRIC_NAMES, np.nan)
     metrics.update(movement_time_s=duration, final_error_mm=float(np.linalg.norm(hand[-1] - pos) * MM_PER_M),
                    peak_hand_speed_m_s=float(np.linalg.norm(vel, axis=1).max()), p6_norm=np.nan,
                    range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None)
-    return SimulationResult(target, "jerk", "closed-form", "none", True, "", "closed form (Flash & Hogan, Eq. 8)",
-                            0, 0, cpu_s, np.array([]), None, {}, {}, metrics, traj, settings, 0)
+    return SimulationResult(target=target, cost=JERK, formulation="closed-form", jacobian="none", converged=True,
+                            stop_reason="", message="closed form (Flash & Hogan, Eq. 8)", iterations=0, n_evals=0,
+                            cpu_s=cpu_s, x=np.array([]), controller=None, lambda0={}, cost_terms={}, metrics=metrics,
+                            trajectory=traj, settings=settings, start=0)

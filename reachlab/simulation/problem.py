@@ -198,7 +198,7 @@ def range_rows(projector):
 
     Returns
     -------
-    :class:`~reachlab.simulation.constrained.LinearRows` (G (K·n_dof, n), lower, upper,
+    :class:`~reachlab.simulation.kkt.LinearRows` (G (K·n_dof, n), lower, upper,
     ``n_series = n_dof``); it unpacks as ``G, lower, upper = rows.G, rows.lower, rows.upper``.
 
     Units

@@ -29,7 +29,13 @@ from reachlab.body.model import build_body
 from reachlab.io.atomic import write_parquet, write_text
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
-from reachlab.vocabulary import METRIC_NAMES
+from reachlab.vocabulary import JERK, METRIC_NAMES
+
+#: a simulation folder: one record + trajectory per run under ``runs/``, and the tables of a
+#: ``reachlab simulate`` (start 0 and one row per start)
+RUNS_DIR = "runs"
+METRICS_FILE = "metrics.csv"
+STARTS_FILE = "starts.csv"
 
 
 @dataclass(frozen=True)
@@ -58,7 +64,7 @@ class RunSpec:
         """Content hash of everything that determines the run (the label does not count)."""
         d = {"mass_kg": self.mass_kg, "height_m": self.height_m, "sex": self.sex, "target": self.target,
              "cost": self.cost, "initial_posture": self.initial_posture, "start": self.start,
-             "settings": self.settings.run_fields(self.start) if self.cost != "jerk" else
+             "settings": self.settings.run_fields(self.start) if self.cost != JERK else
              {k: getattr(self.settings, k) for k in ("target_plane", "dt_s")},
              "plugins": self._plugin_digest(), "version": __version__}
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
@@ -66,7 +72,7 @@ class RunSpec:
 
     @property
     def formulation(self) -> str:
-        return "closed-form" if self.cost == "jerk" else self.settings.formulation
+        return "closed-form" if self.cost == JERK else self.settings.formulation
 
     def stem(self) -> str:
         shown = "+".join(t.rpartition(":")[2] if ":" in t else t for t in self.cost.split("+"))
@@ -78,7 +84,7 @@ class RunSpec:
 def with_starts(specs) -> list[RunSpec]:
     """Each spec once per start ``0 … settings.starts − 1`` (min jerk, having no optimiser, once)."""
     return [dataclasses.replace(s, start=k) for s in specs
-            for k in range(1 if s.cost == "jerk" else s.settings.starts)]
+            for k in range(1 if s.cost == JERK else s.settings.starts)]
 
 
 _BODIES: dict = {}
@@ -121,7 +127,7 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True) -> dict
     A record that cannot be read (corrupt JSON, another version's layout) counts as missing and
     is recomputed; so does one whose trajectory file is missing.
     """
-    runs = Path(out_dir) / "runs"
+    runs = Path(out_dir) / RUNS_DIR
     meta = runs / f"{spec.stem()}.json"
     if not meta.exists():
         return None
@@ -138,7 +144,7 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True) -> dict
 
 def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
     """Write a finished run (trajectory first, then the record that marks it finished)."""
-    runs = Path(out_dir) / "runs"
+    runs = Path(out_dir) / RUNS_DIR
     if trajectory is not None:
         write_parquet(trajectory, runs / f"{spec.stem()}.parquet")
     spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "cost", "start",

@@ -57,6 +57,7 @@ from reachlab.simulation.problem import (
 )
 from reachlab.simulation.quadrature import gauss_legendre, uniform
 from reachlab.simulation.settings import SimulationSettings
+from reachlab.vocabulary import JERK
 
 
 def _lambda0(terms, spec, target, rule_values):
@@ -167,8 +168,9 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     name, pos, duration = _target(body, target, settings, duration_s)
     q0 = np.zeros(body.n_dof) if initial_posture is None else check_finite_array(
         "initial_posture", initial_posture, shape=(body.n_dof,))
-    if cost == "jerk":
-        return min_jerk_result(body, name, pos, q0, duration, settings, time.process_time() - t_cpu)
+    if cost == JERK:
+        return min_jerk_result(body, target=name, position=pos, q0=q0, duration_s=duration, settings=settings,
+                               cpu_s=time.process_time() - t_cpu)
     cost_name, terms = resolve_cost(cost)
     ctrl = PolynomialController(duration, q0, settings.order)
 

@@ -44,17 +44,15 @@ from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
-from scipy.signal import find_peaks
 
 from reachlab.errors import ParameterError
-from reachlab.vocabulary import PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
+from reachlab.signals.shape import count_speed_peaks, path_deviation
+from reachlab.vocabulary import JERK, PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
 
 CLAIM_IDS = ("C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8")
 CLAIM_COLUMNS = ("claim", "statement", "held", "evidence")
 P6_ERROR_MAX = 1e-3
 P6_RATIO_MIN = 100.0
-PEAK_FRACTION = 0.1
-NOISE_REL = 1e-9
 STRAIGHT_REL = 1e-6
 CLAIM_STATEMENTS = {
     "C1": "Total power squared is smallest under min Power+COM at every target (of the four strategies).",
@@ -257,69 +255,6 @@ def _c8(ctx):
     return held, "high→low " + "; ".join(parts) + " J", _SIM_KEYS
 
 
-def count_speed_peaks(speed, /, *, peak_fraction: float = PEAK_FRACTION, noise_rel: float = NOISE_REL) -> int:
-    """Number of local maxima of a speed profile (see the module docstring's C7 definition).
-
-    Parameters
-    ----------
-    speed : array_like, shape (T,)
-        Hand speed samples, finite.
-    peak_fraction : float
-        Maxima lower than this fraction of the global peak are ignored.
-    noise_rel : float
-        Maxima with a prominence ≤ ``noise_rel`` × peak (round-off wiggles,
-        plateaus) are ignored.
-
-    Returns
-    -------
-    int
-        Count of qualifying maxima (0 for an all-zero or empty profile); end
-        points count when the profile falls away from them.
-
-    Units
-    -----
-    ``speed`` in any unit (m/s in trajectory tables); fractions dimensionless.
-    """
-    v = np.asarray(speed, dtype=float).ravel()
-    if not np.all(np.isfinite(v)):
-        raise ParameterError(f"speed: expected finite values, got {int((~np.isfinite(v)).sum())} non-finite")
-    if v.size == 0 or np.max(v) <= 0:
-        return 0
-    peak = float(np.max(v))
-    floor = float(np.min(v)) - peak  # padding makes falling end points peaks
-    padded = np.concatenate([[floor], v, [floor]])
-    idx, _ = find_peaks(padded, height=peak_fraction * peak, prominence=noise_rel * peak)
-    return int(idx.size)
-
-
-def path_deviation(hand, /) -> tuple[float, float]:
-    """Largest perpendicular distance of a path from its start–end chord, and the chord length.
-
-    Parameters
-    ----------
-    hand : array_like, shape (T, 3)
-        Path samples (finite).
-
-    Returns
-    -------
-    (float, float)
-        ``(max_deviation, chord_length)``.
-
-    Units
-    -----
-    Both in the unit of ``hand`` (m in trajectory tables).
-    """
-    p = np.asarray(hand, dtype=float)
-    if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] < 2 or not np.all(np.isfinite(p)):
-        raise ParameterError(f"hand: expected a finite (T ≥ 2, 3) array, got shape {p.shape}")
-    chord = p[-1] - p[0]
-    length = float(np.linalg.norm(chord))
-    if length == 0.0:
-        return float(np.max(np.linalg.norm(p - p[0], axis=1))), 0.0
-    dev = np.linalg.norm(np.cross(p - p[0], chord / length), axis=1)
-    return float(np.max(dev)), length
-
-
 def _trajectory_column(traj, key, cols) -> np.ndarray | None:
     if not isinstance(traj, pd.DataFrame):
         raise ParameterError(f"trajectories[{key!r}]: expected a trajectory DataFrame, got {type(traj).__name__}")
@@ -342,7 +277,7 @@ def _c7_peaks(trajs) -> tuple[dict, list]:
 
 
 def _c7(ctx):
-    trajs, jerks = ctx["trajectories"], [(t, "jerk") for t in TARGETS]
+    trajs, jerks = ctx["trajectories"], [(t, JERK) for t in TARGETS]
     if trajs is None:
         return pd.NA, "no trajectories given", _SIM_KEYS
     absent = [k for k in (*_SIM_KEYS, *jerks) if k not in trajs]

@@ -21,9 +21,9 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
+from reachlab.ingest.layout import SUBJECT_MEANS_FILE
 
 REFERENCE_COLUMNS = ("target", "metric", "mean", "sd", "sem", "n", "unit", "source", "values")
-SUBJECT_MEANS = "subject_means.parquet"
 _UNIT_SUFFIXES = (("_m_s", "m/s"), ("_J2", "J^2"), ("_m2", "m^2"), ("_mm", "mm"), ("_J", "J"), ("_s", "s"))
 
 
@@ -125,10 +125,10 @@ def _from_subject_means(path: Path) -> pd.DataFrame:
 def _resolve_path(name_or_dir) -> Path:
     path = Path(name_or_dir)
     if path.is_dir():
-        path = path / SUBJECT_MEANS
+        path = path / SUBJECT_MEANS_FILE
     if not path.is_file():
         raise ParameterError(f"reference: expected 'paper' or an ingest output directory containing "
-                             f"{SUBJECT_MEANS}, got {str(name_or_dir)!r} ({path} does not exist)")
+                             f"{SUBJECT_MEANS_FILE}, got {str(name_or_dir)!r} ({path} does not exist)")
     return path
 
 

@@ -29,11 +29,13 @@ from reachlab.simulation.runner import RunSpec, load_cached, metrics_table, run_
 from reachlab.simulation.settings import FORMULATIONS, SimulationSettings
 from reachlab.stats import compare_curves
 from reachlab.study import reproduction
+from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
-from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
+from reachlab.vocabulary import JERK, PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
 
 PAPER_SUBJECT = Subject(68.59, 1.6912, "mixed")
-CURVES = ("hand_dist", "hand_speed", "hand_acc_mag", "hand_jerk_mag", "hand_pos", "com_disp")
+#: the curve quantities (reachlab.trajectory.curves.QUANTITIES) tested for agreement with the experiment
+AGREEMENT_QUANTITIES = ("hand_dist", "hand_speed", "hand_acc_mag", "hand_jerk_mag", "hand_pos", "com_disp")
 TABLE_NAMES = ("claims", "table2", "table3", "table4", "ranking", "lambda0", "robustness", "curves", "diagnostics")
 #: the (formulation, target plane) variants under which the paper's claims are always checked
 CLAIM_VARIANTS = tuple((f, p) for f in FORMULATIONS for p in TARGET_PLANES)
@@ -82,7 +84,7 @@ def strategies(extra=()) -> tuple:
     """The paper's four strategies followed by the extra costs (duplicates dropped)."""
     out = list(PAPER_STRATEGIES)
     for c in extra:
-        if c not in out and c != "jerk":
+        if c not in out and c != JERK:
             out.append(c)
     return tuple(out)
 
@@ -106,7 +108,7 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
 
 def _specs(settings: CompareSettings, sim: SimulationSettings, costs, q0) -> list[RunSpec]:
     s = settings.subject
-    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, "jerk")]
+    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, JERK)]
 
 
 def _postures(settings: CompareSettings) -> dict:
@@ -160,11 +162,11 @@ def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int =
         if not trials:
             continue
         tpos = target_position(body, target, plane=plane)
-        exp = {n: experiment_summary(trials, n, n_points=n_points, target_position=tpos) for n in CURVES}
+        exp = {n: experiment_summary(trials, n, n_points=n_points, target_position=tpos) for n in AGREEMENT_QUANTITIES}
         exp_curves = {n: (s.pct, s.mean) for n, s in exp.items()}
         for rec in records[(records["target"] == target) & succeeded(records)].itertuples():
             df = pd.read_parquet(Path(sim_dir) / rec.trajectory)
-            names = [n for n in CURVES if available(df, n, target_position=tpos)]
+            names = [n for n in AGREEMENT_QUANTITIES if available(df, n, target_position=tpos)]
             sim_curves = {n: simulation_curve(df, n, target_position=tpos) for n in names}
             got = compare_curves(sim_curves, {n: exp_curves[n] for n in names}, n_points=n_points)
             rows.append(got.assign(target=target, cost=rec.cost))
@@ -272,7 +274,7 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     missing).
     """
     out_dir = Path(out_dir)
-    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
+    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / SIMULATIONS_DIR
     reference = stats.load_reference(settings.reference, targets=TARGETS, metrics=tuple(settings.metrics))
     all_records, own_specs, variants = _run_all(settings, sim_dir, jobs, progress, require_cached)
     own_all = all_records.iloc[:len(own_specs)].reset_index(drop=True)
@@ -280,7 +282,7 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     if len(bad) == len(own_all):
         raise ParameterError("compare: every simulation failed: " + "; ".join(bad["error"].unique()))
     records = own_all[own_all["start"].fillna(0).astype(int) == 0].reset_index(drop=True)
-    ok = records[succeeded(records) & (records["cost"] != "jerk")]
+    ok = records[succeeded(records) & (records["cost"] != JERK)]
     sim = metrics_table(ok, extra=settings.metrics)
     comparisons = stats.compare_to_reference(sim, reference, metrics=tuple(settings.metrics),
                                              correction=settings.correction, alpha=settings.alpha,
@@ -293,7 +295,7 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     tables = build_tables(sim, records, comparisons, reference, curves, settings.alpha)
     tables.update(reproduction.reproduction_tables(settings, all_records, variants, own_specs, own_all, reference,
                                                    sim_dir, body))
-    paths = {name: stats.write_table(df, out_dir / "tables", name, caption=df.attrs.get("caption"))
+    paths = {name: stats.write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"))
              for name, df in tables.items()}
-    save_settings(settings, out_dir / SETTINGS_FILE, sim_dir=sim_dir if sim_dir != out_dir / "simulations" else None)
+    save_settings(settings, out_dir / SETTINGS_FILE, sim_dir=sim_dir if sim_dir != out_dir / SIMULATIONS_DIR else None)
     return ComparisonResult(records, sim, reference, comparisons, curves, tables, paths, experiment, all_records)

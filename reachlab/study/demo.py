@@ -16,7 +16,7 @@ from reachlab.ingest import ingest
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.study.compare import CompareSettings, run_comparison
 from reachlab.study.publish import build_study_report
-from reachlab.study.workspace import init_workspace
+from reachlab.study.workspace import FIGURES_DIR, PROCESSED_DIR, RAW_DIR, REPORTS_DIR, TABLES_DIR, init_workspace
 from reachlab.synth import synth_cohort
 
 #: optimiser starts per run in the demo (start 0 the paper's, three perturbed by 1e-4 rad): the
@@ -41,7 +41,7 @@ def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0,
              on_stage=None) -> DemoResult:
     """Run the demo study in ``workspace``; ``on_stage(name, seconds)`` is called after each stage."""
     ws = init_workspace(workspace, exist_ok=True)
-    raw, processed, reports = ws / "data" / "raw" / "synthetic", ws / "data" / "processed", ws / "reports"
+    raw, processed, reports = ws / RAW_DIR / "synthetic", ws / PROCESSED_DIR, ws / REPORTS_DIR
     times: dict[str, float] = {}
 
     def stage(name, fn):
@@ -57,4 +57,4 @@ def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0,
     settings = CompareSettings(reference=str(processed), simulation=SimulationSettings(starts=DEMO_STARTS))
     stage(STAGES[2], lambda: run_comparison(settings, out_dir=reports, jobs=jobs))
     pdf = stage(STAGES[3], lambda: build_study_report(reports, processed_dir=processed))
-    return DemoResult(ws, pdf, reports / "tables", reports / "figures", times, tuple(report.failed))
+    return DemoResult(ws, pdf, reports / TABLES_DIR, reports / FIGURES_DIR, times, tuple(report.failed))

@@ -22,10 +22,12 @@ from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
 from reachlab.ingest import load_subject_means
 from reachlab.io.subjects import read_subjects
+from reachlab.simulation.runner import succeeded
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.stats import adjust_pvalues, compare_curves, paired_ttest, write_table
-from reachlab.study.compare import CURVES, experimental_trials_by_subject, strategies
+from reachlab.study.compare import AGREEMENT_QUANTITIES, experimental_trials_by_subject, strategies
 from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
+from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import experiment_summary, simulation_curve
 from reachlab.vocabulary import PAPER_METRICS, TARGETS
 
@@ -33,7 +35,7 @@ from reachlab.vocabulary import PAPER_METRICS, TARGETS
 def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics=PAPER_METRICS, alpha: float = 0.05,
                  correction: str = "none") -> pd.DataFrame:
     """Paired tests of each subject's simulation against their own mean (see module docstring)."""
-    sims = sweep[(sweep["error"].fillna("") == "")].copy()
+    sims = sweep[succeeded(sweep)].copy()
     if "start" in sims:  # each subject's start-0 solution (the paper's start)
         sims = sims[sims["start"] == 0]
     sims["subject"] = sims["subject"].astype(str)
@@ -66,11 +68,11 @@ def paired_table(sweep: pd.DataFrame, subject_means: pd.DataFrame, /, *, metrics
 def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, n_points: int = 101,
                 plane: str = "protocol") -> pd.DataFrame:
     """Per subject × target × cost × curve: RMSE (SI) and NRMSE against the subject's mean curve."""
-    curves = curves or CURVES
+    curves = curves or AGREEMENT_QUANTITIES
     trials = experimental_trials_by_subject(processed_dir)
     rows = []
     start0 = sweep["start"] == 0 if "start" in sweep else True
-    for rec in sweep[(sweep["error"].fillna("") == "") & (sweep["trajectory"] != "") & start0].itertuples(index=False):
+    for rec in sweep[succeeded(sweep) & (sweep["trajectory"] != "") & start0].itertuples(index=False):
         own = trials.get((str(rec.subject), rec.target), [])
         if not own:
             continue
@@ -98,7 +100,7 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
     """
     settings = settings or SimulationSettings()
     out_dir = Path(out_dir)
-    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / "simulations"
+    sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / SIMULATIONS_DIR
     subjects = read_subjects(subjects_csv)
     specs = sweep_specs(subjects, TARGETS, strategies(costs), settings=settings,
                         postures=subject_postures(settings.initial_posture, processed_dir))
@@ -107,5 +109,5 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
                                            correction=correction),
               "personalised_curves": curve_table(sweep, sim_dir, processed_dir, plane=settings.target_plane)}
     for name, df in tables.items():
-        write_table(df, out_dir / "tables", name, caption=df.attrs.get("caption"))
+        write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"))
     return tables

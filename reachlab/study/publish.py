@@ -22,10 +22,12 @@ from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import ParameterError
 from reachlab.figures import DEFAULT_STYLES, StudyCurves, draw_figure, make_all_figures
 from reachlab.ingest import load_trials
+from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import ReportInputs, build_report, make_provenance
 from reachlab.simulation.runner import succeeded
 from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
 from reachlab.study.selfcheck import self_checks
+from reachlab.study.workspace import FIGURES_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
 
@@ -39,7 +41,7 @@ def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
 
 def _study_curves(result, settings, sim_dir, body, processed):
     sims = {}
-    for rec in result.records[result.records["error"].fillna("") == ""].itertuples(index=False):
+    for rec in result.records[succeeded(result.records)].itertuples(index=False):
         sims[(rec.target, rec.cost)] = pd.read_parquet(Path(sim_dir) / rec.trajectory)
     if processed is None:
         experiment = {}
@@ -58,7 +60,7 @@ def flagged_styles(records: pd.DataFrame):
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
-    bad = ok[(ok["cost"] != "jerk") & ~ok["converged"].fillna(False).astype(bool)]
+    bad = ok[(ok["cost"] != JERK) & ~ok["converged"].fillna(False).astype(bool)]
     for cost, g in bad.groupby("cost", sort=False):
         style = styles.style(cost)
         styles.register(cost, replace(style, label=f"{style.label} (not converged: {', '.join(g['target'])})"))
@@ -72,9 +74,9 @@ def _flags(processed) -> tuple[bool, dict]:
 
     trials = load_trials(processed)
     inputs = {p.name: p for p in sorted(Path(processed).glob("*.parquet"))}
-    manifest = Path(processed) / "manifest.json"
+    manifest = Path(processed) / MANIFEST_FILE
     if manifest.exists():
-        inputs["manifest.json"] = manifest
+        inputs[MANIFEST_FILE] = manifest
     return bool(trials.get("synthetic", pd.Series(dtype=bool)).any()), inputs
 
 
@@ -99,7 +101,7 @@ def methods_config(settings, result, processed, body) -> dict:
 
 
     ingest_cfg = {}
-    manifest = Path(processed) / "manifest.json" if processed is not None else None
+    manifest = Path(processed) / MANIFEST_FILE if processed is not None else None
     if manifest is not None and manifest.exists():
         ingest_cfg = json.loads(manifest.read_text()).get("config", {}).get("ingest", {})
     o = settings.simulation
@@ -142,15 +144,15 @@ def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None
     settings = load_settings(reports / SETTINGS_FILE)
     processed = Path(processed_dir) if processed_dir is not None else (
         Path(settings.reference) if settings.reference != "paper" else None)
-    if processed is not None and not (processed / "trials.parquet").exists():
+    if processed is not None and not (processed / TRIALS_FILE).exists():
         raise ParameterError(f"no processed data in {processed}: expected trials.parquet (run 'reachlab ingest')")
-    sim_dir = recorded_sim_dir(reports / SETTINGS_FILE) or reports / "simulations"
+    sim_dir = recorded_sim_dir(reports / SETTINGS_FILE) or reports / SIMULATIONS_DIR
     result = run_comparison(settings, out_dir=reports, sim_dir=sim_dir, require_cached=True)
     tables = {k: v for k, v in result.tables.items() if k != "starts"}  # the raw per-start table stays a CSV
     if settings.reference != "paper":
         tables.update(paper_tables(result, settings))
     for name in ("personalised", "personalised_curves"):  # written by 'reachlab compare --personalised'
-        csv = reports / "tables" / f"{name}.csv"
+        csv = reports / TABLES_DIR / f"{name}.csv"
         if csv.exists() and name not in (extra_tables or {}):
             tables[name] = pd.read_csv(csv)
             tables[name].attrs["caption"] = f"{name.replace('_', ' ').capitalize()} (from {csv.name})."
@@ -162,7 +164,7 @@ def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=settings.reference == "paper")
     styles = flagged_styles(result.records)
-    make_all_figures(study, reports / "figures", styles=styles)
+    make_all_figures(study, reports / FIGURES_DIR, styles=styles)
     figures = {f"figure{k}": (lambda fig, n=f"figure{k}": draw_figure(n, study, fig=fig, styles=styles))
                for k in range(2, 7)}
     trajectories = list(study.simulations.values())

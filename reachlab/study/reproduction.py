@@ -30,7 +30,7 @@ from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.runner import metrics_table, starts_table, succeeded
 from reachlab.stats.claims import paper_claims
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
-from reachlab.vocabulary import TABLE_METRICS, TARGETS
+from reachlab.vocabulary import JERK, TABLE_METRICS, TARGETS
 
 #: trajectory columns the claims need (C7: hand speed profile and path)
 CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
@@ -39,7 +39,7 @@ CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
 def _terms_by_name(costs) -> dict:
     out = {}
     for cost in costs:
-        if cost != "jerk":
+        if cost != JERK:
             for term in resolve_cost(cost)[1]:
                 out.setdefault(term.name, term)
     return out
@@ -136,7 +136,7 @@ def claims_table(settings, all_records: pd.DataFrame, variants: dict, reference,
     parts = []
     for (formulation, plane), idx in variants.items():
         recs = all_records.iloc[idx].reset_index(drop=True)
-        ok = recs[succeeded(recs) & (recs["cost"] != "jerk")]
+        ok = recs[succeeded(recs) & (recs["cost"] != JERK)]
         sim = metrics_table(ok, extra=settings.metrics)
         metrics = tuple(m for m in ("com_ap_mm", "com_ml_mm") if m in set(reference["metric"]))
         comp = (stats.compare_to_reference(sim, reference, metrics=metrics, correction=settings.correction,
@@ -158,7 +158,7 @@ def robustness_tables(settings, own_all: pd.DataFrame) -> dict[str, pd.DataFrame
     """``starts`` (one row per start) and ``robustness`` (spread over starts), if starts > 1."""
     if settings.simulation.starts <= 1:
         return {}
-    runs = own_all[succeeded(own_all) & (own_all["cost"] != "jerk")]
+    runs = own_all[succeeded(own_all) & (own_all["cost"] != JERK)]
     starts = starts_table(runs, extra=settings.metrics)
     spread = start_spread(starts, metrics=TABLE_METRICS)
     if settings.simulation.formulation == "constrained":

@@ -7,8 +7,13 @@ from reachlab.errors import ParameterError
 from reachlab.io.atomic import write_text
 from reachlab.study.config import default_toml
 
-LAYOUT = ("data/raw", "data/processed", "reports")
 CONFIG_FILE = "reachlab.toml"
+RAW_DIR = Path("data") / "raw"
+PROCESSED_DIR = Path("data") / "processed"
+REPORTS_DIR = Path("reports")
+LAYOUT = (RAW_DIR, PROCESSED_DIR, REPORTS_DIR)
+#: inside a reports folder: the simulation runs, the tables (CSV/Markdown/LaTeX) and the figures
+SIMULATIONS_DIR, TABLES_DIR, FIGURES_DIR = "simulations", "tables", "figures"
 
 
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
