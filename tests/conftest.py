@@ -1,3 +1,5 @@
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -40,3 +42,40 @@ def small_study(tmp_path_factory):
     report = ingest(raw, processed)
     assert not report.failed, report.failed
     return raw, processed
+
+
+# --- the synthetic study drawn by the figure, trajectory-curve and report tests
+@pytest.fixture(scope="session")
+def study_bundle(body):
+    """(StudyCurves, metrics DataFrame) of the small synthetic study."""
+    from tests.figures.synthetic import shared_study
+
+    return shared_study(body)
+
+
+@pytest.fixture(scope="session")
+def study(study_bundle):
+    return study_bundle[0]
+
+
+# --- one changed value per SimulationSettings field (tests/cli/test_common.py,
+# tests/study/test_compare.py)
+CHANGES = {"lambda0": "rule", "formulation": "constrained", "damping": "marquardt", "mu0": 0.5,
+           "jacobian": "fd", "target_plane": "midsagittal", "starts": 2, "start_noise_rad": 0.01, "seed": 5,
+           "error_tol_m": 0.003, "xtol": 1e-7, "ftol": 1e-7, "kkt_tol": 1e-5, "max_iter": 50, "order": 7,
+           "n_nodes": 20, "dt_s": 0.002, "initial_posture": "zero"}
+
+
+# --- a comparison against the paper's summary with the angular-jerk example plug-in
+# (tests/study/test_compare.py, tests/cli/test_compare_cmd.py); module-scoped: each module
+# runs it once, in its own directory
+EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "costs" / "angular_jerk.py") + ":MinAngularJerk"
+PLUGIN = f"error+{EXAMPLE}"
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    from reachlab.study.compare import CompareSettings, run_comparison
+
+    out = tmp_path_factory.mktemp("compare")
+    return run_comparison(CompareSettings(costs=(PLUGIN,), correction="holm"), out_dir=out), out

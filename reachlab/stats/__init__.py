@@ -11,7 +11,6 @@ Each function documents its units; values are compared in the metric's unit
 """
 from __future__ import annotations
 
-from reachlab.signals.resample import time_normalise
 from reachlab.stats.agreement import compare_curves, curve_agreement, spm1d_ttest
 from reachlab.stats.claims import CLAIM_IDS, CLAIM_STATEMENTS, claims_summary, paper_claims
 from reachlab.stats.corrections import adjust_pvalues
@@ -28,7 +27,7 @@ __all__ = [
     "adjust_pvalues",
     "load_reference", "load_paper_simulations",
     "compare_to_reference", "rank_strategies",
-    "time_normalise", "curve_agreement", "compare_curves", "spm1d_ttest",
+    "curve_agreement", "compare_curves", "spm1d_ttest",
     "write_table", "table2", "table3", "table4", "ranking_table", "diagnostics_table",
     "paper_marker_check", "paired_ttest",
     "paper_claims", "claims_summary", "CLAIM_IDS", "CLAIM_STATEMENTS",

@@ -60,3 +60,18 @@ def test_every_run_failing_is_reported_not_a_traceback(tmp_path):
     assert "unknown term 'teleport'" in text and "Traceback" not in text
     assert "0 new trajectories (0 reused)" in text
     assert pd.read_csv(tmp_path / "metrics.csv").empty
+
+
+def test_simulate_from_ingested_initial_posture(small_study, tmp_path):
+    import numpy as np
+    import pandas as pd
+
+    from reachlab.ingest import mean_initial_posture
+    from reachlab.trajectory.schema import columns
+
+    _, processed = small_study
+    r = runner.invoke(app, ["simulate", "--target", "middle", "--cost", "error", "--initial-posture", str(processed),
+                            "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    traj = pd.read_parquet(next((tmp_path / "runs").glob("*.parquet")))
+    np.testing.assert_allclose(columns(traj, "q")[0], mean_initial_posture(processed, target="middle"), atol=1e-12)

@@ -96,15 +96,6 @@ def test_com_is_mass_weighted_segment_coms(body):
     np.testing.assert_allclose(res.com, pin_com2, atol=1e-12)
 
 
-def test_vectorised_fk_equals_pinocchio(body):
-    rng = np.random.default_rng(4)
-    q = rng.uniform(-1.5, 1.5, (9, 36))
-    data = backend.create_data(body.model)
-    ids = [body.frame_ids[n] for n in body.landmark_names]
-    ref = backend.frame_positions(body.model, data, body.to_tree(q), ids)
-    np.testing.assert_allclose(forward.landmark_positions(body, q), ref, atol=1e-12)
-
-
 def _mirror(body):
     """Matrix mapping a motion to its left/right mirror image (y → −y)."""
     names = body.dof_names
@@ -168,11 +159,3 @@ def test_mismatched_and_nonfinite(body):
     bad[3, 7] = np.inf
     with pytest.raises(ValueError, match="q: expected finite"):
         rl.inverse_dynamics(body, bad, z, z)
-
-
-def test_bad_build_options():
-    s = rl.Subject(70, 1.7)
-    with pytest.raises(rl.ReachlabError, match="end_effector"):
-        rl.build_body(s, end_effector="nose")
-    with pytest.raises(rl.ReachlabError, match="subject"):
-        rl.build_body({"mass_kg": 70})

@@ -1,4 +1,5 @@
-"""reachlab.ingest.pipeline: the stages of one trial, composable from Python."""
+"""reachlab.ingest.pipeline: the stages of one trial, composable from Python, and their accuracy
+against the synthetic ground truth."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,6 +13,9 @@ from reachlab.ingest import hand_kinematics, process_trial, smooth_angles, trial
 from reachlab.io import lookup_subject, read_sensor_trial, read_subjects
 from reachlab.kinematics import calibrate, joint_angles
 from reachlab.trajectory.schema import columns
+from reachlab.vocabulary import DOF_NAMES
+from reachlab.signals.metrics import movement_metrics
+from reachlab.synth import read_truth
 
 
 @pytest.fixture(scope="module")
@@ -59,3 +63,88 @@ def test_leg_setting_changes_the_leg_only(one):
 
 def test_trial_id_is_file_safe():
     assert trial_id("S 01/x", "high", 2) == "S-01-x_high_2"
+
+
+# --- ground truth ------------------------------------------------------------
+# Ground truth: the ingest pipeline on synthetic trials against inverse dynamics of the true motion.
+#
+# The truth is ``inverse_dynamics`` on the true q with analytic q̇, q̈ and the events of the ingest rule
+# applied to the true hand speed.  Three settings:
+#
+# * noise-free sensors and a filter that does not limit accuracy (11 samples, order 6): every
+#   stage (calibration, angles, dynamics, events, metrics) must meet the accuracy targets
+#   (COM ≤ 2 mm, torques ≤ 5 % of each DoF's peak, events ≤ 2 samples);
+# * noise-free sensors with the paper's 61-point 4th-order filter: the filter's own bias on a
+#   ~0.65 s min-jerk reach (it spans 0.5 s) — peak torque errors ≈ 25 % of the DoF's peak
+#   (RMS ≈ 4 %), onset 2-5 samples early and contact 1-4 samples late;
+# * the paper's noise (0.5° per Euler angle) and filter: what an experiment would see (torque
+#   errors dominated by the noise of the second derivative).
+#
+# Measured over the 15-subject cohort (135 trials) in the first setting: peak torque error ≤ 3.9 %
+# of the DoF's peak, events exact, COM ≤ 0.001 mm.
+
+FLEX = [DOF_NAMES.index(n) for n in ("ankle_flex", "knee_flex", "hip_flex", "lumbar_flex", "thoracic_flex",
+                                     "r_shoulder_flex", "r_elbow_flex")]
+
+
+def compare(cohort, cfg):
+    """Per trial: dict of errors against the truth."""
+    raw, trials = cohort
+    subjects = read_subjects(raw / "subjects.csv")
+    out = []
+    for st in trials:
+        trial, truth = read_sensor_trial(st.sensor_file), read_truth(st.truth_file)
+        rec = lookup_subject(subjects, trial.subject)
+        body = rl.build_body(rl.Subject(rec["mass_kg"], rec["height_m"], rec["sex"]))
+        res = process_trial(trial, body, config=cfg)
+        dyn = rl.inverse_dynamics(body, truth.q, truth.qd, truth.qdd)
+        m = movement_metrics(truth.time_s, dyn.power, dyn.com, dyn.hand, res.target, onset=truth.onset,
+                             contact=truth.contact)
+        edge = slice(cfg.window // 2, -(cfg.window // 2))
+        peak = np.abs(dyn.tau[edge]).max(axis=0)
+        err = np.abs(res.dynamics.tau[edge] - dyn.tau[edge])
+        big = peak >= 1.0  # N·m; DoFs with smaller moments (wrists, ...) are noise-level everywhere
+        out.append({
+            "com_mm": max(abs(res.row["com_ap_mm"] - m["com_ap_mm"]), abs(res.row["com_ml_mm"] - m["com_ml_mm"])),
+            "events": max(abs(res.events.onset - truth.onset), abs(res.events.contact - truth.contact)),
+            "tau_peak_rel": float((err.max(axis=0) / np.where(big, peak, np.inf)).max()),
+            "tau_rms_rel": float((np.sqrt((err**2).mean(axis=0)) / np.where(big, peak, np.inf)).max()),
+            "flex_rms_rel": float((np.sqrt((err[:, FLEX] ** 2).mean(axis=0)) / peak[FLEX]).max()),
+            "angle_rmse_deg": float(np.rad2deg(np.sqrt(((res.smoothed.q - truth.q) ** 2).mean(axis=0))).max()),
+            "energy_rel": abs(res.row["total_energy_J"] / m["total_energy_J"] - 1),
+        })
+    return {k: max(r[k] for r in out) for k in out[0]}
+
+
+def test_pipeline_meets_targets_when_the_filter_is_not_limiting(clean_cohort):
+    e = compare(clean_cohort, IngestConfig(window=11, order=6))
+    assert e["com_mm"] <= 2.0
+    assert e["events"] <= 2
+    assert e["tau_peak_rel"] <= 0.05, e
+    assert e["angle_rmse_deg"] < 0.01
+
+
+def test_paper_filter_bias_without_noise(clean_cohort):
+    e = compare(clean_cohort, IngestConfig())
+    assert e["com_mm"] <= 2.0
+    assert e["angle_rmse_deg"] < 0.1
+    assert e["tau_rms_rel"] <= 0.05, e
+    # the 0.5 s filter widens the ~0.65 s reach and flattens its accelerations (documented limits)
+    assert e["events"] <= 4
+    assert e["tau_peak_rel"] <= 0.30, e
+
+
+def test_paper_filter_with_sensor_noise(noisy_cohort):
+    e = compare(noisy_cohort, IngestConfig())
+    assert e["angle_rmse_deg"] < 0.5
+    assert e["com_mm"] <= 4.0, e
+    assert e["events"] <= 4
+    # 0.5° white noise → SG second derivatives ≈ 47 × noise / dt²-scaled: torque noise dominates
+    assert e["flex_rms_rel"] <= 0.25, e
+    assert e["energy_rel"] <= 0.5, e
+
+
+@pytest.mark.parametrize("order", [4, 6])
+def test_metrics_agree_with_truth_in_sign_and_size(clean_cohort, order):
+    e = compare(clean_cohort, IngestConfig(order=order))
+    assert e["energy_rel"] < 0.1

@@ -6,7 +6,6 @@ import pytest
 
 from reachlab.report import ReportInputs, build_report, make_provenance
 from reachlab.stats import compare_to_reference, diagnostics_table, ranking_table, table2, table3, table4
-from tests.figures.synthetic import shared_study
 
 CONFIG = {"subject": {"mass_kg": 68.59, "height_m": 1.6912, "sex": "mixed"},
           "filter": {"window_s": 0.05, "polyorder": 3}, "costs": ["error", "power", "com", "power+com"],
@@ -14,11 +13,6 @@ CONFIG = {"subject": {"mass_kg": 68.59, "height_m": 1.6912, "sex": "mixed"},
           "polynomial_order": 6}
 CHECKS = {"energy_balance_residual": (1.2e-9, 1e-6, True), "jacobian_check": (3.0e-7, 1e-5, True),
           "joint_range": (0.0, 0.0, True)}
-
-
-@pytest.fixture(scope="session")
-def study_bundle(body):
-    return shared_study(body)
 
 
 @pytest.fixture(scope="session")

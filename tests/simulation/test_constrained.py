@@ -10,8 +10,8 @@ from scipy.optimize import Bounds, LinearConstraint, NonlinearConstraint, minimi
 import reachlab as rl
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import ParameterError
-from reachlab.simulation.constrained import (STOP_REASONS, ConstrainedOptions, LinearRows, kkt_residual,
-                                             solve_constrained)
+from reachlab.simulation.constrained import STOP_REASONS, ConstrainedOptions, solve_constrained
+from reachlab.simulation.kkt import LinearRows, kkt_residual
 from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.costs import PAPER_LAMBDA0

@@ -1,7 +1,6 @@
-"""The PDF report: sections and pages, real text, table numbers, notices, inputs, atomic write."""
+"""reachlab.report.build: the PDF report (sections and pages, real text, table numbers, notices, atomic
+write)."""
 from __future__ import annotations
-
-import hashlib
 
 import numpy as np
 import pandas as pd
@@ -10,10 +9,9 @@ import pytest
 
 from reachlab.body.joints import joint_table
 from reachlab.errors import ReachlabError
-from reachlab.report import (PAPER_REFERENCE_NOTICE, SECTIONS, SYNTHETIC_NOTICE, ReportInputs, build_report,
-                             make_provenance, methods_blocks, plan_report)
+from reachlab.report import PAPER_REFERENCE_NOTICE, SECTIONS, SYNTHETIC_NOTICE, build_report, plan_report
 from reachlab.stats import write_table
-from tests.report.conftest import CONFIG, make_inputs, pdf_texts
+from tests.report.conftest import make_inputs, pdf_texts
 
 SINGLE_PAGE = ("Methods", "Table 1", "Table 2", "Table 3", "Table 4", "Ranking", "Figure 2", "Figure 3",
                "Figure 4", "Figure 5", "Figure 6", "Self-checks")
@@ -107,43 +105,6 @@ def test_long_table_paginates_and_failed_checks_are_loud(tmp_path, tables):
     assert "".join(texts).count("Table 4 power+com low total_energy_J") == 6
     assert "1 of 2 self-checks FAILED: energy_balance_residual" in "".join(texts)
     assert "Self-checks: 1 of 2 FAILED" in texts[0]
-
-
-def test_methods_rendered_from_config():
-    blocks = methods_blocks({"filter": {"window_s": 0.123, "polyorder": 5}, "lambda0": {"com": 42.5},
-                             "costs": ["power", "my_plugin"], "xyz_unknown": 7})
-    items = [t for k, t in blocks if k == "item"]
-    assert "filter.window_s: 0.123" in items and "lambda0.com: 42.5" in items and "xyz_unknown: 7" in items
-    heads = [t for k, t in blocks if k == "heading"]
-    assert heads.index("Signal filtering") < heads.index("Other settings")
-    assert any("min Power, my_plugin" in t for k, t in blocks if k == "text")
-    assert not any("0.05" in t for _, t in methods_blocks({}))
-
-
-def test_provenance_versions_and_hashes(tmp_path):
-    f = tmp_path / "metrics.csv"
-    f.write_text("a,b\n1,2\n")
-    prov = make_provenance(CONFIG, inputs={"metrics": f, "dir": tmp_path}, date="2024-01-01")
-    assert {"reachlab", "numpy", "scipy", "pandas", "pinocchio", "statsmodels", "matplotlib"} <= set(prov["versions"])
-    assert prov["input_hashes"]["metrics"] == hashlib.sha256(f.read_bytes()).hexdigest()
-    assert len(prov["input_hashes"]["dir"]) == 64 and prov["date"] == "2024-01-01"
-    assert prov["synthetic_data"] is False and prov["config"] is CONFIG
-    with pytest.raises(ReachlabError, match="existing file"):
-        make_provenance(CONFIG, inputs=[tmp_path / "missing.csv"])
-    with pytest.raises(ReachlabError, match="bool"):
-        make_provenance(CONFIG, synthetic_data="yes")
-
-
-def test_bad_inputs_name_the_problem(tables):
-    prov = make_provenance(CONFIG)
-    with pytest.raises(ReachlabError, match=r"missing \['input_hashes'"):
-        ReportInputs({k: v for k, v in prov.items() if k != "input_hashes"})
-    with pytest.raises(ReachlabError, match="unknown"):
-        ReportInputs(prov, tables={"table9": tables["table2"]})
-    with pytest.raises(ReachlabError, match="value, threshold, passed"):
-        ReportInputs(prov, self_checks={"energy": 0.1})
-    with pytest.raises(ReachlabError, match="StudyCurves"):
-        ReportInputs(prov, study="not a study")
 
 
 def test_failed_build_leaves_no_file(tmp_path, tables):

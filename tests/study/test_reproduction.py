@@ -3,13 +3,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-import reachlab as rl
 from reachlab.study.compare import CLAIM_VARIANTS, CompareSettings, run_comparison
 from reachlab.stats.claims import claims_matrix
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.stats.claims import CLAIM_IDS
-from reachlab.study.publish import flagged_styles
 
 
 @pytest.fixture(scope="module")
@@ -69,12 +67,3 @@ def test_no_robustness_table_with_one_start(tmp_path):
     res = run_comparison(CompareSettings(), out_dir=tmp_path)
     assert "robustness" not in res.tables and not (tmp_path / "tables" / "robustness.csv").exists()
     assert (tmp_path / "tables" / "claims.csv").exists()
-
-
-def test_figure_legends_mark_non_converged_strategies():
-    records = pd.DataFrame({"target": ["high", "low", "low"], "cost": ["power", "power", "com"],
-                            "converged": [True, False, True], "error": ["", "", ""]})
-    styles = flagged_styles(records)
-    assert styles.label("power") == "min Power (not converged: low)"
-    assert styles.label("com") == "min COM"
-    assert rl.figures.DEFAULT_STYLES.label("power") == "min Power"  # the default registry is untouched

@@ -2,8 +2,9 @@
 
 ``simulate``, ``compare`` (``--personalised`` included) and ``sweep`` read the ``[simulate]``
 section plus the options into one :class:`~reachlab.simulation.settings.SimulationSettings`; the runs
-they schedule are captured (not computed) and must all carry the changed setting.  ``report``
-re-reads what ``compare`` recorded.
+they schedule are captured (not computed) and must all carry the changed setting.  The options and
+the ``[simulate]`` section are merged by :func:`reachlab.cli.common.simulate_settings`; that
+``report`` re-reads what ``compare`` recorded is tested in ``tests/study/test_compare.py``.
 """
 import dataclasses
 
@@ -13,16 +14,12 @@ from typer.testing import CliRunner
 import reachlab.study.compare
 import reachlab.study.sweep
 from reachlab.cli.main import app
-from reachlab.study.compare import CompareSettings, load_settings, save_settings
 from reachlab.errors import ReachlabError
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation import runner as sim_runner
+from tests.conftest import CHANGES
 
 runner = CliRunner()
-CHANGES = {"lambda0": "rule", "formulation": "constrained", "damping": "marquardt", "mu0": 0.5,
-           "jacobian": "fd", "target_plane": "midsagittal", "starts": 2, "start_noise_rad": 0.01, "seed": 5,
-           "error_tol_m": 0.003, "xtol": 1e-7, "ftol": 1e-7, "kkt_tol": 1e-5, "max_iter": 50, "order": 7,
-           "n_nodes": 20, "dt_s": 0.002, "initial_posture": "zero"}
 
 
 class Captured(ReachlabError):
@@ -103,13 +100,6 @@ def test_personalised_runs_see_the_settings(small_study, tmp_path, captured):
                             for s in captured)
     # 'auto' starts each subject from their own measured posture
     assert all(s.initial_posture is not None for s in captured)
-
-
-def test_report_rereads_the_recorded_settings(tmp_path):
-    sim = SimulationSettings(**{k: v for k, v in CHANGES.items()})
-    path = save_settings(CompareSettings(simulation=sim), tmp_path / "compare.json", sim_dir=tmp_path / "x")
-    assert load_settings(path).simulation == sim
-    assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"
 
 
 @pytest.mark.parametrize("args, word", [

@@ -1,4 +1,4 @@
-"""reachlab.study.config: the [ingest] section of reachlab.toml."""
+"""reachlab.study.config: reading reachlab.toml (sections, keys, files) and its documented default."""
 from __future__ import annotations
 
 import dataclasses
@@ -9,13 +9,6 @@ import pytest
 from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, default_toml, load_config
 from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
-
-
-def test_defaults_are_the_papers():
-    c = load_config(None).ingest
-    assert (c.window, c.order, c.static_s, c.static_file) == (61, 4, 0.5, None)
-    assert (c.leg, c.speed_threshold) == ("mean", 0.05)
-    assert c.max_gap_samples == 6
 
 
 def test_load(tmp_path):
@@ -30,11 +23,6 @@ def test_load(tmp_path):
 @pytest.mark.parametrize("text, match", [
     ("[ingest]\nwindw = 41\n", r"reachlab\.toml: unknown key 'windw' in \[ingest\]"),
     ("[ingestt]\nwindow = 41\n", r"reachlab\.toml: unknown section \[ingestt\]"),
-    ("[ingest]\nwindow = 60\n", r"reachlab\.toml: ingest\.window: expected an odd"),
-    ("[ingest]\norder = 61\n", r"ingest\.order"),
-    ("[ingest]\nleg = \"both\"\n", r"ingest\.leg"),
-    ("[ingest]\nspeed_threshold = 5\n", r"ingest\.speed_threshold"),
-    ("[ingest]\nwindow = \"61\"\n", r"ingest\.window: expected an integer"),
     ("[ingest\nwindow = 61\n", r"reachlab\.toml: expected valid TOML"),
 ])
 def test_errors_name_key_and_file(tmp_path, text, match):

@@ -1,23 +1,16 @@
-"""reachlab compare against the paper's published summary (no raw data)."""
-from pathlib import Path
-
+"""reachlab.study.compare: against the paper's published summary (no raw data), against ingested
+data (raw-data route, curves), and the settings a comparison records."""
 import numpy as np
 import pandas as pd
 import pytest
-from typer.testing import CliRunner
+from scipy import stats as sps
 
 import reachlab as rl
-from reachlab.cli.main import app
-from reachlab.study.compare import CompareSettings, run_comparison
-
-EXAMPLE = str(Path(__file__).resolve().parents[1] / "examples" / "costs" / "angular_jerk.py") + ":MinAngularJerk"
-PLUGIN = f"error+{EXAMPLE}"
-
-
-@pytest.fixture(scope="module")
-def result(tmp_path_factory):
-    out = tmp_path_factory.mktemp("compare")
-    return run_comparison(CompareSettings(costs=(PLUGIN,), correction="holm"), out_dir=out), out
+import reachlab.study.compare
+from reachlab.study.compare import CompareSettings, load_settings, run_comparison, save_settings
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.ingest import load_subject_means
+from tests.conftest import CHANGES, PLUGIN
 
 
 def test_plugin_row_in_every_table(result):
@@ -69,33 +62,9 @@ def test_rerun_reuses_simulations(result):
     pd.testing.assert_frame_equal(again.comparisons, res.comparisons)
 
 
-def test_cli_compare(result):
-    _, out = result
-    r = CliRunner().invoke(app, ["compare", "--cost", PLUGIN, "--correction", "holm", "--out", str(out)])
-    assert r.exit_code == 0, r.output
-    assert "Table 3" in r.output and "closest to experiment" in r.output
-    assert "0 new" in r.output and "error+angular_jerk" in r.output
-
-
-@pytest.mark.parametrize("args, word", [(["--reference", "/no/such/dir"], "does not exist"),
-                                         (["--correction", "bonferroni"], "correction")])
-def test_cli_compare_bad_input(tmp_path, args, word):
-    r = CliRunner().invoke(app, ["compare", "--out", str(tmp_path), *args])
-    assert r.exit_code != 0
-    assert word in r.output
-
-
 def test_unknown_reference_name(tmp_path):
     with pytest.raises(rl.ReachlabError):
         run_comparison(CompareSettings(reference="nature2031"), out_dir=tmp_path)
-
-
-def test_cli_tost_margins(result):
-    _, out = result
-    r = CliRunner().invoke(app, ["compare", "--tost", "com_ap_mm=25,total_energy_J=10", "--out", str(out)])
-    assert r.exit_code == 0, r.output
-    r = CliRunner().invoke(app, ["compare", "--tost", "com_ap_mm=-1", "--out", str(out)])
-    assert r.exit_code != 0 and "--tost" in r.output
 
 
 def test_tost_columns_in_comparisons(tmp_path):
@@ -105,3 +74,49 @@ def test_tost_columns_in_comparisons(tmp_path):
     assert {"tost_margin", "tost_p", "equivalent"} <= set(c.columns)
     assert ap["tost_p"].notna().all() and (ap["tost_margin"] == 25.0).all()
     assert c.loc[c["metric"] != "com_ap_mm", "tost_p"].isna().all()
+
+
+# --- against ingested data (the raw-data route)
+@pytest.fixture(scope="module")
+def raw_result(small_study, tmp_path_factory):
+    _, processed = small_study
+    out = tmp_path_factory.mktemp("cmp_raw")
+    return run_comparison(CompareSettings(reference=str(processed)), out_dir=out), processed, out
+
+
+def test_raw_route_uses_subject_means(raw_result):
+    res, processed, _ = raw_result
+    c = res.comparisons
+    assert set(c["route"]) == {"raw"} and (c["n"] == 3).all()
+    means = load_subject_means(processed)
+    row = c[(c["target"] == "low") & (c["cost"] == "power") & (c["metric"] == "total_energy_J")].iloc[0]
+    values = means.loc[means["target"] == "low", "total_energy_J"].to_numpy()
+    expected = sps.ttest_1samp(values, row["simulated"])
+    assert row["t"] == pytest.approx(expected.statistic) and row["p"] == pytest.approx(expected.pvalue)
+
+
+def test_curve_agreement_table(raw_result):
+    res, _, out = raw_result
+    curves = pd.read_csv(out / "tables" / "curves.csv")
+    assert set(curves["cost"]) == {"error", "power", "com", "power+com", "jerk"}
+    jerk = curves[curves["cost"] == "jerk"]
+    assert not jerk["curve"].str.startswith("com_disp").any()  # min jerk has no COM
+    assert np.isfinite(curves["rmse"]).all() and (curves["rmse"] >= 0).all()
+    assert "mean_nrmse" in res.tables["ranking"].columns
+
+
+def test_any_per_trial_metric_can_be_tested(small_study, tmp_path):
+    _, processed = small_study
+    metrics = ("com_ap_mm", "com_ml_mm", "total_energy_J", "peak_hand_speed_m_s")
+    res = run_comparison(CompareSettings(reference=str(processed), metrics=metrics), out_dir=tmp_path)
+    speed = res.comparisons[res.comparisons["metric"] == "peak_hand_speed_m_s"]
+    assert len(speed) == 12 and speed["t"].notna().all()
+    assert res.tables["table3"].shape[0] > 0
+
+
+# --- the settings a comparison records
+def test_report_rereads_the_recorded_settings(tmp_path):
+    sim = SimulationSettings(**{k: v for k, v in CHANGES.items()})
+    path = save_settings(CompareSettings(simulation=sim), tmp_path / "compare.json", sim_dir=tmp_path / "x")
+    assert load_settings(path).simulation == sim
+    assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"

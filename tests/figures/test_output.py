@@ -1,0 +1,55 @@
+"""reachlab.figures.output: Figures 2–6 drawn and saved (files not blank, legends, one layout per save)."""
+from __future__ import annotations
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from reachlab.figures import (FIGURES, StudyCurves, draw_figure, figure5, legend_labels, make_all_figures,
+                              posture_points, save_figure)
+from tests.figures.synthetic import PLUGIN
+
+
+def test_make_all_figures_writes_nonblank_pdf_and_png(tmp_path, study):
+    paths = make_all_figures(study, tmp_path / "figs", dpi=50)
+    assert set(paths) == {"figure2", "figure3", "figure4", "figure5", "figure6"}
+    for name, files in paths.items():
+        assert set(files) == {"pdf", "png"}
+        pdf = files["pdf"].read_bytes()
+        assert pdf.startswith(b"%PDF") and len(pdf) > 5000, name
+        img = mpimg.imread(files["png"])
+        assert img.ndim == 3 and img.shape[0] > 200 and img.shape[1] > 200, name
+        assert float(img[..., :3].std()) > 0.05, f"{name}.png looks blank"
+    leftovers = [p.name for p in (tmp_path / "figs").iterdir() if p.name.startswith(".")]
+    assert leftovers == [], "temporary files left behind"
+
+
+@pytest.mark.parametrize("name", sorted(FIGURES))
+def test_plugin_and_builtins_in_every_legend(study, name):
+    labels = legend_labels(draw_figure(name, study))
+    assert PLUGIN in labels
+    assert {"min Error", "min Power", "min COM", "min Power+COM"} <= set(labels)
+    assert any(lb.startswith("Experiment") for lb in labels)
+    # the minimum-jerk reference has hand data only: in the hand figures, not in COM/posture/power ones
+    assert ("min Jerk" in labels) == (name in ("figure2", "figure3"))
+
+
+def test_figures_without_experiment_and_with_given_posture(study):
+    sims = {k: v for k, v in study.simulations.items() if k[0] == "low"}
+    pts = posture_points(study.simulation("low", "com"))
+    only = StudyCurves(experiment={}, simulations=sims, observed_posture={"low": pts})
+    labels = legend_labels(figure5(only))
+    assert "Experiment (observed mean posture)" in labels and PLUGIN in labels
+    for name in FIGURES:
+        assert legend_labels(draw_figure(name, only))
+
+
+def test_save_figure_lays_out_once_and_restores_engine(tmp_path, study):
+    fig = draw_figure("figure6", study)
+    engine = fig.get_layout_engine()
+    paths = save_figure(fig, tmp_path, "f6", dpi=40)
+    assert set(paths) == {"pdf", "png"} and all(p.stat().st_size > 1000 for p in paths.values())
+    assert fig.get_layout_engine() is engine, "the caller's layout engine is put back"
+    before = [ax.get_position().bounds for ax in fig.axes]
+    save_figure(fig, tmp_path, "f6b", formats=("png",), dpi=40)
+    np.testing.assert_allclose([ax.get_position().bounds for ax in fig.axes], before, atol=0.02)
