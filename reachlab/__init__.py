@@ -10,6 +10,8 @@ Public API::
     res = rl.simulate(body, target="high", cost="power+com")
     rl.stats.one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
 """
+import importlib
+
 from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import Body, build_body
@@ -26,8 +28,6 @@ _LAZY = ("stats", "ingest", "figures", "report", "synth", "study")
 
 def __getattr__(name):  # rl.stats, rl.ingest … imported on first use (keeps `import reachlab` light)
     if name in _LAZY:
-        import importlib
-
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'reachlab' has no attribute {name!r}")
 

@@ -6,6 +6,8 @@ row/column or parameter, what was expected and what arrived.
 """
 from __future__ import annotations
 
+import numpy as np
+
 
 class ReachlabError(ValueError):
     """Base class for all reachlab input errors."""
@@ -44,8 +46,6 @@ def check_finite_array(name: str, arr, *, shape: tuple | None = None, ndim: int 
 
     ``shape`` may contain ``None`` for "any length" in that axis.
     """
-    import numpy as np
-
     a = np.asarray(arr, dtype=float)
     if ndim is not None and a.ndim != ndim:
         raise InputShapeError(f"{name}: expected a {ndim}-D array, got shape {a.shape}")

@@ -15,6 +15,7 @@ import textwrap
 import matplotlib
 import numpy as np
 from matplotlib.figure import Figure, SubFigure
+from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from reachlab.errors import ParameterError
@@ -60,8 +61,6 @@ class LegendEntries:
 
     def add_style_line(self, name: str, style) -> None:
         """Add a plain line handle in ``style`` (for strategies drawn without a line artist)."""
-        from matplotlib.lines import Line2D
-
         self.add(name, Line2D([], [], **style.line_kwargs()))
 
     def draw(self, fig, *, ncols: int | None = None, loc: str = "outside lower center"):

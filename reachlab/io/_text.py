@@ -6,6 +6,8 @@ import warnings as _warnings
 from pathlib import Path
 
 import numpy as np
+import pyarrow as pa
+from pyarrow import csv
 
 from reachlab.errors import FileFormatError
 
@@ -197,11 +199,6 @@ def parse_table_bulk(lines: list[str], start: int, delimiter: str,
 
 def _arrow_floats(raw: bytes, delimiter: str, n: int) -> np.ndarray | None:
     """Read ``raw`` (un-quoted CSV, no header) as ``n`` float64 columns; ``None`` if Arrow refuses."""
-    try:
-        import pyarrow as pa
-        from pyarrow import csv
-    except ImportError:  # pragma: no cover - pyarrow is a dependency; the row parser still works
-        return None
     names = [f"c{j}" for j in range(n)]
     try:
         table = csv.read_csv(

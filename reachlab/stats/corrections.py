@@ -56,7 +56,7 @@ def adjust_pvalues(p, *, method: str) -> np.ndarray:
         raise ParameterError(f"p: expected values in [0, 1], got {arr[bad][0]} at index {int(np.argmax(bad))}")
     if METHODS[method] is None or not ok.any():
         return arr
-    from statsmodels.stats.multitest import multipletests
+    from statsmodels.stats.multitest import multipletests  # statsmodels takes ~0.5 s to import: on first use
 
     out = np.full(arr.shape, np.nan)
     out[ok] = multipletests(arr[ok], method=METHODS[method])[1]

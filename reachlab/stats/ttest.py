@@ -272,7 +272,7 @@ def tost_equivalence(value, *, margin, sample=None, mean=None, sd=None, sem=None
     s = _summary(sample, mean, sd, sem, n, nan_policy)
     diff, df = s.mean - value, s.n - 1
     if s.x is not None:
-        from statsmodels.stats.weightstats import DescrStatsW
+        from statsmodels.stats.weightstats import DescrStatsW  # statsmodels takes ~0.5 s to import: on first use
 
         _, (t1, p1, _), (t2, p2, _) = DescrStatsW(s.x).ttost_mean(value - margin, value + margin)
     else:

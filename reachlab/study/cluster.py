@@ -11,6 +11,7 @@ so no shared filesystem is needed.
 """
 from __future__ import annotations
 
+import ctypes
 import functools
 
 from reachlab.errors import ParameterError
@@ -30,8 +31,6 @@ def tune_malloc() -> bool:
     if _TUNED:
         return True
     try:
-        import ctypes
-
         libc = ctypes.CDLL("libc.so.6")
         M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
         ok = libc.mallopt(M_MMAP_THRESHOLD, 32 * 2**20) == 1 and libc.mallopt(M_TRIM_THRESHOLD, 64 * 2**20) == 1
@@ -48,7 +47,7 @@ def _tuned_call(fn, item):
 
 def _distributed():
     try:
-        import distributed
+        import distributed  # the optional [cluster] extra (Dask)
     except ImportError:
         raise ParameterError('--scheduler needs Dask: pip install "reachlab[cluster]"') from None
     return distributed

@@ -11,6 +11,8 @@ As in the tables and figures.
 """
 from __future__ import annotations
 
+import json
+from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
@@ -55,8 +57,6 @@ def _study_curves(result, settings, sim_dir, body, processed):
 
 def flagged_styles(records: pd.DataFrame):
     """The figure styles with every strategy that did not converge somewhere marked in its legend label."""
-    from dataclasses import replace
-
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
@@ -97,8 +97,6 @@ def _posture_text(spec, settings) -> str:
 
 def methods_config(settings, result, processed, body) -> dict:
     """The configuration actually used, grouped for the report's Methods section."""
-    import json
-
 
     ingest_cfg = {}
     manifest = Path(processed) / MANIFEST_FILE if processed is not None else None
