@@ -10,10 +10,10 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1] / "reachlab"
 
 #: unit (a top-level module or subpackage of reachlab) → the units it may import (docs/architecture.md)
-FOUNDATION = {"errors", "units", "rotations", "vocabulary", "fields", "_version"}
+FOUNDATION = {"errors", "units", "rotations", "vocabulary", "fields", "_version", "processes"}
 ALLOWED = {
     "errors": set(), "_version": set(), "vocabulary": set(), "fields": set(),
-    "units": {"errors"}, "rotations": {"errors"},
+    "units": {"errors"}, "rotations": {"errors"}, "processes": {"errors"},
     "io": FOUNDATION,
     "body": FOUNDATION,
     "signals": FOUNDATION,
@@ -31,6 +31,7 @@ ALLOWED = {
     "cli": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory", "ingest", "simulation", "synth", "stats",
                          "figures", "report", "study"},
     "data": set(),
+    "__main__": {"cli"},   # python -m reachlab
 }
 #: the public API (reachlab/__init__.py) re-exports from these
 PUBLIC_API = FOUNDATION | {"body", "dynamics", "signals", "simulation"}

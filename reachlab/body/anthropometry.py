@@ -20,6 +20,7 @@ kg, m, kg·m².
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -52,14 +53,25 @@ DE_LEVA_ROW = {
 DOUBLED = ("shank", "thigh")
 
 
+class PlausibilityWarning(UserWarning):
+    """A value that is possible but unlikely for an adult (it is used as given)."""
+
+
+#: outside these a value is not a person's (an error); outside the plausible ranges, a warning
+POSSIBLE_MASS_KG = (2.0, 500.0)
+POSSIBLE_HEIGHT_M = (0.4, 3.0)
+PLAUSIBLE_MASS_KG = (20.0, 250.0)
+PLAUSIBLE_HEIGHT_M = (1.0, 2.3)
+
+
 @dataclass(frozen=True)
 class Subject:
     """A person to model.
 
     Parameters
     ----------
-    mass_kg : body mass, kg (> 0).
-    height_m : stature, m (> 0).
+    mass_kg : body mass, kg (2–500, else an error; a warning outside 20–250).
+    height_m : stature, m (0.4–3, else an error; a warning outside 1.0–2.3).
     sex : ``"male"``, ``"female"`` or ``"mixed"`` (the paper's 7:8 average).
     """
 
@@ -75,6 +87,15 @@ class Subject:
         if self.height_m > 3.0:
             raise ParameterError(
                 f"Subject.height_m: expected metres (0 < h ≤ 3), got {self.height_m!r} (centimetres?)")
+        for name, (lo, hi), unit in (("mass_kg", POSSIBLE_MASS_KG, "kg"), ("height_m", POSSIBLE_HEIGHT_M, "m")):
+            v = float(getattr(self, name))
+            if not lo <= v <= hi:
+                raise ParameterError(f"Subject.{name}: expected a person's value in {unit} ({lo:g}–{hi:g}), got {v!r}")
+        for name, (lo, hi), unit in (("mass_kg", PLAUSIBLE_MASS_KG, "kg"), ("height_m", PLAUSIBLE_HEIGHT_M, "m")):
+            v = float(getattr(self, name))
+            if not lo <= v <= hi:
+                warnings.warn(f"Subject.{name} = {v:g} {unit} is implausible for an adult (expected {lo:g}–{hi:g} "
+                              f"{unit}); the model is scaled from it as given", PlausibilityWarning, stacklevel=3)
         if not isinstance(self.sex, str) or self.sex.lower() not in SEXES:
             raise ParameterError(f"Subject.sex: expected one of {SEXES}, got {self.sex!r}")
         object.__setattr__(self, "sex", self.sex.lower())

@@ -2,9 +2,11 @@
 from __future__ import annotations
 
 import contextlib
+import warnings
 
 import typer
 from rich.console import Console
+from rich.markup import escape
 
 from reachlab.errors import ReachlabError
 
@@ -16,8 +18,18 @@ def _width() -> int:
     return max(shutil.get_terminal_size(fallback=(180, 24)).columns, 180)
 
 
-console = Console(highlight=False, width=_width())
-err_console = Console(stderr=True, highlight=False, width=_width())
+# emoji=False: user and file text such as "raises.py:Boom:" must not turn into emoji; all such text
+# is also passed through rich.markup.escape so "[ingest]" keeps its brackets
+console = Console(highlight=False, emoji=False, soft_wrap=True, width=_width())
+err_console = Console(stderr=True, highlight=False, emoji=False, soft_wrap=True, width=_width())  # one line each
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    """Warnings shown by the command line: ``warning: <message>`` on one line (no source excerpt)."""
+    return f"warning: {message}\n"
+
+
+warnings.formatwarning = _one_line_warning
 
 
 @contextlib.contextmanager
@@ -26,8 +38,21 @@ def user_errors():
     try:
         yield
     except ReachlabError as exc:
-        err_console.print(f"[bold red]error:[/] {exc}")
+        err_console.print(f"[bold red]error:[/] {escape(str(exc))}")
         raise typer.Exit(2) from None
+
+
+@contextlib.contextmanager
+def interruptible(what: str, again: str = "run it again to finish"):
+    """Ctrl-C or SIGTERM inside: workers stopped, one line ``interrupted: <what> stopped; <again>``, exit 130/143."""
+    from reachlab.processes import Terminated, interrupt_exit_code, sigterm_raises
+
+    try:
+        with sigterm_raises():
+            yield
+    except (KeyboardInterrupt, Terminated) as exc:
+        err_console.print(f"[bold red]interrupted:[/] {escape(what)} stopped; {escape(again)}")
+        raise typer.Exit(interrupt_exit_code(exc)) from None
 
 
 def subject_from_options(mass: float, height: float, sex: str):

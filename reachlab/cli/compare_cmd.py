@@ -13,6 +13,7 @@ from reachlab.cli.common import (
     err_console,
     formulation_option,
     initial_posture_option,
+    interruptible,
     jacobian_option,
     lambda0_option,
     lambda0_value,
@@ -43,7 +44,7 @@ def print_summary(result, out: Path) -> None:
     _print_display(result.tables["table4"], "Table 4 — total energy (J)")
     _print_display(result.tables["ranking"], "Ranking")
     for w in result.winners().itertuples(index=False):
-        console.print(f"closest to experiment for {METRIC_LABELS.get(w.metric, w.metric)}: [bold]{w.cost}[/] "
+        console.print(f"closest to experiment for {METRIC_LABELS.get(w.metric, w.metric)}: [bold]{escape(str(w.cost))}[/] "
                       f"(mean |t| {w.mean_abs_t:.2f}; {w.n_ns}/{w.n} not significantly different)")
     rec = result.records
     for r in rec.itertuples(index=False):
@@ -150,7 +151,8 @@ def command(
                                    **({"metrics": tuple(metric)} if metric else {}))
         if personalised and (settings.reference == "paper" or subjects is None):
             raise typer.BadParameter("--personalised needs --reference DIR (an ingest output) and --subjects CSV")
-        with console.status("simulating and testing …"):
+        with interruptible(f"compare into {out}", "run it again to resume (finished runs are kept)"), \
+                console.status("simulating and testing …"):
             result = run_comparison(settings, out_dir=out, sim_dir=sim_dir, jobs=jobs)
             extra = _personalised(settings, subjects, out, sim_dir, jobs) if personalised else {}
     print_summary(result, out)

@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 
 from reachlab.cli.common import console, user_errors
 
@@ -17,7 +18,7 @@ def command(
     """Run the whole study on built-in synthetic data and write the PDF report."""
     from reachlab.study.demo import STAGES, run_demo
 
-    console.print(f"[bold]reachlab demo[/] → {workspace}")
+    console.print(f"[bold]reachlab demo[/] → {escape(str(workspace))}")
     with user_errors():
         result = run_demo(workspace, subjects=subjects, seed=seed, jobs=jobs,
                           on_stage=lambda name, s: console.print(f"  [green]✓[/] {name:<28} {s:6.1f} s"))
@@ -26,6 +27,6 @@ def command(
                       f"{workspace / 'data' / 'processed' / 'trials.parquet'})")
     console.print("stage times: " + ", ".join(f"{n} {result.stage_s[n]:.1f} s" for n in STAGES)
                   + f"; total {sum(result.stage_s.values()):.1f} s")
-    console.print(f"PDF report: {result.report}")
-    console.print(f"tables:     {result.tables}  (CSV, Markdown, LaTeX)")
-    console.print(f"figures:    {result.figures}  (PDF, PNG)")
+    console.print(f"PDF report: {escape(str(result.report))}")
+    console.print(f"tables:     {escape(str(result.tables))}  (CSV, Markdown, LaTeX)")
+    console.print(f"figures:    {escape(str(result.figures))}  (PDF, PNG)")

@@ -7,7 +7,7 @@ import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from reachlab.cli.common import console, user_errors
+from reachlab.cli.common import console, interruptible, user_errors
 
 
 def print_summary(report) -> None:
@@ -36,7 +36,19 @@ def command(
     Unchanged inputs are not recomputed (--force recomputes).
 
     A bad trial is listed with its reason and the batch goes on; exit code 1 if any trial failed.
+
+    One run at a time per output folder: a second one waits for the first (exit code 2 if the
+    folder is still in use after 10 minutes).  Ctrl-C or SIGTERM stops the workers, removes the
+    temporaries and exits with 130 or 143; a rerun completes the folder.
     """
+    with interruptible(f"ingest into {out}"):
+        report = _run(raw_dir, out, jobs, force, config)
+    print_summary(report)
+    raise typer.Exit(report.exit_code)
+
+
+def _run(raw_dir, out, jobs, force, config):
+    """The ingest with its progress bar (errors of the inputs → exit code 2)."""
     from reachlab.ingest import ingest
     from reachlab.study.config import load_config
 
@@ -52,6 +64,4 @@ def command(
             def progress(name, ok):
                 bar.update(task, advance=1, description=escape(name))
 
-            report = ingest(raw_dir, out, config=cfg, jobs=jobs, force=force, progress=progress, plan=plan)
-    print_summary(report)
-    raise typer.Exit(report.exit_code)
+            return ingest(raw_dir, out, config=cfg, jobs=jobs, force=force, progress=progress, plan=plan)

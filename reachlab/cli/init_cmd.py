@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 
 from reachlab.cli.common import console, user_errors
 
@@ -14,7 +15,7 @@ def command(directory: Path = typer.Argument(..., help="Workspace directory to c
 
     with user_errors():
         ws = init_workspace(directory)
-    console.print(f"created {ws}/ with data/raw, data/processed, reports and {CONFIG_FILE}")
-    console.print(f"next: put subjects.csv and the trial files in {ws / 'data' / 'raw'}, then\n"
-                  f"  reachlab ingest {ws / 'data' / 'raw'} --out {ws / 'data' / 'processed'} "
+    console.print(f"created {escape(str(ws))}/ with data/raw, data/processed, reports and {CONFIG_FILE}")
+    console.print(f"next: put subjects.csv and the trial files in {escape(str(ws / 'data' / 'raw'))}, then\n"
+                  f"  reachlab ingest {escape(str(ws / 'data' / 'raw'))} --out {ws / 'data' / 'processed'} "
                   f"--config {ws / CONFIG_FILE}")

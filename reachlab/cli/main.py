@@ -32,5 +32,9 @@ for _name, _module in COMMANDS.items():
     app.command(_name, help=_mod.command.__doc__)(_mod.command)
 
 
-def main():  # pragma: no cover - console script shim
+def main():
     app()
+
+
+if __name__ == "__main__":  # python -m reachlab.cli.main
+    main()

@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 
 from reachlab.cli.common import console, user_errors
 
@@ -20,5 +21,5 @@ def command(
     with user_errors():
         with console.status("building figures and report …"):
             path = build_study_report(reports, processed_dir=processed, out=out)
-    console.print(f"report: {path}")
-    console.print(f"figures: {reports / 'figures'}  tables: {reports / 'tables'}")
+    console.print(f"report: {escape(str(path))}")
+    console.print(f"figures: {escape(str(reports / 'figures'))}  tables: {escape(str(reports / 'tables'))}")

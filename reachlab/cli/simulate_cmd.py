@@ -17,6 +17,7 @@ from reachlab.cli.common import (
     expand,
     formulation_option,
     initial_posture_option,
+    interruptible,
     jacobian_option,
     lambda0_option,
     lambda0_value,
@@ -45,7 +46,8 @@ def print_metrics(records, *, title: str) -> int:
     ok = metrics_table(records) if len(records) else records
     for r in ok.itertuples(index=False):
         table.add_row(*[_fmt(getattr(r, c)) for c in cols])
-    console.print(table)
+    if len(ok):  # every run failed: no empty table, only the reasons below
+        console.print(table)
     problems = 0
     for r in records.itertuples(index=False):
         if getattr(r, "error", ""):
@@ -94,6 +96,7 @@ def command(
     from reachlab.io.atomic import write_csv
     from reachlab.simulation.runner import (
         METRICS_FILE,
+        RUNS_DIR,
         STARTS_FILE,
         RunSpec,
         metrics_table,
@@ -119,8 +122,9 @@ def command(
         q0 = initial_postures(cfg.initial_posture, targets)
         specs = with_starts([RunSpec(subj.mass_kg, subj.height_m, subj.sex, t, c, cfg.settings, q0[t])
                              for t in targets for c in costs])
-        with Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                      TimeElapsedColumn(), console=err_console, transient=True) as bar:
+        with interruptible(f"simulate into {out}", "run it again to resume (finished runs are kept)"), \
+                Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                         TimeElapsedColumn(), console=err_console, transient=True) as bar:
             task = bar.add_task("simulating", total=len(specs))
             records = run_specs(specs, out, jobs=jobs, progress=lambda rec: bar.advance(task))
         write_csv(metrics_table(records), out / METRICS_FILE)
@@ -129,8 +133,8 @@ def command(
     ok = succeeded(records)
     cached = records["cached"].astype(bool) if "cached" in records else pd.Series(False, index=records.index)
     n_new, n_cached = int((ok & ~cached).sum()), int((ok & cached).sum())
-    console.print(f"wrote {out / 'metrics.csv'}, {out / 'starts.csv'} and {n_new} new trajectories "
-                  f"({n_cached} reused) under {out / 'runs'}")
+    console.print(f"wrote {escape(str(out / METRICS_FILE))}, {escape(str(out / STARTS_FILE))} and {n_new} new "
+                  f"trajectories ({n_cached} reused) under {escape(str(out / RUNS_DIR))}")
     failed = not succeeded(records).all()
     if failed or (strict and problems):
         raise typer.Exit(1)

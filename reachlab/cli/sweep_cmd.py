@@ -4,6 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import typer
+from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from reachlab.cli.common import (
@@ -13,6 +14,7 @@ from reachlab.cli.common import (
     expand,
     formulation_option,
     initial_posture_option,
+    interruptible,
     jacobian_option,
     lambda0_option,
     lambda0_value,
@@ -60,7 +62,10 @@ def command(
     out: Path = typer.Option(..., "--out", help="Output directory (sweep.parquet, runs/)."),
     trajectories: bool = typer.Option(False, "--trajectories", help="Also keep each run's 1 ms trajectory."),
 ):
-    """Sweep personalised simulations; resumable; one tidy Parquet table of inputs and metrics."""
+    """Sweep personalised simulations; resumable; one tidy Parquet table of inputs and metrics.
+
+    Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
+    """
     from reachlab.io.subjects import read_subjects
     from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
     from reachlab.vocabulary import TARGETS
@@ -79,7 +84,8 @@ def command(
                             settings=cfg.settings, postures=subject_postures(cfg.initial_posture, processed))
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                    TextColumn("ETA"), TimeRemainingColumn())
-        with Progress(*columns, console=err_console) as bar:
+        with interruptible(f"sweep into {out}", "run it again to resume (finished runs are kept)"), \
+                Progress(*columns, console=err_console) as bar:
             task = bar.add_task("sweep", total=len(specs))
             table = run_sweep(specs, out, jobs=jobs, scheduler=scheduler, keep_trajectory=trajectories,
                               progress=lambda rec: bar.advance(task))
@@ -88,8 +94,8 @@ def command(
     console.print(f"{len(table)} runs: {int((~table['cached']).sum())} new, {int(table['cached'].sum())} reused, "
                   f"{len(not_conv)} not converged, {len(failed)} failed → {out / SWEEP_FILE}")
     for r in failed.itertuples(index=False):
-        err_console.print(f"[red]FAILED[/] {r.subject} {r.target} {r.cost}: {r.error}")
+        err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.error))}")
     for r in not_conv.head(20).itertuples(index=False):
-        err_console.print(f"[yellow]NOT CONVERGED[/] {r.subject} {r.target} {r.cost}: {r.message}")
+        err_console.print(f"[yellow]NOT CONVERGED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.message))}")
     if len(failed):
         raise typer.Exit(1)

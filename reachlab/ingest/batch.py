@@ -6,12 +6,18 @@ then the ``trials``, ``subject_means`` and ``target_summary`` tables and ``manif
 
 * A bad trial does not stop the batch: it gets a ``trials`` row with ``ok = False`` and the
   reason, and is listed in :attr:`IngestReport.failed`.
-* Unchanged inputs (same SHA-256, same configuration, subjects file and reachlab version) are
-  not recomputed, and when nothing changed no file is written at all; ``force=True`` recomputes.
+* Trials that succeeded with unchanged inputs (same SHA-256, same configuration, subjects file
+  and reachlab version) are not recomputed, and when nothing changed no file is written at all;
+  ``force=True`` recomputes.  Failed trials are retried on every run (the cause may have been
+  the environment); an unchanged failure rewrites nothing.
+* One run at a time per output folder: a second run waits for the first one's lock
+  (:func:`reachlab.processes.folder_lock`, up to ``lock_timeout`` seconds, then a
+  ``ParameterError`` "folder … in use by pid N").
 * Every file is written to a temporary name and renamed (:mod:`reachlab.io.atomic`); temporary
-  files left by a killed run are removed at the start of the next one.
-* ``jobs > 1`` processes per-subject chunks in a :class:`~concurrent.futures.ProcessPoolExecutor`
-  (one body model per subject and worker).
+  files left by a killed run (writer pid dead) are removed at the start of the next one, and
+  an interrupted run (exception, Ctrl-C, SIGTERM) stops its workers and removes theirs.
+* ``jobs > 1`` processes per-subject chunks in a :func:`reachlab.processes.worker_pool` (one body
+  model per subject and worker; the workers die with the parent process, even on ``kill -9``).
 
 Units
 -----
@@ -21,7 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import warnings
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from concurrent.futures import as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,6 +55,7 @@ from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha
 from reachlab.io import FileFormatWarning, lookup_subject, read_sensor_trial, read_subjects
 from reachlab.io.atomic import write_parquet
 from reachlab.kinematics import calibrate
+from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, worker_pool
 
 DEFAULT_OUT = Path("data/processed")
 OUTPUTS = (TRIALS_FILE, SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE)
@@ -63,7 +70,7 @@ class IngestReport:
     out_dir : where the outputs are.
     ok : sources processed successfully in this run.
     skipped : sources up to date from a previous run (not recomputed).
-    failed : ``(source, reason)`` of every failed trial (including unchanged failures from before).
+    failed : ``(source, reason)`` of every failed trial (failures are retried on every run).
     removed : sources of the previous run that no longer exist (their outputs were deleted).
     wrote : whether any file was written.
     """
@@ -172,7 +179,7 @@ def _process(raw: Path, out: Path, cfg: IngestConfig, pending: list[Source], tak
             if progress is not None:
                 progress(src.name, results[-1][1]["ok"])
         return results
-    with ProcessPoolExecutor(max_workers=min(jobs, len(chunks))) as pool:
+    with worker_pool(min(jobs, len(chunks))) as pool:
         futures = [pool.submit(_run_chunk, raw, out, cfg, chunk, taken) for chunk in chunks]
         for fut in as_completed(futures):
             for item in fut.result():
@@ -196,8 +203,17 @@ def _previous(out: Path, new: dict, force: bool):
     return every, every, rows
 
 
+def _no_sources_message(raw: Path, cfg: IngestConfig) -> str:
+    """Why a folder gave nothing to ingest: the pattern, and what else is there."""
+    others = sorted({p.suffix or p.name for p in raw.iterdir()
+                     if p.is_file() and not p.name.startswith(".") and p.name != cfg.subjects_file})
+    found = f"; found only {', '.join(others)} file(s)" if others else " (the folder has no other files)"
+    return (f"{raw}: no trial files matching ingest.pattern {cfg.pattern!r}{found}: expected "
+            "reachlab-sensor-trial text files (docs/formats.md)")
+
+
 def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool = False,
-           progress=None, plan=None) -> IngestReport:
+           progress=None, plan=None, lock_timeout: float = LOCK_TIMEOUT_S) -> IngestReport:
     """Ingest every trial file of ``raw_dir`` into ``out_dir`` (default ``data/processed``).
 
     Parameters
@@ -210,35 +226,57 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     force : recompute everything even if inputs are unchanged.
     progress : optional ``progress(source_name, ok)`` called after each processed trial.
     plan : optional ``plan(n_to_process, n_up_to_date)`` called once before processing starts.
+    lock_timeout : seconds to wait while another run holds ``out_dir`` (0: fail at once).
 
     Raises
     ------
     ReachlabError
-        Input directory missing, subjects file missing/unreadable, bad configuration.  Problems
-        with single trials are reported in the result instead.
+        Input directory missing, subjects file missing/unreadable, bad configuration, output
+        folder still in use by another run after ``lock_timeout``.  Problems with single trials
+        are reported in the result instead.
     """
     cfg = _ingest_config(config)
     if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
         raise ParameterError(f"jobs: expected a positive integer, got {jobs!r}")
     raw, out = Path(raw_dir), Path(DEFAULT_OUT if out_dir is None else out_dir)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--out: expected an output directory, got the existing file {out}")
     sources = find_sources(raw, config=cfg)
+    if not sources:
+        raise ParameterError(_no_sources_message(raw, cfg))
     subjects_file = raw / cfg.subjects_file
     read_subjects(subjects_file)  # fail early (exit 2) on a missing or malformed subjects table
-    out.mkdir(parents=True, exist_ok=True)
-    (out / TRAJECTORY_DIR).mkdir(exist_ok=True)
-    mf.remove_stale_temporaries(out)
     new = {"format": mf.FORMAT, "reachlab_version": __version__, "config": {"ingest": dataclasses.asdict(cfg)},
            "inputs": {cfg.subjects_file: sha256_file(subjects_file), **static_hashes(raw, cfg)},
            "outputs": list(OUTPUTS)}
-    every, old_sources, old_rows = _previous(out, new, force)
+    with folder_lock(out, timeout=lock_timeout):
+        (out / TRAJECTORY_DIR).mkdir(exist_ok=True)
+        mf.remove_stale_temporaries(out)
+        try:
+            return _update(raw, out, cfg, sources, new, jobs=jobs, force=force, progress=progress, plan=plan)
+        except BaseException:
+            mf.remove_stale_temporaries(out)  # the stopped workers' temporaries
+            raise
+
+
+def _split(out: Path, sources, old_sources: dict, old_rows: dict):
+    """``(cached {name: (row, entry)}, pending sources)``: only successes with unchanged inputs and
+    an existing output are up to date; failures are always retried."""
     cached, pending = {}, []
     for src in sources:
         e = old_sources.get(src.name)
-        if (e and e.get("sha256") == src.sha256 and src.name in old_rows
-                and (not e.get("ok") or (out / e.get("output", "")).is_file())):
+        if (e and e.get("ok") and e.get("sha256") == src.sha256 and src.name in old_rows
+                and (out / e.get("output", "")).is_file()):
             cached[src.name] = (old_rows[src.name], e)
         else:
             pending.append(src)
+    return cached, pending
+
+
+def _update(raw: Path, out: Path, cfg: IngestConfig, sources, new: dict, *, jobs, force, progress, plan):
+    """The locked part of :func:`ingest`: process what is not up to date, write the tables if anything changed."""
+    every, old_sources, old_rows = _previous(out, new, force)
+    cached, pending = _split(out, sources, old_sources, old_rows)
     taken = {e["trial_id"]: name for name, (_, e) in cached.items() if e.get("ok")}
     if plan is not None:
         plan(len(pending), len(cached))
@@ -246,7 +284,9 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     current = {name: (row, e) for name, row, e in results} | cached
     removed = _remove_outputs(out, every, current)
     tables_ok = all((out / f).is_file() for f in OUTPUTS + (mf.MANIFEST_FILE,))
-    wrote = bool(pending or removed or not tables_ok)
+    # a retried failure with the same outcome changes nothing; a success wrote its trajectory
+    changed = any(e["ok"] or old_sources.get(n) != e or n not in old_rows for n, _, e in results)
+    wrote = bool(changed or removed or not tables_ok)
     if wrote:
         _write_tables(out, new, current)
     failed = tuple((n, e["error"]) for n, (_, e) in sorted(current.items()) if not e["ok"])

@@ -32,12 +32,14 @@ SUBJECT_MEANS_FILE = "subject_means.parquet"
 TARGET_SUMMARY_FILE = "target_summary.parquet"
 MANIFEST_FILE = "manifest.json"
 TRAJECTORY_DIR = "trajectories"
-EXTRA_COLUMNS = ("onset_idx", "contact_idx", "peak_idx", "trial_id", "n_samples", "zero_joints", "leg",
+#: the ``movement`` column: a reach (events and metrics), or a quiet-standing trial (none)
+REACH, STATIC = "reach", "none"
+EXTRA_COLUMNS = ("movement", "onset_idx", "contact_idx", "peak_idx", "trial_id", "n_samples", "zero_joints", "leg",
                  "synthetic", "warnings", "error")
 TRIAL_COLUMNS = (("subject", "target", "trial", "source", "ok") + METRIC_NAMES + ("onset_s", "contact_s")
                  + EXTRA_COLUMNS + tuple(f"q0_{n}" for n in DOF_NAMES))
 _INT_COLUMNS = ("trial", "onset_idx", "contact_idx", "peak_idx", "n_samples")
-_TEXT_COLUMNS = ("subject", "target", "source", "trial_id", "zero_joints", "leg", "warnings", "error")
+_TEXT_COLUMNS = ("subject", "target", "source", "movement", "trial_id", "zero_joints", "leg", "warnings", "error")
 
 
 def failed_row(source: str, error: str, *, subject: str = "", target: str = "", trial=None) -> dict:
@@ -64,9 +66,15 @@ def trials_table(rows: list[dict], /) -> pd.DataFrame:
     return df.drop(columns="_t").reset_index(drop=True)
 
 
+def reaches(trials: pd.DataFrame, /) -> pd.Series:
+    """Mask of the ok trials that are reaches (static trials have no events or reach metrics)."""
+    movement = trials["movement"] if "movement" in trials else pd.Series(REACH, index=trials.index)
+    return trials["ok"].astype(bool) & (movement.astype(str) != STATIC)
+
+
 def subject_means(trials: pd.DataFrame, /) -> pd.DataFrame:
-    """Per subject × target: ``n_trials`` (ok trials) and the mean of every metric."""
-    ok = trials[trials["ok"]]
+    """Per subject × target: ``n_trials`` (ok reach trials) and the mean of every metric."""
+    ok = trials[reaches(trials)]
     cols = ["subject", "target", "n_trials", *METRIC_NAMES]
     if ok.empty:
         return pd.DataFrame({c: pd.Series(dtype=float if c in METRIC_NAMES else object) for c in cols})
@@ -160,7 +168,7 @@ def load_trajectory(processed_dir, trial_id: str, /) -> pd.DataFrame:
 
 
 def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject=None) -> np.ndarray:
-    """Mean posture at movement onset ``(36,)`` (rad) over the ok trials (of ``target`` and of
+    """Mean posture at movement onset ``(36,)`` (rad) over the ok reach trials (of ``target`` and of
     ``subject`` if given).
 
     The simulation starts from it.  Raises :class:`ParameterError` if no ok trial matches.
@@ -170,7 +178,7 @@ def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject
     rad.
     """
     df = load_trials(processed_dir)
-    sel = df["ok"].to_numpy(dtype=bool).copy()
+    sel = reaches(df).to_numpy(dtype=bool).copy()
     if target is not None:
         if target not in TARGETS:
             raise ParameterError(f"target: expected one of {TARGETS} or None, got {target!r}")
@@ -182,3 +190,36 @@ def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject
                 ("" if subject is None else f" of subject {subject!r}")
         raise ParameterError(f"{Path(processed_dir) / TRIALS_FILE}: expected at least one ok trial{where}, got none")
     return df.loc[sel, [f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)
+
+
+def check_processed(processed_dir, /) -> int:
+    """Check an ingest output before anything uses it: the tables read, every ok trial's trajectory is there.
+
+    Returns the number of ok trials.  Meant to run before expensive work (``compare`` simulates
+    only after this passed).
+
+    Raises
+    ------
+    FileFormatError
+        A table is missing or unreadable, or trajectories of ok trials are missing or unreadable
+        (naming the first, and how many).
+    """
+    root = Path(processed_dir)
+    for name in (TRIALS_FILE, SUBJECT_MEANS_FILE):
+        if not (root / name).is_file():
+            raise FileFormatError(f"expected an ingest output directory with {name}; it is missing "
+                                  "(run 'reachlab ingest' first)", path=root / name)
+    trials = load_trials(root)
+    bad = []
+    for trial_id in trials.loc[trials["ok"].astype(bool), "trial_id"]:
+        path = trajectory_path(root, str(trial_id))
+        try:
+            pq.read_metadata(path)
+        except (OSError, pa.ArrowException) as exc:
+            bad.append((path, "missing" if not path.exists() else f"unreadable ({type(exc).__name__})"))
+    if bad:
+        path, why = bad[0]
+        raise FileFormatError(f"trajectory of ok trial {path.stem} is {why} ({len(bad)} of {int(trials['ok'].sum())} "
+                              "trajectories affected); expected every trial listed as ok in "
+                              f"{TRIALS_FILE} to have one: re-run 'reachlab ingest --force'", path=path)
+    return int(trials["ok"].astype(bool).sum())

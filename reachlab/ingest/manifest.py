@@ -8,8 +8,10 @@
                                     "output": "trajectories/S01_high_1.parquet", "error": ""}, ...},
      "outputs": ["trials.parquet", "subject_means.parquet", "target_summary.parquet"]}
 
-A source is up to date when the run key (version, configuration, subjects/static hashes) and
-its own SHA-256 are unchanged and, for an ok trial, its output file exists.
+A source is up to date when it was processed successfully, the run key (version,
+configuration, subjects/static hashes) and its own SHA-256 are unchanged and its output file
+exists.  Failed trials are never up to date: they are retried on every run (the cause may have
+been the environment — a full disk, an unreachable network share, memory — rather than the trial).
 
 Units
 -----
@@ -48,11 +50,13 @@ def write_manifest(out_dir, manifest: dict, /) -> Path:
 
 
 def remove_stale_temporaries(out_dir, /) -> list[Path]:
-    """Delete temporary files left by an interrupted run (``.<name>.*.tmp`` from :mod:`reachlab.io.atomic`)."""
-    removed = []
-    for d in (Path(out_dir), Path(out_dir) / TRAJECTORY_DIR):
-        if d.is_dir():
-            for p in d.glob(".*.tmp"):
-                p.unlink(missing_ok=True)
-                removed.append(p)
-    return removed
+    """Delete the temporary files a killed run left in ``out_dir`` and its trajectories.
+
+    Only temporaries whose writer is dead (or not named by :mod:`reachlab.io.atomic`) go; a live
+    process's temporary is kept (see :func:`reachlab.io.atomic.remove_stale_temporaries`).
+
+    Parameters
+    ----------
+    out_dir : the processed folder.
+    """
+    return [p for d in (Path(out_dir), Path(out_dir) / TRAJECTORY_DIR) for p in atomic.remove_stale_temporaries(d)]

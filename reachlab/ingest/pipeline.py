@@ -9,6 +9,7 @@ SI throughout (s, rad, m, N·m, W); metrics in the units their names carry.
 """
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 
@@ -17,13 +18,14 @@ import pandas as pd
 
 from reachlab.body.targets import target_position
 from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
+from reachlab.ingest.layout import REACH, STATIC
 from reachlab.ingest.settings import IngestConfig
 from reachlab.kinematics import Calibration, JointAngles, calibrate, joint_angles
-from reachlab.signals.events import EventError, Events, detect_events
+from reachlab.signals.events import EventError, Events, NoMovement, detect_events
 from reachlab.signals.metrics import movement_metrics
 from reachlab.signals.smoothing import savgol, savgol_derivatives
 from reachlab.trajectory.schema import trajectory_table
-from reachlab.vocabulary import DOF_NAMES
+from reachlab.vocabulary import DOF_NAMES, METRIC_NAMES
 
 
 @dataclass(frozen=True, eq=False)
@@ -56,7 +58,7 @@ class TrialResult:
     angles: JointAngles
     smoothed: Smoothed
     dynamics: InverseDynamicsResult
-    events: Events
+    events: Events | None   # None for a static trial (movement = none)
     target: np.ndarray
 
 
@@ -88,19 +90,24 @@ def hand_kinematics(hand, /, *, rate_hz: float, window: int = 61, order: int = 4
     return HandKinematics(v, a, j, np.linalg.norm(v, axis=1))
 
 
-def trial_row(trial, metrics: dict, events: Events, smoothed: Smoothed, angles: JointAngles, *,
+def trial_row(trial, metrics: dict, events: Events | None, smoothed: Smoothed, angles: JointAngles, *,
               source: str) -> dict:
-    """The ``trials`` table row of a processed trial (see ``docs/CONTRACTS.md``)."""
+    """The ``trials`` table row of a processed trial (see ``docs/CONTRACTS.md``).
+
+    ``events`` None: a static trial (``movement = none``; onset, contact and the onset posture empty).
+    """
     t = trial.time_s
+    timing = ({"onset_s": float(t[events.onset] - t[0]), "contact_s": float(t[events.contact] - t[0]),
+               "onset_idx": events.onset, "contact_idx": events.contact, "peak_idx": events.peak}
+              if events is not None else {"onset_s": math.nan, "contact_s": math.nan})
     row = {"subject": trial.subject, "target": trial.target, "trial": int(trial.trial), "source": source,
-           "ok": True, **metrics, "onset_s": float(t[events.onset] - t[0]),
-           "contact_s": float(t[events.contact] - t[0]), "onset_idx": events.onset,
-           "contact_idx": events.contact, "peak_idx": events.peak,
+           "ok": True, **metrics, **timing, "movement": REACH if events is not None else STATIC,
            "trial_id": trial_id(trial.subject, trial.target, trial.trial), "n_samples": trial.n_samples,
            "zero_joints": ",".join(angles.zero_joints), "leg": angles.leg,
            "synthetic": bool(trial.meta.get("synthetic", False)),
            "warnings": " | ".join(trial.warnings), "error": ""}
-    row.update({f"q0_{n}": float(v) for n, v in zip(DOF_NAMES, smoothed.q[events.onset])})
+    q0 = smoothed.q[events.onset] if events is not None else np.full(len(DOF_NAMES), np.nan)
+    row.update({f"q0_{n}": float(v) for n, v in zip(DOF_NAMES, q0)})
     return row
 
 
@@ -132,7 +139,10 @@ def process_trial(trial, body, /, *, config: IngestConfig | None = None, calibra
     sm = smooth_angles(ang, rate_hz=trial.rate_hz, window=cfg.window, order=cfg.order, source=src)
     dyn = inverse_dynamics(body, sm.q, sm.qd, sm.qdd)
     hk = hand_kinematics(dyn.hand, rate_hz=trial.rate_hz, window=cfg.window, order=cfg.order, source=src)
-    ev = detect_events(hk.speed, threshold=cfg.speed_threshold, peak_fraction=cfg.peak_fraction, source=src)
+    try:
+        ev = detect_events(hk.speed, threshold=cfg.speed_threshold, peak_fraction=cfg.peak_fraction, source=src)
+    except NoMovement as exc:
+        return _static_result(trial, body, cfg, sm, ang, dyn, hk, source, str(exc))
     if calibration is None and ev.onset < cal.n_samples:
         at = trial.time_s[ev.onset] - trial.time_s[0]
         raise EventError(f"{src}: movement onset at sample {ev.onset} ({at:.3f} s) lies inside the "
@@ -143,6 +153,22 @@ def process_trial(trial, body, /, *, config: IngestConfig | None = None, calibra
                                contact=ev.contact, hand_speed=hk.speed)
     table = trajectory_table(trial.time_s, sm.q, sm.qd, sm.qdd, dyn, target, hand_velocity=hk.velocity,
                              hand_acceleration=hk.acceleration, hand_jerk=hk.jerk)
-    name = source if source is not None else (trial.path.name if trial.path is not None else "")
-    row = trial_row(trial, metrics, ev, sm, ang, source=name)
+    row = trial_row(trial, metrics, ev, sm, ang, source=_source_name(trial, source))
     return TrialResult(row["trial_id"], table, row, ang, sm, dyn, ev, target)
+
+
+def _source_name(trial, source) -> str:
+    return source if source is not None else (trial.path.name if trial.path is not None else "")
+
+
+def _static_result(trial, body, cfg, sm, ang, dyn, hk, source, why: str) -> TrialResult:
+    """A quiet-standing trial: ``movement = none``, no events, the reach metrics left empty (NaN)."""
+    target = target_position(body, trial.target, plane=cfg.target_plane)
+    table = trajectory_table(trial.time_s, sm.q, sm.qd, sm.qdd, dyn, target, hand_velocity=hk.velocity,
+                             hand_acceleration=hk.acceleration, hand_jerk=hk.jerk)
+    metrics = dict.fromkeys(METRIC_NAMES, math.nan)
+    metrics["peak_hand_speed_m_s"] = float(np.max(hk.speed))
+    row = trial_row(trial, metrics, None, sm, ang, source=_source_name(trial, source))
+    note = f"static trial ({why.split(': ', 1)[-1]}): no events; reach metrics left empty"
+    row["warnings"] = " | ".join(w for w in (row["warnings"], note) if w)
+    return TrialResult(row["trial_id"], table, row, ang, sm, dyn, None, target)

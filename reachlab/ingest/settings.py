@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from reachlab.body.geometry import END_EFFECTORS
 from reachlab.errors import ParameterError
 from reachlab.fields import doc_field
 from reachlab.vocabulary import TARGET_PLANES
@@ -18,6 +19,8 @@ from reachlab.vocabulary import TARGET_PLANES
 LEGS = ("mean", "right", "left")
 
 
+#: the longest quiet-standing window at the start of a trial, s (a reach trial lasts a few seconds)
+MAX_STATIC_S = 30.0
 _f = doc_field
 
 
@@ -55,7 +58,7 @@ class IngestConfig:
             raise ParameterError(f"ingest.window: expected an odd number of samples, got {self.window}")
         if self.order >= self.window:
             raise ParameterError(f"ingest.order: expected < window ({self.window}), got {self.order}")
-        for name, lo, hi in (("static_s", 0.0, None), ("speed_threshold", 0.0, 1.0), ("peak_fraction", 0.0, 1.0)):
+        for name, lo, hi in (("static_s", 0.0, MAX_STATIC_S), ("speed_threshold", 0.0, 1.0), ("peak_fraction", 0.0, 1.0)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (v > lo and (hi is None or v < hi)):
                 rng = f"in ({lo}, {hi})" if hi is not None else f"> {lo}"
@@ -69,6 +72,9 @@ class IngestConfig:
             v = getattr(self, name)
             if v is not None and not isinstance(v, str):
                 raise ParameterError(f"ingest.{name}: expected a string, got {v!r}")
+        if self.end_effector not in END_EFFECTORS:
+            raise ParameterError(f"ingest.end_effector: expected one of {', '.join(END_EFFECTORS)}, "
+                                 f"got {self.end_effector!r}")
         if self.target_plane not in TARGET_PLANES:
             raise ParameterError(f"ingest.target_plane: expected one of {', '.join(TARGET_PLANES)}, "
                                  f"got {self.target_plane!r}")

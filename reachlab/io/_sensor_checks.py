@@ -1,7 +1,8 @@
 """Consistency checks and repairs for :mod:`reachlab.io.sensor_trial` (private).
 
-Kept apart so each module stays short; all functions work on raw file values
-(before unit conversion) and raise :class:`FileFormatError` naming file/row/column.
+Kept apart so each module stays short; the functions work on raw file values (before unit
+conversion) except :func:`check_rates` (SI values), and raise :class:`FileFormatError` naming
+file/row/column (or, for implausible but possible values, append a warning to ``notes``).
 """
 from __future__ import annotations
 
@@ -12,7 +13,19 @@ import numpy as np
 
 from reachlab.errors import FileFormatError, InputShapeError, ParameterError, check_finite_array
 from reachlab.io._text import rows_text
-from reachlab.io.sensor_format import EULER_SEQUENCES, REQUIRED_SENSORS, SENSORS
+from reachlab.io.sensor_format import (
+    ANGLE_FIELDS,
+    EULER_SEQUENCES,
+    MAX_ABS_ANGLE_RAD,
+    MAX_ABS_POSITION_M,
+    MAX_ANGULAR_RATE_RAD_S,
+    MAX_LINEAR_RATE_M_S,
+    POSITION_FIELDS,
+    REQUIRED_SENSORS,
+    SENSORS,
+)
+from reachlab.rotations import euler_zyx
+from reachlab.units import DEG_PER_RAD, RAD_PER_DEG
 from reachlab.vocabulary import TARGETS
 
 #: With ``angle_unit: deg``, if every angle cell satisfies |value| <= this (and some
@@ -99,6 +112,93 @@ def check_angle_unit(path, data: np.ndarray, columns, unit: str, *, row: int) ->
             f"angles look like degrees: angle_unit is 'rad' but column {name!r} reaches |value| "
             f"{biggest:.4g} > 2*pi; expected radians — declare 'angle_unit: deg'", path=path, row=row,
             column=name)
+
+
+def check_physical(path, data: np.ndarray, rows: list[int], sensors, index: dict, af: float, lf: float) -> None:
+    """Reject physically impossible samples; raw file values, missing cells (NaN) are skipped.
+
+    A cell is impossible if it is non-finite after conversion (``af``, ``lf``: unit factors to
+    rad and m), if an angle exceeds :data:`MAX_ABS_ANGLE_RAD` even when read as degrees (so in a
+    ``rad`` file only what exceeds 10 turns in *either* unit; smaller excesses are left to
+    :func:`check_angle_unit`), or if a sensor's distance from the transmitter exceeds
+    :data:`MAX_ABS_POSITION_M`.  Raises :class:`FileFormatError` naming the first such row and
+    its column (the coordinate with the largest magnitude for a distance).
+
+    Units
+    -----
+    rad, m (``af``: rad per file unit, ``lf``: m per file unit).
+    """
+    found = []  # (sample, order, message, column)
+    for sensor in sensors:
+        names = [f"{sensor}_{f}" for f in ANGLE_FIELDS + POSITION_FIELDS]
+        ang, pos = data[:, [index[n] for n in names[:3]]], data[:, [index[n] for n in names[3:]]]
+        with np.errstate(over="ignore", invalid="ignore"):
+            bad_a = np.isinf(ang * af) | (np.abs(ang) * RAD_PER_DEG > MAX_ABS_ANGLE_RAD)
+            p = np.where(np.isnan(pos), 0.0, pos * lf)
+            dist = np.hypot(np.hypot(p[:, 0], p[:, 1]), p[:, 2])  # no overflow for 1e300
+        if bad_a.any():
+            k, j = np.argwhere(bad_a)[0]
+            msg = (f"impossible angle: expected |angle| <= {MAX_ABS_ANGLE_RAD:.4g} rad (10 full turns, "
+                   f"{MAX_ABS_ANGLE_RAD * DEG_PER_RAD:g} deg), got {ang[k, j]:.6g} {'rad' if af == 1.0 else 'deg'}")
+            found.append((k, len(found), msg, names[j]))
+        if (bad_p := ~np.isfinite(p).all(axis=1) | (dist > MAX_ABS_POSITION_M)).any():
+            k = int(np.flatnonzero(bad_p)[0])
+            j = int(np.argmax(np.abs(p[k])))
+            msg = (f"impossible position: expected a distance from the transmitter <= {MAX_ABS_POSITION_M:g} m, "
+                   f"got {dist[k]:.6g} m ({p[k, j]:.6g} m in this column)")
+            found.append((k, len(found), msg, names[3 + j]))
+    if found:
+        k, _, msg, column = min(found)
+        raise FileFormatError(msg, path=path, row=rows[int(k)], column=column)
+
+
+def check_rates(path, time: np.ndarray, rows: list[int], orientation: dict, position: dict,
+                notes: list[str]) -> None:
+    """Warn (append to ``notes``) for sample steps faster than the rate limits.
+
+    Per sensor, the angular rate is the angle of the rotation between consecutive
+    orientations (ZYX Euler angles; wrap-around and gimbal lock do not count) divided by
+    the time step, the linear rate the distance between consecutive positions divided by
+    the time step.  One note per sensor and quantity names the first offending step (rows,
+    column, rate) and whether it is a one-sample spike (the next sample comes back).
+
+    Units
+    -----
+    s, rad/s, m/s.
+    """
+    dt = np.diff(time)
+    for sensor, ang in orientation.items():
+        pos = position[sensor]
+        R = euler_zyx(ang[:, 0], ang[:, 1], ang[:, 2])
+        step = _rotation_angle(R[:-1], R[1:])
+        two = _rotation_angle(R[:-2], R[2:]) / (time[2:] - time[:-2])
+        fields = [f"{sensor}_{f}" for f in ANGLE_FIELDS]
+        wrapped = np.abs((np.diff(ang, axis=0) + np.pi) % (2 * np.pi) - np.pi)
+        _rate_note(path, rows, step / dt, two, wrapped, fields, MAX_ANGULAR_RATE_RAD_S, "rad/s", "angular", notes)
+        step = np.linalg.norm(np.diff(pos, axis=0), axis=1)
+        two = np.linalg.norm(pos[2:] - pos[:-2], axis=1) / (time[2:] - time[:-2])
+        fields = [f"{sensor}_{f}" for f in POSITION_FIELDS]
+        _rate_note(path, rows, step / dt, two, np.abs(np.diff(pos, axis=0)), fields, MAX_LINEAR_RATE_M_S, "m/s",
+                   "linear", notes)
+
+
+def _rotation_angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle (rad) of ``aᵀ·b`` for stacks of rotation matrices."""
+    trace = np.einsum("tij,tij->t", a, b)
+    return np.arccos(np.clip((trace - 1.0) / 2.0, -1.0, 1.0))
+
+
+def _rate_note(path, rows, rate, two_step, change, fields, limit, unit, what, notes) -> None:
+    fast = np.flatnonzero(rate > limit)
+    if not fast.size:
+        return
+    k = int(fast[0])
+    column = fields[int(np.argmax(change[k]))]
+    spike = k + 1 < rate.size and rate[k + 1] > limit and two_step[k] <= limit
+    kind = f"a one-sample spike at row {rows[k + 1]}" if spike else "a jump"
+    notes.append(f"{path}: row {rows[k + 1]}, column {column!r}: implausible {what} rate {rate[k]:.4g} {unit} "
+                 f"between rows {rows[k]} and {rows[k + 1]} ({kind}); expected at most {limit:g} {unit} "
+                 f"({fast.size} step(s) of this sensor exceed it)")
 
 
 def validate_trial_fields(trial) -> dict:

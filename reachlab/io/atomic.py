@@ -1,10 +1,62 @@
-"""Write-to-temporary-then-rename helpers: no output is ever half-written."""
+"""Write-to-temporary-then-rename helpers: no output is ever half-written.
+
+A temporary is created beside its target as ``.<pid>.<name>.<random><suffix>`` (``suffix``
+ends in ``.tmp``): the leading field is the writer's process id, so a later run can tell a
+temporary left by a killed process (owner dead: removed by :func:`remove_stale_temporaries`)
+from one another live process is still writing (kept).  The pid comes first because the
+target's name may itself contain dots and digits.
+"""
 from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
 from pathlib import Path
+
+from reachlab.processes import pid_alive
+
+#: ``.<pid>.<rest>.tmp``: the writer's pid in a temporary's name
+_OWNED = re.compile(r"^\.(?P<pid>[0-9]+)\..+\.tmp$")
+
+
+def temporary_owner(path) -> int | None:
+    """The pid that wrote the temporary ``path`` (``None``: not named by this module, e.g. an older
+    version's ``.<name>.<random>.tmp``).
+
+    Parameters
+    ----------
+    path : a temporary file's path or name.
+    """
+    m = _OWNED.match(Path(path).name)
+    return int(m["pid"]) if m else None
+
+
+def is_stale(path) -> bool:
+    """Whether the temporary ``path`` may be removed: its writer is dead or unknown."""
+    pid = temporary_owner(path)
+    return pid is None or not pid_alive(pid)
+
+
+def remove_stale_temporaries(folder, /) -> list[Path]:
+    """Delete the temporaries (``.*.tmp``) of ``folder`` whose writer is no longer alive.
+
+    Temporaries of live processes (another run writing the same folder) are kept.  Returns the
+    removed paths, sorted; a missing folder has none.
+
+    Parameters
+    ----------
+    folder : directory to clean (not recursive).
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        return []
+    removed = []
+    for p in sorted(folder.glob(".*.tmp")):
+        if p.is_file() and is_stale(p):
+            p.unlink(missing_ok=True)
+            removed.append(p)
+    return removed
 
 
 @contextlib.contextmanager
@@ -12,18 +64,22 @@ def atomic_path(path, *, suffix: str | None = None):
     """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
 
     On any exception the temporary file is removed and ``path`` is untouched.
+
+    Parameters
+    ----------
+    path : the final file.
+    suffix : the temporary's suffix (default ``.tmp``; should end in ``.tmp``).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{os.getpid()}.{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
     os.close(fd)
     tmp = Path(tmp)
     try:
         yield tmp
         os.replace(tmp, path)
     finally:
-        if tmp.exists():
-            tmp.unlink()
+        tmp.unlink(missing_ok=True)
 
 
 def write_text(path, text: str) -> Path:

@@ -27,6 +27,22 @@ REQUIRED_KEYS = ("format_version", "subject", "target", "trial", "rate_hz", "ang
                  "position_unit", "euler_sequence", "transmitter_to_world")
 FIXED_COLUMNS = ("Sample #", "time")
 
+# Physical bounds of the recorded values (SI, after unit conversion); see docs/formats.md.
+#: |angle| beyond this (10 full turns, 3600 deg) is impossible: the device reports angles within
+#: one turn (azimuth/roll +/-180 deg, elevation +/-90 deg) and even an unwrapped export of a
+#: body-worn sensor stays within a few turns → error.
+MAX_ABS_ANGLE_RAD = 10 * 2 * np.pi
+#: Distance of a sensor from the transmitter (norm of x, y, z) beyond this is impossible: magnetic
+#: trackers reach ~1-4 m (extended-range transmitter), a lab is < 100 m across → error.
+MAX_ABS_POSITION_M = 100.0
+#: Sample-to-sample angular rate of a sensor (angle of the relative rotation / time step) above
+#: this warns.  Even fast reaching stays below ~15 rad/s per segment; the synthetic cohort (15 subjects,
+#: seeds 0-2, 0.5 deg noise, 120 Hz) stays below 11 rad/s; 50 rad/s (2900 deg/s) is a glitch.
+MAX_ANGULAR_RATE_RAD_S = 50.0
+#: Sample-to-sample speed of a sensor above this warns.  Hand speed in reaching peaks at
+#: ~1.5-3 m/s; the synthetic cohort (as above, 1.8 mm noise) stays below 4.1 m/s; 20 m/s is a glitch.
+MAX_LINEAR_RATE_M_S = 20.0
+
 
 def sensor_columns(sensor: str) -> tuple[str, ...]:
     """The six column names of ``sensor``: angles (azimuth, elevation, roll) then x, y, z."""

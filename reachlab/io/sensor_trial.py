@@ -15,7 +15,15 @@ import numpy as np
 
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
-from reachlab.io._sensor_checks import check_angle_unit, check_rate, check_time, fill_gaps, validate_trial_fields
+from reachlab.io._sensor_checks import (
+    check_angle_unit,
+    check_physical,
+    check_rate,
+    check_rates,
+    check_time,
+    fill_gaps,
+    validate_trial_fields,
+)
 from reachlab.io._text import detect_delimiter, emit, parse_number, parse_table, read_lines, split_fields
 from reachlab.io.sensor_format import (
     ANGLE_UNITS,
@@ -126,6 +134,14 @@ def read_sensor_trial(path, /, *, min_samples: int = 61, max_gap_samples: int = 
     FileFormatError
         For every problem in the file; the message names the file, the row
         (1-based line number) and/or column, what was expected and what arrived.
+        This includes physically impossible samples (see
+        :data:`~reachlab.io.sensor_format.MAX_ABS_ANGLE_RAD`, ``MAX_ABS_POSITION_M``).
+
+    Warns
+    -----
+    FileFormatWarning
+        Repairs, ignored columns, and implausible sample-to-sample rates (beyond
+        ``MAX_ANGULAR_RATE_RAD_S`` / ``MAX_LINEAR_RATE_M_S``, e.g. a one-sample spike).
 
     Notes
     -----
@@ -151,12 +167,14 @@ def read_sensor_trial(path, /, *, min_samples: int = 61, max_gap_samples: int = 
     time = check_time(path, data[:, index["time"]], rows)
     check_rate(path, time, info["rate_hz"], row=info["rows"]["rate_hz"])
     data_cols = [c for s in sensors for c in sensor_columns(s)]
+    af, lf = angle_factor(info["angle_unit"]), length_factor(info["position_unit"])
+    check_physical(path, data, rows, sensors, index, af, lf)  # before gap filling: name the culprit
     fill_gaps(path, data, time, rows, [(c, index[c]) for c in data_cols], max_gap_samples, info["notes"])
     angle_cols = [(c, index[c]) for s in sensors for c in sensor_columns(s)[:3]]
     check_angle_unit(path, data, angle_cols, info["angle_unit"], row=info["rows"]["angle_unit"])
-    af, lf = angle_factor(info["angle_unit"]), length_factor(info["position_unit"])
     orientation = {s: data[:, [index[c] for c in sensor_columns(s)[:3]]] * af for s in sensors}
     position = {s: data[:, [index[c] for c in sensor_columns(s)[3:]]] * lf for s in sensors}
+    check_rates(path, time, rows, orientation, position, info["notes"])
     emit(info["notes"])
     return SensorTrial(path, info["subject"], info["target"], info["trial"], info["rate_hz"], time,
                        orientation, position, info["euler_sequence"], info["transmitter_to_world"],
@@ -290,9 +308,14 @@ def _check_columns(path: Path, columns: list[str], row: int, notes: list[str]) -
     sensors = []
     for sensor in SENSORS:
         cols = sensor_columns(sensor)
-        if sensor in OPTIONAL_SENSORS and not present.intersection(cols):
+        absent = not present.intersection(cols)
+        if sensor in OPTIONAL_SENSORS and absent:
             continue
         for name in FIXED_COLUMNS + cols:
+            if name not in present and absent and name not in FIXED_COLUMNS:
+                raise FileFormatError(f"missing required sensor {sensor!r}: expected its six columns "
+                                      f"{', '.join(cols)} in the header row, got none of them "
+                                      f"({len(columns)} columns found)", path=path, row=row, column=name)
             if name not in present:
                 kind = "required" if sensor in REQUIRED_SENSORS or name in FIXED_COLUMNS else "optional-sensor"
                 raise FileFormatError(f"missing {kind} column {name!r}: expected it in the header row "

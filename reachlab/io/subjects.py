@@ -9,12 +9,20 @@ import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
-from reachlab.io._text import detect_delimiter, parse_number, read_lines
+from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines
 
 SUBJECT_COLUMNS = ("subject", "sex", "age_yr", "mass_kg", "height_m")
 SEXES = {"male": "male", "m": "male", "female": "female", "f": "female"}
-#: Plausible standing height in metres; values 100x / 1000x this range are reported as cm / mm.
-HEIGHT_RANGE_M = (0.5, 2.5)
+#: Physically possible body mass, kg: (0, 500] (the heaviest people on record weighed ~600 kg;
+#: nobody able to stand and reach comes near 500) → outside: error.
+MASS_LIMITS_KG = (0.0, 500.0)
+#: Physically possible standing height, m: (0, 3] (the tallest person on record: 2.72 m) →
+#: outside: error (values that look like cm or mm say so).
+HEIGHT_LIMITS_M = (0.0, 3.0)
+#: Plausible adult mass, kg: outside [20, 250] the reader warns (a typo, lb for kg, ...).
+MASS_PLAUSIBLE_KG = (20.0, 250.0)
+#: Plausible adult standing height, m: outside [1.0, 2.3] the reader warns.
+HEIGHT_PLAUSIBLE_M = (1.0, 2.3)
 _EXPECTED = f"a header row {', '.join(SUBJECT_COLUMNS)} and one row per subject"
 
 
@@ -33,18 +41,26 @@ def read_subjects(path) -> pd.DataFrame:
         Columns in file order, default index; ``subject`` as str (``"01"`` stays
         ``"01"``), ``sex`` normalised to ``male``/``female`` (``m``/``f`` and any case
         accepted), numeric columns as float (blank ``age_yr`` → NaN).
-        ``df.attrs["source"]`` holds the file path (used by :func:`lookup_subject`).
+        ``df.attrs["source"]`` holds the file path (used by :func:`lookup_subject`),
+        ``df.attrs["warnings"]`` the warnings issued (a tuple of str).
 
     Raises
     ------
     FileFormatError
-        Missing column, non-numeric or implausible value, unknown sex, duplicate id;
+        No header row (e.g. only delimiters), missing column, non-numeric or impossible
+        value (:data:`MASS_LIMITS_KG`, :data:`HEIGHT_LIMITS_M`), unknown sex, duplicate id;
         the message names the file, row (1-based line number) and column.
 
-    Notes
+    Warns
     -----
-    Units: age in years, mass in kg (> 0), height in m (0.5-2.5; heights that look
-    like cm or mm are rejected with a hint).
+    FileFormatWarning
+        Mass or height outside :data:`MASS_PLAUSIBLE_KG` / :data:`HEIGHT_PLAUSIBLE_M`,
+        naming file, row and column.
+
+    Units
+    -----
+    Age in years, mass in kg, height in m (heights that look like cm or mm are rejected
+    with a hint).
     """
     path = Path(path)
     lines = read_lines(path, expected=_EXPECTED)
@@ -54,20 +70,25 @@ def read_subjects(path) -> pd.DataFrame:
     for fields in reader:
         if any(f.strip() for f in fields):
             records.append((reader.line_num, [f.strip() for f in fields]))
+    if not records:
+        raise FileFormatError(f"no header row: expected {_EXPECTED}, got only delimiters and blank fields "
+                              f"({len(lines)} line(s))", path=path, row=1)
     (header_row, names), body = records[0], records[1:]
     _check_header(path, names, header_row)
     if not body:
         raise FileFormatError("no subjects: expected at least one row after the header, got none",
                               path=path, row=header_row)
-    rows = []
+    rows, notes = [], []
     for row, fields in body:
         if len(fields) != len(names):
             raise FileFormatError(f"expected {len(names)} fields (as in the header row), got {len(fields)}",
                                   path=path, row=row)
-        rows.append(_parse_record(path, row, dict(zip(names, fields))))
+        rows.append(_parse_record(path, row, dict(zip(names, fields)), notes))
     df = pd.DataFrame(rows, columns=names)
     _check_unique(path, df["subject"].tolist(), [r for r, _ in body])
     df.attrs["source"] = str(path)
+    df.attrs["warnings"] = tuple(notes)
+    emit(notes)
     return df
 
 
@@ -83,8 +104,11 @@ def _check_header(path: Path, names: list[str], row: int) -> None:
                                   path=path, row=row, column=name)
 
 
-def _parse_record(path, row, cells: dict[str, str]) -> dict[str, Any]:
-    """Validate one row's cells (strings) → typed values; raises naming ``row`` and the column."""
+def _parse_record(path, row, cells: dict[str, str], notes: list[str]) -> dict[str, Any]:
+    """Validate one row's cells (strings) → typed values; raises naming ``row`` and the column.
+
+    Implausible (but possible) mass/height append a warning to ``notes``.
+    """
     out: dict[str, Any] = dict(cells)
 
     def fail(column, expected):
@@ -102,14 +126,19 @@ def _parse_record(path, row, cells: dict[str, str]) -> dict[str, Any]:
         out[column] = v
     if out["age_yr"] < 0:
         fail("age_yr", "an age >= 0 years")
-    if out["mass_kg"] <= 0:
-        fail("mass_kg", "a mass > 0 kg")
-    lo, hi = HEIGHT_RANGE_M
+    lo, hi = MASS_LIMITS_KG
+    if not lo < out["mass_kg"] <= hi:
+        fail("mass_kg", f"a mass > {lo:g} kg and <= {hi:g} kg")
+    lo, hi = HEIGHT_LIMITS_M
     h = out["height_m"]
-    if not lo <= h <= hi:
-        hint = (" (looks like centimetres: give metres, e.g. 1.75)" if 100 * lo <= h <= 100 * hi else
-                " (looks like millimetres: give metres, e.g. 1.75)" if 1000 * lo <= h <= 1000 * hi else "")
-        fail("height_m", f"a height in metres between {lo} and {hi}{hint}")
+    if not lo < h <= hi:
+        hint = (" (looks like centimetres: give metres, e.g. 1.75)" if 50 <= h <= 100 * hi else
+                " (looks like millimetres: give metres, e.g. 1.75)" if 500 <= h <= 1000 * hi else "")
+        fail("height_m", f"a height in metres > {lo:g} and <= {hi:g}{hint}")
+    for column, unit, (lo, hi) in (("mass_kg", "kg", MASS_PLAUSIBLE_KG), ("height_m", "m", HEIGHT_PLAUSIBLE_M)):
+        if not lo <= out[column] <= hi:
+            notes.append(f"{path}: row {row}, column {column!r}: implausible value {out[column]:g} {unit}: "
+                         f"expected {lo:g}-{hi:g} {unit} for an adult (check the unit and the digits)")
     return out
 
 
@@ -162,22 +191,23 @@ def write_subjects(df: pd.DataFrame, path) -> Path:
 
     Required columns come first, extra columns after; numbers are written with
     full precision.  Raises :class:`FileFormatError` (row = the CSV line it would
-    occupy) before anything is written.
+    occupy) before anything is written; implausible mass/height warn as on reading.
 
-    Notes
+    Units
     -----
-    Units: age in years, mass in kg, height in m.
+    Age in years, mass in kg, height in m.
     """
     missing = [c for c in SUBJECT_COLUMNS if c not in df.columns]
     if missing:
         raise ParameterError(f"df: expected columns {SUBJECT_COLUMNS}, missing {missing}")
     order = list(SUBJECT_COLUMNS) + [c for c in df.columns if c not in SUBJECT_COLUMNS]
-    records = []
+    records, notes = [], []
     for k, rec in enumerate(df[order].to_dict("records")):
         cells = {c: _cell_text(rec[c]) for c in order}
-        records.append(_parse_record(path, k + 2, cells))
+        records.append(_parse_record(path, k + 2, cells, notes))
     _check_unique(path, [r["subject"] for r in records], list(range(2, len(records) + 2)))
     out = pd.DataFrame(records, columns=order)
+    emit(notes)
     return atomic.write_csv(out, path)
 
 

@@ -25,6 +25,15 @@ class EventError(ReachlabError):
     """Movement onset or target contact cannot be found in a trial."""
 
 
+class NoMovement(EventError):
+    """The hand never moves faster than the floor speed: a quiet-standing (static) trial."""
+
+
+#: a reach peaks near 1 m/s; a hand slower than this throughout did not move (quiet standing,
+#: sensor noise or round-off), whatever the fraction thresholds say
+MIN_PEAK_SPEED_M_S = 0.05
+
+
 @dataclass(frozen=True)
 class Events:
     """Sample indices of the reach: ``onset <= peak < contact``; ``peak_speed`` in m/s."""
@@ -36,13 +45,15 @@ class Events:
 
 
 def detect_events(speed, /, *, threshold: float = 0.05, peak_fraction: float = 0.5,
-                  source=None) -> Events:
+                  min_peak_speed: float = MIN_PEAK_SPEED_M_S, source=None) -> Events:
     """Onset, peak and contact of the first movement in a hand-speed trace ``(T,)``.
 
     Raises
     ------
+    NoMovement
+        The peak speed is below ``min_peak_speed`` (m/s): no reach in the trial.
     EventError
-        No movement (zero speed), or the speed never falls below the threshold after the peak
+        The speed never falls below the threshold after the peak
         (no contact) or never rises from below it (movement already under way at the start);
         the message names ``source``.
 
@@ -58,8 +69,9 @@ def detect_events(speed, /, *, threshold: float = 0.05, peak_fraction: float = 0
         if not 0 < x < 1:
             raise ParameterError(f"{where}{name}: expected a fraction in (0, 1), got {x!r}")
     vmax = float(v.max())
-    if not vmax > 0:
-        raise EventError(f"{where}no movement: hand speed is 0 throughout")
+    if not vmax >= min_peak_speed:
+        raise NoMovement(f"{where}no movement: peak hand speed {vmax:.3g} m/s is below the floor of "
+                         f"{min_peak_speed:g} m/s (a quiet-standing trial)")
     above = np.flatnonzero(v > peak_fraction * vmax)
     start = int(above[0])
     below_after = np.flatnonzero(v[start:] <= peak_fraction * vmax)

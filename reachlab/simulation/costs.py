@@ -124,7 +124,8 @@ def check_term(term) -> object:
     """Validate a cost-term object against the protocol."""
     for attr in ("name", "kind", "u"):
         if not hasattr(term, attr):
-            raise ParameterError(f"cost term {term!r}: missing attribute {attr!r} (see reachlab.simulation.costs)")
+            raise ParameterError(f"cost term {type(term).__qualname__}: missing attribute {attr!r}; expected name, kind "
+                                 "and u(ev) (see reachlab.simulation.costs)")
     if term.kind not in ("integral", "final"):
         raise ParameterError(f"cost term {term.name!r}: kind must be 'integral' or 'final', got {term.kind!r}")
     return term

@@ -25,8 +25,14 @@ ENTRY_POINT_GROUP = "reachlab.costs"
 
 
 def _instantiate(obj, spec):
-    term = obj() if isinstance(obj, type) else obj
-    check_term(term)
+    try:
+        term = obj() if isinstance(obj, type) else obj
+    except Exception as exc:  # the plug-in's own constructor failed: name it and the reason
+        raise ParameterError(f"cost {spec!r}: {obj.__qualname__}() raised {type(exc).__name__}: {exc}") from exc
+    try:
+        check_term(term)
+    except ParameterError as exc:
+        raise ParameterError(f"cost {spec!r}: {exc}") from None
     return term
 
 
@@ -40,14 +46,18 @@ def _load_object(spec: str):
         if mod_name not in sys.modules:
             loader_spec = importlib.util.spec_from_file_location(mod_name, path)
             module = importlib.util.module_from_spec(loader_spec)
+            try:
+                loader_spec.loader.exec_module(module)
+            except Exception as exc:  # syntax error or failure at import: one line naming the file
+                raise ParameterError(f"cost {spec!r}: cannot load plug-in file {path}: "
+                                     f"{type(exc).__name__}: {exc}") from None
             sys.modules[mod_name] = module
-            loader_spec.loader.exec_module(module)
         module = sys.modules[mod_name]
     else:
         try:
             module = importlib.import_module(where)
-        except ImportError as exc:
-            raise ParameterError(f"cost {spec!r}: cannot import module {where!r} ({exc})") from None
+        except Exception as exc:  # missing module, or one that fails while importing
+            raise ParameterError(f"cost {spec!r}: cannot import module {where!r} ({type(exc).__name__}: {exc})") from None
     if not hasattr(module, name):
         raise ParameterError(f"cost {spec!r}: {where} has no attribute {name!r}")
     return getattr(module, name)

@@ -20,6 +20,7 @@ SI; residuals in m·(1 or √(λJ)).
 """
 from __future__ import annotations
 
+import inspect
 import warnings
 from dataclasses import dataclass, field
 
@@ -27,6 +28,7 @@ import numpy as np
 
 from reachlab.body import pinocchio_backend as backend
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
+from reachlab.errors import ParameterError, ReachlabError
 from reachlab.simulation.evaluate import Evaluation
 from reachlab.simulation.kkt import LinearRows
 from reachlab.simulation.quadrature import Grid, uniform
@@ -63,12 +65,51 @@ class Problem:
                    grid, final, backend.create_data(body.model), whole_body_com(body, seg)[0])
 
 
+def _where(term) -> str:
+    """How a term is named in messages: its name, class and (for plug-ins) the file it came from."""
+    cls = type(term)
+    try:
+        src = inspect.getsourcefile(cls)
+    except TypeError:
+        src = None
+    builtin = cls.__module__.startswith("reachlab.")
+    return f"cost term {getattr(term, 'name', '?')!r} ({cls.__qualname__}" + ("" if builtin or not src else f" in {src}") + ")"
+
+
+def _call(term, method: str, ev):
+    """``term.<method>(ev)``, with anything the plug-in raises reported as one line naming it."""
+    try:
+        return getattr(term, method)(ev)
+    except ReachlabError:
+        raise
+    except Exception as exc:  # a plug-in's own failure: name it, the method and the reason
+        raise ParameterError(f"{_where(term)}: {method}() raised {type(exc).__name__}: {exc}") from exc
+
+
+def term_values(term, ev) -> np.ndarray:
+    """The residuals ``u`` of one term on ``ev``'s grid as ``(N, m)``; a wrong shape or NaN names the term."""
+    n = ev.t.size
+    raw = _call(term, "u", ev)
+    try:
+        u = np.asarray(raw, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise ParameterError(f"{_where(term)}: u() must return a float array of shape (N, m) with N = {n}, "
+                             f"got {type(raw).__name__} ({exc})") from None
+    if u.ndim not in (1, 2) or u.shape[0] != n:
+        raise ParameterError(f"{_where(term)}: u() must return shape (N, m) with N = {n} samples of the "
+                             f"{ev.grid.kind} grid, got shape {u.shape}")
+    if not np.all(np.isfinite(u)):
+        raise ParameterError(f"{_where(term)}: u() returned {int(np.count_nonzero(~np.isfinite(u)))} non-finite "
+                             f"value(s) (NaN or inf) on the {ev.grid.kind} grid; expected finite residuals")
+    return u.reshape(n, -1)
+
+
 _WARNED: set = set()
 
 
 def _term_jacobian(term, ev, problem):
     """∂u/∂x ``(N, m, n)`` of one term: chained partials, or numerical if it gives none."""
-    partials = term.partials(ev) if hasattr(term, "partials") else None
+    partials = _call(term, "partials", ev) if hasattr(term, "partials") else None
     if partials is not None:
         # a 2-D partial (N, dim) is diagonal (u_i depends on var_i only): scale rows
         return sum(p[..., None] * ev.jacobian(var) if p.ndim == 2 else np.matmul(p, ev.jacobian(var))
@@ -77,13 +118,13 @@ def _term_jacobian(term, ev, problem):
         warnings.warn(f"cost term {term.name!r} gives no partial derivatives: differentiating it numerically",
                       stacklevel=3)
         _WARNED.add(term.name)
-    u0 = np.asarray(term.u(ev), dtype=float)
+    u0 = term_values(term, ev)
     out = np.empty(u0.shape + (ev.x.size,))
     for i in range(ev.x.size):
         h = 1e-7 * max(1.0, abs(ev.x[i]))
         xp = ev.x.copy()
         xp[i] += h
-        out[..., i] = (np.asarray(term.u(Evaluation(problem, xp, ev.grid, jacobian=False))) - u0) / h
+        out[..., i] = (term_values(term, Evaluation(problem, xp, ev.grid, jacobian=False)) - u0) / h
     return out
 
 
@@ -92,7 +133,7 @@ def term_rows(problem, ev_int, ev_fin, *, jacobian: bool):
     rows, jacs, values = [], [], []
     for term, lam in zip(problem.terms, problem.lambda0):
         ev = ev_fin if term.kind == "final" else ev_int
-        u = np.asarray(term.u(ev), dtype=float).reshape(ev.t.size, -1)
+        u = term_values(term, ev)
         w = ev.grid.w
         values.append(float(np.sum(w[:, None] * u * u)))
         scale = np.sqrt(lam * w)[:, None]

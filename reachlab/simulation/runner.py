@@ -16,17 +16,21 @@ import dataclasses
 import hashlib
 import json
 import re
-from concurrent.futures import ProcessPoolExecutor
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
-from reachlab.io.atomic import write_parquet, write_text
+from reachlab.errors import FileFormatError
+from reachlab.io.atomic import remove_stale_temporaries, write_parquet, write_text
+from reachlab.processes import worker_pool
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
 from reachlab.vocabulary import JERK, METRIC_NAMES
@@ -121,11 +125,25 @@ def compute(spec: RunSpec, keep_trajectory: bool = True):
     return rec, (res.trajectory if keep_trajectory else None)
 
 
-def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True) -> dict | None:
+class CacheWarning(UserWarning):
+    """A cached run file could not be read: it is ignored and the run recomputed."""
+
+
+def _unreadable(path: Path, exc: Exception, strict: bool) -> None:
+    if strict:  # a reader that must not recompute (report): name the file and what to do
+        raise FileFormatError(f"cached run unreadable ({type(exc).__name__}: {exc}); delete it and re-run "
+                              "'reachlab compare' (or simulate) to recompute it", path=path) from None
+    warnings.warn(f"{path}: cached run unreadable ({type(exc).__name__}: {exc}); ignored and recomputed",
+                  CacheWarning, stacklevel=3)
+
+
+def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True, strict: bool = False) -> dict | None:
     """The stored record of ``spec`` under ``out_dir/runs`` (None if not finished there).
 
-    A record that cannot be read (corrupt JSON, another version's layout) counts as missing and
-    is recomputed; so does one whose trajectory file is missing.
+    A record or trajectory that cannot be read (corrupt JSON or Parquet) is reported with a
+    :class:`CacheWarning` and counts as missing, so the run is recomputed; so does a record from
+    another version's layout or one whose trajectory file is missing.  ``strict``: an unreadable
+    file is a :class:`~reachlab.errors.FileFormatError` instead (for readers that never recompute).
     """
     runs = Path(out_dir) / RUNS_DIR
     meta = runs / f"{spec.stem()}.json"
@@ -133,13 +151,35 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True) -> dict
         return None
     try:
         rec = json.loads(meta.read_text())
-    except (ValueError, OSError):
+    except (ValueError, OSError) as exc:
+        _unreadable(meta, exc, strict)
         return None
     if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != spec.key():
         return None  # failed runs are retried
-    if keep_trajectory and not (runs / f"{spec.stem()}.parquet").exists():
-        return None
+    traj = runs / f"{spec.stem()}.parquet"
+    if keep_trajectory:
+        if not traj.exists():
+            return None
+        try:
+            pq.read_metadata(traj)
+        except (pa.ArrowException, OSError) as exc:
+            _unreadable(traj, exc, strict)
+            return None
     return {**rec, "label": spec.label}
+
+
+def read_run_trajectory(path, /, *, columns=None) -> pd.DataFrame:
+    """A stored run's trajectory table; an unreadable file is a :class:`~reachlab.errors.FileFormatError`.
+
+    For readers of runs that must not recompute (``report``): the message says to delete the
+    file and re-run the command that made it.
+    """
+    try:
+        return pd.read_parquet(path, columns=columns)
+    except (pa.ArrowException, OSError, ValueError) as exc:
+        raise FileFormatError(f"unreadable run trajectory ({type(exc).__name__}: {exc}); expected a Parquet "
+                              "table: delete it and re-run 'reachlab compare' (or simulate) to recompute it",
+                              path=path) from None
 
 
 def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
@@ -170,13 +210,17 @@ def _compute_star(args):
 
 
 def local_map(jobs: int):
-    """A ``map(fn, items)`` yielding results as they finish, on a local process pool (in-process for 1 job)."""
+    """A ``map(fn, items)`` yielding results as they finish, on a local process pool (in-process for 1 job).
+
+    The workers die with this process (:func:`reachlab.processes.worker_pool`) and are stopped
+    at once when the consumer stops early (an exception, Ctrl-C, SIGTERM closes the generator).
+    """
     def _map(fn, items):
         items = list(items)
         if jobs <= 1 or len(items) <= 1:
             yield from map(fn, items)
             return
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
+        with worker_pool(jobs) as pool:
             yield from pool.map(fn, items, chunksize=1)
     return _map
 
@@ -187,8 +231,11 @@ def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
 
     Finished runs are reused (``cached`` True); each new run is stored as soon as it arrives, so
     an interrupted batch resumes where it stopped.  ``progress(record)`` is called per spec.
+    Temporaries a killed run left under ``runs/`` (writer pid dead) are removed first; when the
+    batch is interrupted the mapper is closed at once (a local pool stops its workers).
     """
     specs = list(specs)
+    remove_stale_temporaries(Path(out_dir) / RUNS_DIR)
     mapper = mapper or local_map(jobs)
     records: dict[int, dict] = {}
     todo = []
@@ -201,13 +248,17 @@ def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
             if progress is not None:
                 progress(records[i])
     by_key = {specs[i].key(): i for i in todo}
-    for rec, traj in mapper(_compute_star, [(specs[i], keep_trajectory) for i in todo]):
-        i = by_key[rec["key"]]
-        if not rec.get("error"):
-            store(specs[i], rec, traj, out_dir)
-        records[i] = {**rec, "label": specs[i].label, "cached": False}
-        if progress is not None:
-            progress(records[i])
+    results = iter(mapper(_compute_star, [(specs[i], keep_trajectory) for i in todo]))
+    try:
+        for rec, traj in results:
+            i = by_key[rec["key"]]
+            if not rec.get("error"):
+                store(specs[i], rec, traj, out_dir)
+            records[i] = {**rec, "label": specs[i].label, "cached": False}
+            if progress is not None:
+                progress(records[i])
+    finally:
+        getattr(results, "close", lambda: None)()  # a generator's pool or client goes now, not at GC
     return pd.DataFrame.from_records([records[i] for i in range(len(specs))])
 
 

@@ -149,7 +149,9 @@ def _experiment(comparisons, reference, metrics) -> dict:
         sem = ref["sem"].where(np.isfinite(ref["sem"]), ref["sd"] / np.sqrt(ref["n"]))
         return {(r["target"], r["metric"]): (r["mean"], s) for r, s in zip(ref.to_dict("records"), sem)}
     first = comparisons.drop_duplicates(["target", "metric"])
-    return {(r["target"], r["metric"]): (r["ref_mean"], r["ref_sem"]) for r in first.to_dict("records")}
+    # a reference with SD only (no SEM): SEM = SD/√n, as in the reference branch
+    sem = first["ref_sem"].where(first["ref_sem"].notna(), first["ref_sd"] / np.sqrt(first["n"].astype(float)))
+    return {(r["target"], r["metric"]): (r["ref_mean"], s) for r, s in zip(first.to_dict("records"), sem)}
 
 
 def _sim_display(row: dict, digits: int) -> str:

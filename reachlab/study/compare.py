@@ -24,8 +24,17 @@ from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
 from reachlab.ingest import load_trajectory, load_trials, mean_initial_posture
+from reachlab.ingest.layout import check_processed, reaches
 from reachlab.io.atomic import write_text
-from reachlab.simulation.runner import RunSpec, load_cached, metrics_table, run_specs, succeeded, with_starts
+from reachlab.simulation.runner import (
+    RunSpec,
+    load_cached,
+    metrics_table,
+    read_run_trajectory,
+    run_specs,
+    succeeded,
+    with_starts,
+)
 from reachlab.simulation.settings import FORMULATIONS, SimulationSettings
 from reachlab.stats import compare_curves
 from reachlab.study import reproduction
@@ -138,7 +147,7 @@ def experimental_trials_by_subject(processed_dir) -> dict[tuple, list[pd.DataFra
     """Per (subject, target), every ok trial's trajectory table cut from onset to contact."""
     trials = load_trials(processed_dir)
     out: dict[tuple, list] = {}
-    for row in trials[trials["ok"]].itertuples(index=False):
+    for row in trials[reaches(trials)].itertuples(index=False):
         df = load_trajectory(processed_dir, row.trial_id)
         cut = df.iloc[int(row.onset_idx): int(row.contact_idx) + 1].reset_index(drop=True)
         cut.attrs["subject"] = str(row.subject)  # figures average within subject first
@@ -165,7 +174,7 @@ def curve_agreement_table(records, sim_dir, experiment, body, *, n_points: int =
         exp = {n: experiment_summary(trials, n, n_points=n_points, target_position=tpos) for n in AGREEMENT_QUANTITIES}
         exp_curves = {n: (s.pct, s.mean) for n, s in exp.items()}
         for rec in records[(records["target"] == target) & succeeded(records)].itertuples():
-            df = pd.read_parquet(Path(sim_dir) / rec.trajectory)
+            df = read_run_trajectory(Path(sim_dir) / rec.trajectory)
             names = [n for n in AGREEMENT_QUANTITIES if available(df, n, target_position=tpos)]
             sim_curves = {n: simulation_curve(df, n, target_position=tpos) for n in names}
             got = compare_curves(sim_curves, {n: exp_curves[n] for n in names}, n_points=n_points)
@@ -253,7 +262,7 @@ def _run_all(settings, sim_dir, jobs, progress, require_cached):
                 specs.append(spec)
             where.setdefault(variant, []).append(keys[key])
     if require_cached:
-        missing = [s.stem() for s in specs if load_cached(s, sim_dir) is None]
+        missing = [s.stem() for s in specs if load_cached(s, sim_dir, strict=True) is None]
         if missing:
             raise ParameterError(f"no simulations for {len(missing)} of {len(specs)} runs in {sim_dir} "
                                  f"(e.g. {missing[0]}): run 'reachlab compare' first")
@@ -275,6 +284,8 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     """
     out_dir = Path(out_dir)
     sim_dir = Path(sim_dir) if sim_dir is not None else out_dir / SIMULATIONS_DIR
+    if settings.reference != "paper" and Path(settings.reference).is_dir():
+        check_processed(settings.reference)   # inputs first: nothing is simulated for a broken folder
     reference = stats.load_reference(settings.reference, targets=TARGETS, metrics=tuple(settings.metrics))
     all_records, own_specs, variants = _run_all(settings, sim_dir, jobs, progress, require_cached)
     own_all = all_records.iloc[:len(own_specs)].reset_index(drop=True)

@@ -72,6 +72,12 @@ class CompareConfig:
             raise ParameterError(f"compare.correction: expected 'none', 'holm' or 'fdr', got {self.correction!r}")
         if not (isinstance(self.alpha, (int, float)) and 0 < self.alpha < 1):
             raise ParameterError(f"compare.alpha: expected a number in (0, 1), got {self.alpha!r}")
+        if isinstance(self.costs, str) or not isinstance(self.costs, (list, tuple)) or not all(
+                isinstance(c, str) and c.strip() for c in self.costs):
+            raise ParameterError(f"compare.costs: expected a list of cost names such as [\"torque\"], got {self.costs!r}")
+        if not isinstance(self.reference, str) or not self.reference.strip():
+            raise ParameterError(f"compare.reference: expected 'paper' or an ingest output directory, got "
+                                 f"{self.reference!r}")
         object.__setattr__(self, "costs", tuple(self.costs))
 
 

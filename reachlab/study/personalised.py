@@ -22,7 +22,7 @@ from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
 from reachlab.ingest import load_subject_means
 from reachlab.io.subjects import read_subjects
-from reachlab.simulation.runner import succeeded
+from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.stats import adjust_pvalues, compare_curves, paired_ttest, write_table
 from reachlab.study.compare import AGREEMENT_QUANTITIES, experimental_trials_by_subject, strategies
@@ -78,7 +78,7 @@ def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, 
             continue
         body = build_body(Subject(rec.mass_kg, rec.height_m, rec.sex))
         tpos = target_position(body, rec.target, plane=plane)
-        df = pd.read_parquet(Path(sim_dir) / rec.trajectory)
+        df = read_run_trajectory(Path(sim_dir) / rec.trajectory)
         exp = {n: experiment_summary(own, n, n_points=n_points, target_position=tpos) for n in curves}
         got = compare_curves({n: simulation_curve(df, n, target_position=tpos) for n in curves},
                              {n: (s.pct, s.mean) for n, s in exp.items()}, n_points=n_points)

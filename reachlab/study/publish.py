@@ -26,7 +26,7 @@ from reachlab.figures import DEFAULT_STYLES, StudyCurves, draw_figure, make_all_
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import ReportInputs, build_report, make_provenance
-from reachlab.simulation.runner import succeeded
+from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, SIMULATIONS_DIR, TABLES_DIR
@@ -44,7 +44,7 @@ def paper_tables(result, settings) -> dict[str, pd.DataFrame]:
 def _study_curves(result, settings, sim_dir, body, processed):
     sims = {}
     for rec in result.records[succeeded(result.records)].itertuples(index=False):
-        sims[(rec.target, rec.cost)] = pd.read_parquet(Path(sim_dir) / rec.trajectory)
+        sims[(rec.target, rec.cost)] = read_run_trajectory(Path(sim_dir) / rec.trajectory)
     if processed is None:
         experiment = {}
     elif result.experiment and Path(str(settings.reference)).resolve() == Path(processed).resolve():

@@ -27,7 +27,7 @@ from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
-from reachlab.simulation.runner import metrics_table, starts_table, succeeded
+from reachlab.simulation.runner import metrics_table, read_run_trajectory, starts_table, succeeded
 from reachlab.stats.claims import paper_claims
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
 from reachlab.vocabulary import JERK, TABLE_METRICS, TARGETS
@@ -83,7 +83,7 @@ def _trajectories(records: pd.DataFrame, sim_dir) -> dict:
     for rec in records[succeeded(records)].itertuples(index=False):
         path = Path(sim_dir) / str(rec.trajectory)
         if rec.trajectory and path.is_file():
-            out[(rec.target, rec.cost)] = pd.read_parquet(path, columns=CLAIM_COLUMNS)
+            out[(rec.target, rec.cost)] = read_run_trajectory(path, columns=CLAIM_COLUMNS)
     return out
 
 

@@ -101,15 +101,20 @@ class SynthTrial:
 
 def synth_trial(body, subject_id: str, target: str, trial: int, mounting, rng: np.random.Generator, out: Path,
                 /, *, rate_hz: float = 120.0, duration_s: float = 5.0, seed=None,
-                noise: bool = True) -> SynthTrial:
-    """Generate and write one trial (sensor file + truth); see the module docstring."""
+                noise: bool = True, noise_rng: np.random.Generator | None = None) -> SynthTrial:
+    """Generate and write one trial (sensor file + truth); see the module docstring.
+
+    ``rng`` draws the motion only; the sensor noise comes from ``noise_rng`` (default: a stream
+    spawned from ``rng``), so the same seed gives the same motions with and without noise.
+    """
+    noise_rng = rng.spawn(1)[0] if noise_rng is None else noise_rng
     time = np.arange(int(round(duration_s * rate_hz))) / rate_hz
     # onset→contact (5 % of peak speed) spans ~88 % of a min-jerk movement: design duration
     # chosen so that the measured movement time is about the paper's (0.56-0.68 s)
     timing = draw_timing(rng, reach_s=movement_duration_s(target) / 0.88, duration_s=duration_s)
     q_final = reach_posture(body, target, rng=rng, extra=_extra_posture(body, rng))
     q, qd, qdd = trial_motion(time, q_final, timing)
-    fields = sensor_fields(body, time, q, _sides(body, q, rng), mounting, rng, noise=noise)
+    fields = sensor_fields(body, time, q, _sides(body, q, rng), mounting, noise_rng, noise=noise)
     stem = f"{subject_id}_{target}_{trial}"
     fields.update(subject=subject_id, target=target, trial=trial, rate_hz=rate_hz)
     meta = {"synthetic": True, "generator": "reachlab synth", "seed": "" if seed is None else str(seed),
@@ -137,6 +142,8 @@ def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, 
     subjects, seed, trials : cohort size, seed, trials per target.
     optional_sensors : also strap ``head``, ``r_hand``, ``l_hand`` sensors (the paper had none).
     noise : add sensor noise (0.5° per Euler angle, 1.8 mm per coordinate); ``False`` for exact data.
+        The noise has its own seeded stream per subject: ``noise=False`` with the same seed gives
+        the noise-free twin of the noisy cohort (same subjects, mountings and motions).
     targets : the targets to record (default all three, in the paper's order).
     progress : optional callable ``progress(n)`` called after each trial with ``n = 1``.
 
@@ -151,6 +158,8 @@ def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, 
     if not targets or any(t not in TARGETS for t in targets):
         raise ParameterError(f"targets: expected a non-empty subset of {TARGETS}, got {targets!r}")
     out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"out: expected a directory for the synthetic cohort, got the existing file {out}")
     children = np.random.SeedSequence(int(seed)).spawn(int(subjects) + 1)
     table = draw_subjects(subjects, np.random.default_rng(children[0]))
     write_subjects(table, out / "subjects.csv")
@@ -158,13 +167,15 @@ def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, 
     sensors = REQUIRED_SENSORS + (OPTIONAL_SENSORS if optional_sensors else ())
     written = []
     for k, rec in enumerate(table.itertuples(index=False)):
-        rng = np.random.default_rng(children[k + 1])
+        motion_seq, noise_seq = children[k + 1].spawn(2)   # separate streams: a noise-free twin exists
+        rng, noise_rng = np.random.default_rng(motion_seq), np.random.default_rng(noise_seq)
         body = build_body(Subject(rec.mass_kg, rec.height_m, rec.sex))
         mounting = draw_mounting(body, sensors, rng)
         for target in targets:
             for trial in range(1, trials + 1):
                 written.append(synth_trial(body, rec.subject, target, trial, mounting, rng, out,
-                                           rate_hz=rate_hz, duration_s=duration_s, seed=seed, noise=noise))
+                                           rate_hz=rate_hz, duration_s=duration_s, seed=seed, noise=noise,
+                                           noise_rng=noise_rng))
                 if progress is not None:
                     progress(1)
     return written

@@ -82,9 +82,32 @@ def test_reference_table_matches_shared_copy():
     (dict(mass_kg=70, height_m=170), "centimetres"),
     (dict(mass_kg=float("nan"), height_m=1.7), "mass_kg"),
     (dict(mass_kg=70, height_m=1.7, sex="robot"), "sex"),
+    (dict(mass_kg=5000, height_m=1.7), r"mass_kg: expected a person's value in kg \(2–500\), got 5000"),
+    (dict(mass_kg=0.001, height_m=1.7), r"mass_kg: expected a person's value in kg"),
+    (dict(mass_kg=70, height_m=0.2), r"height_m: expected a person's value in m \(0\.4–3\)"),
 ])
 def test_bad_subject(kwargs, word):
     with pytest.raises(rl.ReachlabError, match=word):
         rl.Subject(**kwargs)
     with pytest.raises(ValueError):
         rl.Subject(**kwargs)
+
+
+@pytest.mark.parametrize("kwargs, word", [(dict(mass_kg=15, height_m=1.7), "mass_kg = 15 kg is implausible"),
+                                          (dict(mass_kg=300, height_m=1.7), "mass_kg = 300 kg"),
+                                          (dict(mass_kg=70, height_m=0.9), "height_m = 0.9 m is implausible"),
+                                          (dict(mass_kg=70, height_m=2.5), "height_m = 2.5 m")])
+def test_implausible_subject_warns_and_is_used_as_given(kwargs, word):
+    from reachlab.body.anthropometry import PlausibilityWarning
+
+    with pytest.warns(PlausibilityWarning, match=word):
+        subj = rl.Subject(**kwargs)
+    assert (subj.mass_kg, subj.height_m) == (kwargs["mass_kg"], kwargs["height_m"])
+
+
+def test_paper_subject_gives_no_warning():
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rl.Subject(68.59, 1.6912, "mixed")

@@ -3,7 +3,12 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
+import os
 import shutil
+import signal
+import sys
+import time
 
 import numpy as np
 import pandas as pd
@@ -18,7 +23,10 @@ from reachlab.ingest import (ingest, load_subject_means, load_target_summary, lo
                              mean_initial_posture)
 from reachlab.vocabulary import METRIC_NAMES
 
+from reachlab.synth import synth_cohort
+
 from .badfiles import BAD, make_bad
+from .faults import assert_nothing_survives, expected_code, kill_when_busy, needs_proc, run_to_end, start, tree
 
 CONTRACT = ["subject", "target", "trial", "source", "ok", *METRIC_NAMES, "onset_s", "contact_s"]
 
@@ -84,9 +92,11 @@ def test_bad_files_are_listed_and_the_batch_goes_on(raw_dir, tmp_path):
     assert "column 'l_forearm_azimuth'" in rows.loc["bad_non_numeric.txt", "error"]
     assert rows.loc["bad_unknown_subject.txt", "subject"] == "S99"
     assert np.isnan(rows.loc["bad_empty_file.txt", "com_ap_mm"])
-    # unchanged failures are remembered, not recomputed, and still make the run fail
-    again = ingest(raw_dir, tmp_path / "out")
+    # failures are retried on every run; failing the same way again, they rewrite nothing
+    seen = []
+    again = ingest(raw_dir, tmp_path / "out", progress=lambda name, ok: seen.append(name))
     assert not again.wrote and dict(again.failed) == failed and again.exit_code == 1
+    assert sorted(seen) == sorted(reasons)
 
 
 def test_trial_shorter_than_the_filter_window(raw_dir, tmp_path):
@@ -241,3 +251,112 @@ def test_unusable_input_raises(tmp_path, raw_dir):
         ingest(raw_dir, tmp_path / "out")
     with pytest.raises(ParameterError, match="jobs"):
         ingest(raw_dir, tmp_path / "out", jobs=0)
+
+
+def test_a_failure_caused_by_the_environment_is_retried(raw_dir, tmp_path, monkeypatch):
+    from reachlab.ingest import batch
+
+    out = tmp_path / "out"
+    real = batch.process_trial
+
+    def disk_full(trial, *args, **kwargs):
+        if trial.target == "low":
+            raise OSError(28, "No space left on device")
+        return real(trial, *args, **kwargs)
+
+    monkeypatch.setattr(batch, "process_trial", disk_full)
+    first = ingest(raw_dir, out)
+    (name, reason), = first.failed
+    assert name == "S01_low_1.txt" and "No space left on device" in reason
+    monkeypatch.setattr(batch, "process_trial", real)  # the cause is gone; the inputs did not change
+    again = ingest(raw_dir, out)
+    assert again.ok == ("S01_low_1.txt",) and not again.failed and again.wrote and again.exit_code == 0
+    assert len(again.skipped) == 2 and load_trials(out)["ok"].all()
+    assert (out / "trajectories" / "S01_low_1.parquet").is_file()
+
+
+def test_live_temporaries_are_kept_dead_ones_removed(raw_dir, tmp_path):
+    import subprocess
+
+    out = tmp_path / "out"
+    (out / "trajectories").mkdir(parents=True)
+    other = subprocess.Popen(["sleep", "30"])  # a live writer in this folder
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    try:
+        live = out / "trajectories" / f".{other.pid}.S01_high_1.parquet.abcdefgh.parquet.tmp"
+        stale = out / f".{dead.pid}.trials.parquet.abcdefgh.parquet.tmp"
+        for p in (live, stale):
+            p.write_bytes(b"partial")
+        assert ingest(raw_dir, out).exit_code == 0
+        assert live.exists() and not stale.exists()
+    finally:
+        other.kill()
+        other.wait()
+
+
+def test_one_run_at_a_time_per_folder(raw_dir, tmp_path):
+    from reachlab.processes import LOCK_FILE, folder_lock
+
+    out = tmp_path / "out"
+    with folder_lock(out):  # another run holds the folder
+        with pytest.warns(UserWarning, match="in use by pid"), \
+                pytest.raises(ParameterError, match=rf"folder {out} in use by pid {os.getpid()}.*waiting 0.2 s"):
+            ingest(raw_dir, out, lock_timeout=0.2)
+    assert ingest(raw_dir, out, lock_timeout=0.2).exit_code == 0
+    assert not (out / LOCK_FILE).exists()  # released and removed
+
+
+@pytest.fixture(scope="module")
+def three_subjects(tmp_path_factory):
+    """3 subjects × 3 targets × 1 trial (three chunks for two workers) and a clean ingest of it."""
+    raw = tmp_path_factory.mktemp("three_raw")
+    synth_cohort(raw, subjects=3, seed=0, trials=1)
+    clean = tmp_path_factory.mktemp("three_clean")
+    assert ingest(raw, clean, jobs=2).exit_code == 0
+    return raw, clean
+
+
+@needs_proc
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+def test_killed_ingest_leaves_no_worker_and_a_rerun_completes(three_subjects, tmp_path, sig):
+    raw, clean = three_subjects
+    out = tmp_path / "out"
+    args = ["ingest", raw, "--out", out, "--jobs", "2"]
+    proc = start(args, tmp_path / "killed.log")
+    workers = kill_when_busy(proc, sig, lambda: any((out / "trajectories").glob("*.parquet")))
+    assert len(workers) == 2
+    assert_nothing_survives(proc)
+    assert proc.returncode == expected_code(sig), (tmp_path / "killed.log").read_text()
+    if sig == signal.SIGTERM:  # a clean shutdown: no temporary, no lock left
+        assert not [p.name for p in out.rglob(".*")]
+        assert "interrupted" in (tmp_path / "killed.log").read_text()
+    assert run_to_end(args, tmp_path / "rerun.log") == 0, (tmp_path / "rerun.log").read_text()
+    assert tree(out) == tree(clean)
+
+
+def _concurrent_ingest(raw, out, barrier, delay):
+    barrier.wait()
+    time.sleep(delay)
+    sys.exit(ingest(raw, out, jobs=2).exit_code)
+
+
+def test_two_ingests_into_one_folder(three_subjects, tmp_path):
+    """Started together (the second 0 … 1.35 s later), 20 times: both succeed, the folder is as after one run.
+    Before the folder lock, about 1 in 10 failed (the second's start-up removed the first's temporaries)."""
+    raw, clean = three_subjects
+    expected = tree(clean)
+    ctx = multiprocessing.get_context("fork")
+    for k in range(20):
+        out = tmp_path / f"out{k}"
+        barrier = ctx.Barrier(2)
+        runs = [ctx.Process(target=_concurrent_ingest, args=(raw, out, barrier, d)) for d in (0.0, 0.15 * (k % 10))]
+        for r in runs:
+            r.start()
+        for r in runs:
+            r.join(60)
+            if r.is_alive():  # hung: do not leave it behind
+                r.kill()
+                r.join()
+        assert [r.exitcode for r in runs] == [0, 0], f"repetition {k}"
+        assert tree(out) == expected, f"repetition {k}"

@@ -15,7 +15,7 @@ from reachlab.kinematics import calibrate, joint_angles
 from reachlab.trajectory.schema import columns
 from reachlab.vocabulary import DOF_NAMES
 from reachlab.signals.metrics import movement_metrics
-from reachlab.synth import read_truth
+from reachlab.synth import read_truth, synth_cohort
 
 
 @pytest.fixture(scope="module")
@@ -75,8 +75,9 @@ def test_trial_id_is_file_safe():
 #   stage (calibration, angles, dynamics, events, metrics) must meet the accuracy targets
 #   (COM ≤ 2 mm, torques ≤ 5 % of each DoF's peak, events ≤ 2 samples);
 # * noise-free sensors with the paper's 61-point 4th-order filter: the filter's own bias on a
-#   ~0.65 s min-jerk reach (it spans 0.5 s) — peak torque errors ≈ 25 % of the DoF's peak
-#   (RMS ≈ 4 %), onset 2-5 samples early and contact 1-4 samples late;
+#   ~0.65 s min-jerk reach (it spans 0.5 s) — it flattens peak torques by up to ≈ 34 % of the
+#   DoF's peak (measured over synthetic seeds 0-7, 1 subject × 3 targets each: 23.5-34.2 %, worst
+#   seed 3; RMS ≤ 4.4 %), onset 2-5 samples early and contact 1-4 samples late;
 # * the paper's noise (0.5° per Euler angle) and filter: what an experiment would see (torque
 #   errors dominated by the noise of the second derivative).
 #
@@ -124,14 +125,19 @@ def test_pipeline_meets_targets_when_the_filter_is_not_limiting(clean_cohort):
     assert e["angle_rmse_deg"] < 0.01
 
 
-def test_paper_filter_bias_without_noise(clean_cohort):
-    e = compare(clean_cohort, IngestConfig())
+#: synthetic seeds over which the paper filter's flattening of peak torques is bounded (see above)
+FILTER_BIAS_SEEDS = range(8)
+
+
+@pytest.mark.parametrize("seed", FILTER_BIAS_SEEDS)
+def test_paper_filter_bias_without_noise(tmp_path, seed):
+    e = compare((tmp_path, synth_cohort(tmp_path, subjects=1, seed=seed, trials=1, noise=False)), IngestConfig())
     assert e["com_mm"] <= 2.0
     assert e["angle_rmse_deg"] < 0.1
     assert e["tau_rms_rel"] <= 0.05, e
     # the 0.5 s filter widens the ~0.65 s reach and flattens its accelerations (documented limits)
     assert e["events"] <= 4
-    assert e["tau_peak_rel"] <= 0.30, e
+    assert e["tau_peak_rel"] <= 0.36, e  # measured ≤ 0.342 over FILTER_BIAS_SEEDS (seed 3)
 
 
 def test_paper_filter_with_sensor_noise(noisy_cohort):
@@ -148,3 +154,28 @@ def test_paper_filter_with_sensor_noise(noisy_cohort):
 def test_metrics_agree_with_truth_in_sign_and_size(clean_cohort, order):
     e = compare(clean_cohort, IngestConfig(order=order))
     assert e["energy_rel"] < 0.1
+
+
+def _standing_still(trial):
+    """The trial with every sample equal to the first: a quiet-standing (static) trial."""
+    import dataclasses
+
+    hold = {k: np.repeat(v[:1], len(v), axis=0) for k, v in trial.orientation_rad.items()}
+    pos = {k: np.repeat(v[:1], len(v), axis=0) for k, v in trial.position_m.items()}
+    return dataclasses.replace(trial, orientation_rad=hold, position_m=pos)
+
+
+def test_a_static_trial_is_ingested_with_movement_none(one):
+    from reachlab.ingest.layout import STATIC, subject_means, trials_table
+
+    trial, body = one
+    still = _standing_still(trial)
+    res = process_trial(still, body, source="stand.txt")
+    row = res.row
+    assert row["ok"] and row["movement"] == STATIC and res.events is None
+    assert np.isnan(row["onset_s"]) and np.isnan(row["com_ap_mm"]) and np.isnan(row["movement_time_s"])
+    assert row["peak_hand_speed_m_s"] < 1e-6 and "static trial" in row["warnings"]
+    assert np.isnan(row[f"q0_{DOF_NAMES[0]}"]) and len(res.table) == still.n_samples
+    reach = process_trial(trial, body, source="reach.txt").row
+    means = subject_means(trials_table([row, reach]))
+    assert means["n_trials"].tolist() == [1] and means["com_ap_mm"].iloc[0] == pytest.approx(reach["com_ap_mm"])

@@ -20,6 +20,9 @@ def test_defaults_are_the_papers():
     ("[ingest]\nleg = \"both\"\n", r"ingest\.leg"),
     ("[ingest]\nspeed_threshold = 5\n", r"ingest\.speed_threshold"),
     ("[ingest]\nwindow = \"61\"\n", r"ingest\.window: expected an integer"),
+    ("[ingest]\nend_effector = \"nose\"\n", r"ingest\.end_effector: expected one of r_fingertip, r_met3, r_wrist_jc, got 'nose'"),
+    ("[ingest]\nstatic_s = 100\n", r"ingest\.static_s: expected a number in \(0\.0, 30\.0\), got 100"),
+    ("[ingest]\nstatic_s = \"half\"\n", r"ingest\.static_s: expected a number"),
 ])
 def test_errors_name_key_and_file(tmp_path, text, match):
     p = tmp_path / "reachlab.toml"

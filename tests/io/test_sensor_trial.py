@@ -28,12 +28,21 @@ from tests.io.helpers import raises_at
 
 
 def make_fields(n=121, rate=120.0, sensors=REQUIRED_SENSORS, seed=0, t0=0.0, **kw):
-    """Fields of a random but plausible trial (angles span +/-pi rad, positions +/-2 m)."""
+    """Fields of a random but plausible trial (angles span +/-pi rad, positions +/-2 m).
+
+    Each column is a random offset plus a slow sine (<= 2 rad/s, <= 1 m/s), wrapped into
+    [-pi, pi) for the angles, so no sample step exceeds the readers' rate limits.
+    """
     rng = np.random.default_rng(seed)
+    t = np.arange(n) / rate
+
+    def smooth(lo, hi, amplitude):
+        return rng.uniform(lo, hi, 3) + amplitude * np.sin(2 * np.pi * 0.5 * t[:, None] + rng.uniform(0, 7, 3))
+
     fields = dict(
-        subject="S01", target="middle", trial=2, rate_hz=rate, time_s=t0 + np.arange(n) / rate,
-        orientation_rad={s: rng.uniform(-np.pi, np.pi, (n, 3)) for s in sensors},
-        position_m={s: rng.uniform(-2.0, 2.0, (n, 3)) for s in sensors},
+        subject="S01", target="middle", trial=2, rate_hz=rate, time_s=t0 + t,
+        orientation_rad={s: (smooth(-np.pi, np.pi, 0.6) + np.pi) % (2 * np.pi) - np.pi for s in sensors},
+        position_m={s: smooth(-1.7, 1.7, 0.3) for s in sensors},
     )
     fields.update(kw)
     return fields
@@ -224,6 +233,23 @@ def test_missing_required_column(tmp_path):
     save(path, lines)
     with raises_at(path, row=h + 1, column="r_thigh_elevation", match="missing required column"):
         read_sensor_trial(path)
+
+
+@pytest.mark.parametrize("sensor", ["r_shank", "r_thigh", "sacrum"])
+@pytest.mark.parametrize("delimiter", ["\t", ","])
+def test_required_sensor_with_all_six_columns_missing(tmp_path, sensor, delimiter):
+    # issue 11: a FileFormatError naming the file, the header row, the sensor and its first column
+    path, _ = write_valid(tmp_path, delimiter=delimiter)
+    lines = lines_of(path)
+    h = header_index(lines)
+    drop = {lines[h].split(delimiter).index(c) for c in sensor_columns(sensor)}
+    lines[h:] = [delimiter.join(f for i, f in enumerate(ln.split(delimiter)) if i not in drop) for ln in lines[h:]]
+    save(path, lines)
+    first = sensor_columns(sensor)[0]
+    with raises_at(path, row=h + 1, column=first,
+                   match=f"missing required sensor '{sensor}'.*none of them.*62 columns found") as exc:
+        read_sensor_trial(path)
+    assert (exc.value.row, exc.value.column) == (h + 1, first) and exc.value.path == path
 
 
 def test_partial_optional_sensor_is_rejected(tmp_path):

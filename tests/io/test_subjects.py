@@ -1,6 +1,7 @@
 """Tests for reachlab.io.subjects."""
 from __future__ import annotations
 
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -9,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.io import SUBJECT_COLUMNS, lookup_subject, read_subjects, write_subjects
+from reachlab.io import SUBJECT_COLUMNS, FileFormatWarning, lookup_subject, read_subjects, write_subjects
 from tests.io.helpers import raises_at
 
 GOOD = """subject,sex,age_yr,mass_kg,height_m
@@ -64,7 +65,9 @@ def test_tab_separated_and_extra_columns(tmp_path):
 ), min_size=1, max_size=12, unique_by=lambda r: r[0]))
 def test_round_trip(tmp_path, rows):
     df = pd.DataFrame(rows, columns=list(SUBJECT_COLUMNS)).astype({"age_yr": float})
-    got = read_subjects(write_subjects(df, tmp_path / "rt.csv"))
+    with warnings.catch_warnings():  # masses/heights outside the plausible ranges warn (tested elsewhere)
+        warnings.simplefilter("ignore", FileFormatWarning)
+        got = read_subjects(write_subjects(df, tmp_path / "rt.csv"))
     assert got["subject"].tolist() == df["subject"].tolist()
     assert got["sex"].tolist() == df["sex"].tolist()
     for c in ("age_yr", "mass_kg", "height_m"):
@@ -89,8 +92,8 @@ def test_non_numeric(tmp_path):
     ("mass_kg", "", "finite number"),
     ("height_m", "178", "looks like centimetres"),
     ("height_m", "1780", "looks like millimetres"),
-    ("height_m", "0", "between 0.5 and 2.5"),
-    ("height_m", "-1.7", "between 0.5 and 2.5"),
+    ("height_m", "0", r"> 0 and <= 3"),
+    ("height_m", "-1.7", r"> 0 and <= 3"),
     ("age_yr", "-3", "age >= 0"),
     ("sex", "x", "male or female"),
     ("subject", "", "non-empty subject id"),
@@ -155,3 +158,62 @@ def test_write_rejects_bad_table_and_leaves_file_untouched(tmp_path):
     assert path.read_text(encoding="utf-8") == "previous"
     write_subjects(df.assign(height_m=[1.75, 1.6]), path)
     assert read_subjects(path)["sex"].tolist() == ["male", "female"]
+
+
+# ----------------------------------------------------------------------------- issue 11: reliability
+
+
+@pytest.mark.parametrize("text", [",,,\n,,,\n", ",,,,\n", " , , \n\n,,\n", ' , ,"" ,\n,,,\n'])
+def test_delimiters_only_file_is_a_file_format_error(tmp_path, text):
+    path = write(tmp_path, text)
+    with raises_at(path, row=1, match="no header row: expected a header row subject, sex.*only delimiters"):
+        read_subjects(path)
+
+
+@pytest.mark.parametrize("column, value, match", [
+    ("mass_kg", "500.5", r"mass > 0 kg and <= 500 kg"),
+    ("mass_kg", "7250", r"mass > 0 kg and <= 500 kg"),
+    ("mass_kg", "-0.1", r"mass > 0 kg and <= 500 kg"),
+    ("height_m", "3.01", r"height in metres > 0 and <= 3"),
+    ("height_m", "-0.1", r"height in metres > 0 and <= 3"),
+    ("height_m", "290", "looks like centimetres"),
+    ("height_m", "2900", "looks like millimetres"),
+    ("height_m", "12", r"<= 3, got '12'$"),
+])
+def test_physically_impossible_mass_and_height(tmp_path, column, value, match):
+    path = write(tmp_path, replace_cell(GOOD, 3, column, value))
+    with raises_at(path, row=3, column=column, match=match):
+        read_subjects(path)
+
+
+@pytest.mark.parametrize("column, value", [
+    ("mass_kg", "19.9"), ("mass_kg", "250.1"), ("mass_kg", "500"),
+    ("height_m", "0.99"), ("height_m", "2.31"), ("height_m", "3"), ("height_m", "0.4"),
+])
+def test_implausible_mass_and_height_warn(tmp_path, column, value):
+    path = write(tmp_path, replace_cell(GOOD, 4, column, value))
+    pattern = rf"subjects\.csv: row 4, column '{column}': implausible value {value}"
+    with pytest.warns(FileFormatWarning, match=pattern) as rec:
+        df = read_subjects(path)
+    assert len(rec) == 1 and df.attrs["warnings"] == (str(rec[0].message),)
+    assert df.loc[2, column] == float(value)
+
+
+@pytest.mark.parametrize("column, value", [
+    ("mass_kg", "20"), ("mass_kg", "250"), ("height_m", "1.0"), ("height_m", "2.3"),
+])
+def test_plausible_range_edges_are_quiet(tmp_path, column, value):
+    path = write(tmp_path, replace_cell(GOOD, 2, column, value))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert read_subjects(path).attrs["warnings"] == ()
+
+
+def test_writer_warns_on_implausible_values_like_the_reader(tmp_path):
+    df = pd.DataFrame({"subject": ["a", "b"], "sex": ["m", "f"], "age_yr": [20, 30],
+                       "mass_kg": [70.0, 260.0], "height_m": [1.75, 1.6]})
+    with pytest.warns(FileFormatWarning, match=r"out\.csv: row 3, column 'mass_kg': implausible value 260 kg"):
+        path = write_subjects(df, tmp_path / "out.csv")
+    with pytest.raises(FileFormatError, match=r"row 2, column 'mass_kg'.*<= 500 kg"):
+        write_subjects(df.assign(mass_kg=[501.0, 60.0]), tmp_path / "bad.csv")
+    assert not (tmp_path / "bad.csv").exists() and path.exists()

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from reachlab.errors import ReachlabError
-from reachlab.signals.events import EventError, detect_events
+from reachlab.signals.events import MIN_PEAK_SPEED_M_S, EventError, NoMovement, detect_events
 
 T = np.arange(600) / 120.0
 
@@ -68,3 +68,16 @@ def test_bad_arguments():
         detect_events(np.array([1.0, np.nan, 2.0]))
     with pytest.raises(ReachlabError, match="threshold"):
         detect_events(reach_and_return(), threshold=1.5)
+
+
+def test_round_off_speed_is_no_movement_with_a_floor():
+    # a quiet-standing trial: the hand speed is round-off (1.96e-16 m/s), not a reach
+    v = np.full(600, 1.96e-16)
+    v[300] = 2e-16
+    with pytest.raises(NoMovement, match=r"stand\.txt: no movement: peak hand speed 2e-16 m/s is below the floor"):
+        detect_events(v, source="stand.txt")
+    with pytest.raises(NoMovement):
+        detect_events(np.full(100, 0.9 * MIN_PEAK_SPEED_M_S))
+    assert detect_events(reach_and_return() * 0.1).peak_speed > MIN_PEAK_SPEED_M_S  # a slow reach still counts
+    with pytest.raises(NoMovement):
+        detect_events(reach_and_return() * 0.1, min_peak_speed=1.0)

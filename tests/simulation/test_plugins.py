@@ -89,3 +89,36 @@ def test_entry_point_and_module_resolution(monkeypatch):
 def test_bad_specs(spec, word):
     with pytest.raises(rl.ReachlabError, match=word):
         plugins.resolve_cost(spec)
+
+
+PLUGINS = {
+    "raises": ("class Boom:\n    name, kind = 'boom', 'integral'\n    def u(self, ev):\n        raise RuntimeError('kaput')\n",
+               "Boom", r"cost term 'boom' \(Boom in .*raises\.py\): u\(\) raised RuntimeError: kaput"),
+    "nan": ("import numpy as np\nclass N:\n    name, kind = 'nanny', 'integral'\n"
+            "    def u(self, ev):\n        return np.full((ev.t.size, 2), np.nan)\n",
+            "N", r"cost term 'nanny' \(N in .*nan\.py\): u\(\) returned \d+ non-finite value"),
+    "shape": ("import numpy as np\nclass Bad:\n    name, kind = 'bad', 'integral'\n"
+              "    def u(self, ev):\n        return np.zeros((3, 2, 2))\n",
+              "Bad", r"u\(\) must return shape \(N, m\) with N = \d+ samples of the uniform grid, got shape \(3, 2, 2\)"),
+    "partials": ("import numpy as np\nclass P:\n    name, kind = 'pp', 'integral'\n"
+                 "    def u(self, ev):\n        return np.zeros((ev.t.size, 1))\n"
+                 "    def partials(self, ev):\n        raise KeyError('tau')\n",
+                 "P", r"cost term 'pp' \(P in .*partials\.py\): partials\(\) raised KeyError"),
+    "syntax": ("class X(:\n", "X", r"cannot load plug-in file .*syntax\.py: SyntaxError"),
+    "noname": ("class Nn:\n    kind = 'integral'\n    def u(self, ev):\n        return 0\n", "Nn",
+               r"cost term Nn: missing attribute 'name'"),
+    "kind": ("class K:\n    name, kind = 'k', 'sometimes'\n    def u(self, ev):\n        return 0\n", "K",
+             r"cost term 'k': kind must be 'integral' or 'final', got 'sometimes'"),
+    "ctor": ("class C:\n    name, kind = 'c', 'integral'\n    def __init__(self):\n        raise OSError('no licence')\n"
+             "    def u(self, ev):\n        return 0\n", "C", r"C\(\) raised OSError: no licence"),
+}
+
+
+@pytest.mark.parametrize("stem", sorted(PLUGINS))
+def test_a_broken_plugin_is_one_line_naming_it(body, tmp_path, stem):
+    source, cls, match = PLUGINS[stem]
+    path = tmp_path / f"{stem}.py"
+    path.write_text(source)
+    with pytest.raises(rl.ReachlabError, match=match) as info:
+        simulate(body, "high", f"error+{path}:{cls}")
+    assert "\n" not in str(info.value)

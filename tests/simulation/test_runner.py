@@ -1,5 +1,8 @@
 """reachlab.simulation.runner: run specs (the cache key of the one settings object, the starts)."""
 import dataclasses
+from pathlib import Path
+
+import pytest
 
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.runner import RunSpec, with_starts
@@ -33,3 +36,59 @@ def test_with_starts_expands_each_spec():
     got = with_starts([spec, jerk])
     assert [s.start for s in got] == [0, 1, 2, 0]
     assert len({s.key() for s in got}) == 4
+
+
+def _stored(tmp_path):
+    from reachlab.simulation.runner import load_cached, run_specs
+
+    spec = RunSpec(68.59, 1.6912, "mixed", "high", "error", SimulationSettings())
+    run_specs([spec], tmp_path)
+    assert load_cached(spec, tmp_path) is not None
+    return spec, tmp_path / "runs" / f"{spec.stem()}"
+
+
+@pytest.mark.parametrize("suffix", [".json", ".parquet"])
+def test_a_corrupt_cache_entry_is_reported_ignored_and_recomputed(tmp_path, suffix):
+    from reachlab.simulation.runner import CacheWarning, load_cached, run_specs
+
+    spec, stem = _stored(tmp_path)
+    Path(f"{stem}{suffix}").write_bytes(b"{not json, not parquet")
+    with pytest.warns(CacheWarning, match=rf"{spec.stem()}\{suffix}: cached run unreadable .*ignored and recomputed"):
+        assert load_cached(spec, tmp_path) is None
+    with pytest.warns(CacheWarning):  # run_specs meets the same entry, reports it and recomputes
+        records = run_specs([spec], tmp_path)
+    assert not bool(records["cached"].iloc[0]) and load_cached(spec, tmp_path) is not None
+
+
+def test_a_corrupt_run_trajectory_is_a_one_line_file_error(tmp_path):
+    from reachlab.errors import FileFormatError
+    from reachlab.simulation.runner import read_run_trajectory
+
+    _, stem = _stored(tmp_path)
+    assert len(read_run_trajectory(f"{stem}.parquet")) > 100
+    Path(f"{stem}.parquet").write_bytes(b"PAR1 garbage")
+    with pytest.raises(FileFormatError, match=r"\.parquet: unreadable run trajectory .*re-run 'reachlab compare'"):
+        read_run_trajectory(f"{stem}.parquet")
+
+
+def test_stale_temporaries_in_runs_are_removed_live_ones_kept(tmp_path):
+    import subprocess
+
+    from reachlab.simulation.runner import RUNS_DIR, run_specs
+
+    runs = tmp_path / RUNS_DIR
+    runs.mkdir()
+    other = subprocess.Popen(["sleep", "30"])  # e.g. a second sweep writing the same folder
+    dead = subprocess.Popen(["true"])
+    dead.wait()
+    try:
+        stale = runs / f".{dead.pid}.high__error__paper__0123456789ab.parquet.x1y2z3w4.parquet.tmp"
+        live = runs / f".{other.pid}.high__error__paper__0123456789ab.json.x1y2z3w4.tmp"
+        legacy = runs / ".high__error__paper__0123456789ab.json.k3j2x1y2.tmp"  # an older version's, no pid
+        for p in (stale, live, legacy):
+            p.write_bytes(b"partial")
+        run_specs([], tmp_path)
+        assert live.exists() and not stale.exists() and not legacy.exists()
+    finally:
+        other.kill()
+        other.wait()

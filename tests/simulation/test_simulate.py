@@ -3,6 +3,7 @@ import pandas as pd
 import pytest
 
 import reachlab as rl
+from reachlab.simulation.constraints import FEAS_TOL, RangeProjector
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.simulation.problem import Problem, evaluate_terms
 from reachlab.simulation.quadrature import uniform
@@ -199,3 +200,18 @@ def test_lambda0_rule_is_auto(body):
     assert rule.lambda0 == auto.lambda0
     err = simulate(body, "high", "error")
     assert rule.lambda0["power"] == pytest.approx(1.0 / err.metrics["total_power_sq_J2"], rel=1e-9)
+
+
+def test_min_power_solution_is_a_fixed_point_and_uses_p6_in_every_dof(body, paper_runs):
+    """‖p₆‖ > 0 in min Power runs, per DoF: the range projection scales the d₆ of a DoF that touches
+    its range by the largest feasible α — never silently to 0 — and returns the (feasible) solution
+    bit for bit.  Swapped lo/hi in the projection's scaling zero d₆ of every DoF that meets a bound
+    (here 2–4 of 36), which the norm alone (234.19 → 234.12) hides."""
+    for t in rl.TARGETS:
+        run = paper_runs[(t, "power")]
+        p6 = run.controller.paper_coefficients(run.x)[0]
+        assert run.converged, (t, run.message)
+        assert run.metrics["p6_norm"] > 0 and np.count_nonzero(p6) == p6.size, (t, np.flatnonzero(p6 == 0))
+        proj = RangeProjector(run.controller, body.lower, body.upper, uniform(run.controller.duration_s).t)
+        assert proj.violation(run.x) <= FEAS_TOL  # feasible (to round-off, ~1e-20 rad)
+        np.testing.assert_array_equal(proj.project(run.x), run.x)

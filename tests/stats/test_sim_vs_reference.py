@@ -136,3 +136,17 @@ def test_formulations_are_separate_families(paper_sim):
     np.testing.assert_allclose(out[out.formulation == "paper"]["p_adj"], single["p_adj"])
     with pytest.raises(ParameterError, match="metrics"):
         compare_to_reference(paper_sim, "paper", metrics=())
+
+
+def test_rank_tie_on_n_ns_goes_to_the_smaller_mean_abs_t():
+    """Equal numbers of non-significant comparisons: the smaller mean |t| ranks first."""
+    comp = pd.DataFrame(dict(
+        cost=["a", "a", "b", "b", "c", "c", "d"],
+        t=[0.5, -3.0, -0.2, 2.5, 1.9, 1.9, np.nan],   # mean |t|: a 1.75, b 1.35, c 1.9
+        p=[0.6, 0.01, 0.8, 0.02, 0.08, 0.08, np.nan],
+        marker=["ns", "*", "ns", "*", "ns", "ns", "n/a"]))
+    rank = rank_strategies(comp)
+    assert list(rank["cost"]) == ["c", "b", "a", "d"]  # c: 2 ns; then b before a on |t|; d: nothing tested
+    assert list(rank["n_ns"]) == [2, 1, 1, 0] and list(rank["rank"]) == [1, 2, 3, 4]
+    assert rank.set_index("cost")["mean_abs_t"].to_dict() == pytest.approx(
+        {"a": 1.75, "b": 1.35, "c": 1.9, "d": np.nan}, nan_ok=True)

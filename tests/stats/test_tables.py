@@ -138,3 +138,51 @@ def test_table3_needs_formulation_when_several(paper_sim):
     assert t3[(t3.cost == "power+com") & (t3.metric == "com_ap_mm")]["high"].iloc[0] == pytest.approx(50.1)
     t3p = table3(None, comp, reference="paper", formulation="paper")
     assert t3p[t3p.strategy == "Experiment"]["low_sem"].iloc[0] == 21.2
+
+
+def test_p_exactly_alpha_is_ns_in_the_tables(paper_sim):
+    """Tables 3–4 markers: '*' needs p_adj < alpha; a p value exactly equal to alpha is 'ns'."""
+    base = compare_to_reference(paper_sim, "paper")
+    pick = (base.target == "high") & (base.cost == "power+com") & (base.metric == "com_ap_mm")
+    alpha = float(base.loc[pick, "p"].iloc[0])  # ≈ 0.60
+    comp = compare_to_reference(paper_sim, "paper", alpha=alpha)
+    row = comp[pick].iloc[0]
+    assert row["p_adj"] == alpha and row["marker"] == "ns"
+    t3 = table3(paper_sim, comp)
+    ap = t3[(t3.cost == "power+com") & (t3.metric == "com_ap_mm")].iloc[0]
+    assert (ap["high_marker"], ap["high_display"]) == ("ns", "49.1 (ns)")
+    # just above the p value it is significant
+    above = compare_to_reference(paper_sim, "paper", alpha=float(np.nextafter(alpha, 1.0)))
+    assert above[pick]["marker"].iloc[0] == "*"
+    e_pick = (base.target == "middle") & (base.cost == "error") & (base.metric == "total_energy_J")
+    alpha4 = float(base.loc[e_pick, "p"].iloc[0])  # ≈ 0.62
+    t4 = table4(paper_sim, compare_to_reference(paper_sim, "paper", alpha=alpha4))
+    assert t4[t4.cost == "error"]["middle_display"].iloc[0] == "61.64 (ns)"
+
+
+def _sd_only_reference():
+    """The paper's reference with the SEM column removed: only mean, SD (= SEM·√15) and n."""
+    from reachlab.stats import load_reference
+
+    ref = load_reference("paper").drop(columns=["sem"])
+    assert "sem" not in ref.columns
+    return ref
+
+
+@pytest.mark.parametrize("explicit", [True, False], ids=["reference-given", "from-comparisons"])
+def test_tables_3_4_sem_from_sd_only_reference(paper_sim, explicit):
+    """A reference with SD but no SEM: the Experiment row shows SEM = SD/√n (here the paper's SEM)."""
+    ref = _sd_only_reference()
+    comp = compare_to_reference(paper_sim, ref)
+    assert comp["ref_sem"].isna().all() and (comp["dispersion_given"] == "sd").all()
+    kw = dict(reference=ref) if explicit else {}
+    t3 = table3(paper_sim, comp, **kw)
+    exp = t3[(t3.strategy == "Experiment") & (t3.metric == "com_ap_mm")].iloc[0]
+    assert exp["high_sem"] == pytest.approx(17.9, rel=1e-12)
+    assert exp["high_display"] == "58.7±17.9"
+    ml = t3[(t3.strategy == "Experiment") & (t3.metric == "com_ml_mm")].iloc[0]
+    assert ml["low_sem"] == pytest.approx(ref.query("target == 'low' and metric == 'com_ml_mm'")["sd"].iloc[0]
+                                          / np.sqrt(15), rel=1e-12)
+    t4 = table4(paper_sim, comp, **kw)
+    exp4 = t4[t4.strategy == "Experiment"].iloc[0]
+    assert exp4["middle_sem"] == pytest.approx(21.47, rel=1e-12) and exp4["middle_display"] == "50.86±21.47"

@@ -147,3 +147,15 @@ def test_tost_raw_matches_summary():
         assert getattr(summ, field) == pytest.approx(getattr(raw, field), rel=1e-9), field
     with pytest.raises(ParameterError, match="margin: expected a value > 0"):
         tost_equivalence(4.0, margin=0.0, sample=x)
+
+
+def test_p_exactly_alpha_is_not_significant():
+    """The marker boundary is strict: '*' needs p < alpha, so p == alpha is 'ns' (and not equivalent)."""
+    first = one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
+    at = one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15, alpha=first.p)
+    assert at.p == at.alpha  # the same computation: bit for bit
+    assert at.marker == "ns"
+    below = one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15, alpha=float(np.nextafter(first.p, 1.0)))
+    assert below.marker == "*"
+    tost = tost_equivalence(49.1, margin=20.0, mean=58.7, sem=17.9, n=15)
+    assert not tost_equivalence(49.1, margin=20.0, mean=58.7, sem=17.9, n=15, alpha=tost.p).equivalent

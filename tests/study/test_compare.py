@@ -120,3 +120,17 @@ def test_report_rereads_the_recorded_settings(tmp_path):
     path = save_settings(CompareSettings(simulation=sim), tmp_path / "compare.json", sim_dir=tmp_path / "x")
     assert load_settings(path).simulation == sim
     assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"
+
+
+def test_a_broken_reference_fails_before_anything_is_simulated(small_study, tmp_path):
+    import shutil
+
+    from reachlab.errors import FileFormatError
+    from reachlab.study.compare import CompareSettings, run_comparison
+
+    processed = tmp_path / "processed"
+    shutil.copytree(small_study[1], processed)
+    next((processed / "trajectories").glob("*.parquet")).unlink()
+    with pytest.raises(FileFormatError, match="trajectory of ok trial .* is missing"):
+        run_comparison(CompareSettings(reference=str(processed)), out_dir=tmp_path / "reports")
+    assert not (tmp_path / "reports").exists()

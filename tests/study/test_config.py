@@ -24,6 +24,12 @@ def test_load(tmp_path):
     ("[ingest]\nwindw = 41\n", r"reachlab\.toml: unknown key 'windw' in \[ingest\]"),
     ("[ingestt]\nwindow = 41\n", r"reachlab\.toml: unknown section \[ingestt\]"),
     ("[ingest\nwindow = 61\n", r"reachlab\.toml: expected valid TOML"),
+    ("[simulate]\ndt_s = \"fast\"\n", r"reachlab\.toml: simulate\.dt_s: expected a number, got 'fast'"),
+    ("[simulate]\ndt_s = 0.0\n", r"simulate\.dt_s: expected a number > 0\.0"),
+    ("[simulate]\nerror_tol_m = \"x\"\n", r"simulate\.error_tol_m: expected a number, got 'x'"),
+    ("[compare]\ncosts = 5\n", r"compare\.costs: expected a list of cost names"),
+    ("[compare]\ncosts = \"torque\"\n", r"compare\.costs: expected a list of cost names"),
+    ("[compare]\nreference = 3\n", r"compare\.reference: expected 'paper' or an ingest output directory, got 3"),
 ])
 def test_errors_name_key_and_file(tmp_path, text, match):
     p = tmp_path / "reachlab.toml"

@@ -1,7 +1,15 @@
-"""Sweeps: local pool vs Dask LocalCluster, resume, failing tasks."""
+"""Sweeps: local pool vs Dask LocalCluster, resume, failing tasks, a killed sweep."""
+import json
+import signal
+
 import numpy as np
 import pandas as pd
 import pytest
+from typer.testing import CliRunner
+
+from reachlab.cli.main import app
+from tests.ingest.faults import (assert_nothing_survives, expected_code, kill_when_busy, needs_proc, run_to_end,
+                                 start, tree)
 
 from reachlab.errors import ReachlabError
 from reachlab.simulation.settings import SimulationSettings
@@ -98,3 +106,49 @@ def test_default_jobs_is_cores(tmp_path, monkeypatch):
     assert seen["jobs"] == 7
     sw.run_sweep(_specs()[:1], tmp_path, jobs=3)
     assert seen["jobs"] == 3
+
+
+#: 2 subjects × 3 targets × (error + power at 8 λ₀) = 54 runs (~3 s on two workers)
+SWEEP = ["sweep", "--target", "all", "--cost", "error,power", "--lambda0-grid", "power=1e-4:1e-2:8", "--jobs", "2",
+         "--trajectories"]
+
+
+@pytest.fixture(scope="module")
+def clean_sweep(tmp_path_factory):
+    root = tmp_path_factory.mktemp("sweep_faults")
+    subjects = root / "subjects.csv"
+    SUBJECTS.to_csv(subjects, index=False)
+    r = CliRunner().invoke(app, [*SWEEP, "--subjects", str(subjects), "--out", str(root / "clean")])
+    assert r.exit_code == 0, r.output
+    return subjects, root / "clean"
+
+
+def _outputs(d):
+    """A sweep folder's files without what differs between two clean runs (CPU times; which runs were reused)."""
+    files = tree(d)
+    table = pd.read_parquet(d / SWEEP_FILE).drop(columns=["cpu_s", "cached"])
+    del files[SWEEP_FILE]
+    for name in [n for n in files if n.endswith(".json")]:
+        files[name] = {k: v for k, v in json.loads(files[name]).items() if k != "cpu_s"}
+    return files, table
+
+
+@needs_proc
+@pytest.mark.parametrize("sig", [signal.SIGKILL, signal.SIGTERM], ids=["SIGKILL", "SIGTERM"])
+def test_killed_sweep_leaves_no_worker_and_a_rerun_completes(clean_sweep, tmp_path, sig):
+    subjects, clean = clean_sweep
+    out = tmp_path / "out"
+    args = [*SWEEP, "--subjects", subjects, "--out", out]
+    proc = start(args, tmp_path / "killed.log")
+    kill_when_busy(proc, sig, lambda: len(list((out / "runs").glob("*.json"))) >= 10)
+    assert_nothing_survives(proc)
+    assert proc.returncode == expected_code(sig), (tmp_path / "killed.log").read_text()
+    assert len(list((out / "runs").glob("*.json"))) < 54  # stopped part-way
+    if sig == signal.SIGTERM:
+        assert not [p.name for p in out.rglob(".*")] and "interrupted" in (tmp_path / "killed.log").read_text()
+    assert run_to_end(args, tmp_path / "rerun.log") == 0, (tmp_path / "rerun.log").read_text()
+    assert "reused" in (tmp_path / "rerun.log").read_text()
+    files, table = _outputs(out)
+    clean_files, clean_table = _outputs(clean)
+    assert files == clean_files
+    pd.testing.assert_frame_equal(table, clean_table)

@@ -112,3 +112,23 @@ def test_bad_arguments(tmp_path):
         synth_cohort(tmp_path, subjects=1, targets=("top",))
     with pytest.raises(ParameterError, match="trials"):
         synth_cohort(tmp_path, subjects=1, trials=0)
+
+
+def test_noise_free_twin_of_a_noisy_cohort(tmp_path):
+    # the noise has its own stream: the same seed without noise gives the same subjects, mountings and
+    # motions, and the sensor data differ from the noisy cohort by the noise only
+    from reachlab.synth.sensors import ORIENTATION_NOISE_RAD, POSITION_NOISE_M
+
+    noisy, exact = tmp_path / "noisy", tmp_path / "exact"
+    synth_cohort(noisy, subjects=2, seed=5, trials=1, targets=("high",))
+    synth_cohort(exact, subjects=2, seed=5, trials=1, targets=("high",), noise=False)
+    assert (noisy / "subjects.csv").read_bytes() == (exact / "subjects.csv").read_bytes()
+    for f in sorted((noisy / "truth").glob("*.parquet")):
+        np.testing.assert_array_equal(read_truth(f).q, read_truth(exact / "truth" / f.name).q)
+        a, b = read_sensor_trial(noisy / f"{f.stem}.txt"), read_sensor_trial(exact / f"{f.stem}.txt")
+        for s in a.orientation_rad:
+            d_ang = np.angle(np.exp(1j * (a.orientation_rad[s] - b.orientation_rad[s])))
+            d_pos = a.position_m[s] - b.position_m[s]
+            assert 0 < np.abs(d_ang).max() < 6 * ORIENTATION_NOISE_RAD + 1e-6
+            assert 0 < np.abs(d_pos).max() < 6 * POSITION_NOISE_M + 1e-6
+            assert np.std(d_pos) == pytest.approx(POSITION_NOISE_M, rel=0.25)

@@ -1,0 +1,3 @@
+from reachlab.cli.main import main
+
+main()

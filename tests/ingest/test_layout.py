@@ -1,0 +1,41 @@
+"""reachlab.ingest.layout: the processed folder — its check before use, reach vs static trials."""
+from __future__ import annotations
+
+import shutil
+
+import pytest
+
+from reachlab.errors import FileFormatError
+from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, check_processed, load_trials, reaches
+
+
+@pytest.fixture
+def processed(small_study, tmp_path):
+    dst = tmp_path / "processed"
+    shutil.copytree(small_study[1], dst)
+    return dst
+
+
+def test_a_complete_folder_passes(processed):
+    assert check_processed(processed) == int(load_trials(processed)["ok"].sum()) == 9
+
+
+def test_a_missing_or_unreadable_trajectory_names_it_and_counts(processed):
+    files = sorted((processed / TRAJECTORY_DIR).glob("*.parquet"))
+    files[0].unlink()
+    files[1].write_bytes(b"not parquet")
+    with pytest.raises(FileFormatError, match=rf"{files[0].name}: trajectory of ok trial {files[0].stem} is "
+                                              r"missing \(2 of 9 trajectories affected\).*reachlab ingest --force"):
+        check_processed(processed)
+
+
+def test_a_folder_without_the_tables(tmp_path):
+    with pytest.raises(FileFormatError, match=rf"{TRIALS_FILE}: expected an ingest output directory"):
+        check_processed(tmp_path)
+
+
+def test_static_trials_are_not_reaches(processed):
+    trials = load_trials(processed)
+    assert reaches(trials).all()
+    trials.loc[0, "movement"] = "none"
+    assert reaches(trials).tolist() == [False] + [True] * (len(trials) - 1)
