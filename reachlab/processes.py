@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import importlib
 import os
 import signal
 import sys
@@ -249,13 +250,17 @@ def stop_pool(pool: ProcessPoolExecutor, *, grace: float = STOP_GRACE_S) -> None
 
 
 @contextlib.contextmanager
-def worker_pool(max_workers: int):
+def worker_pool(max_workers: int, *, preload=()):
     """A process pool whose workers die with this process; any exception in the block stops them at once.
 
     Parameters
     ----------
     max_workers : number of worker processes.
+    preload : modules the workers need that are loaded on first use (``"scipy.signal"``): imported
+        here, before the workers are forked, so they share them instead of each importing them.
     """
+    for name in preload:
+        importlib.import_module(name)
     pool = ProcessPoolExecutor(max_workers=max_workers, initializer=die_with_parent, initargs=(os.getpid(),))
     try:
         yield pool

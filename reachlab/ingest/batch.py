@@ -56,6 +56,7 @@ from reachlab.io import FileFormatWarning, lookup_subject, read_sensor_trial, re
 from reachlab.io.atomic import write_parquet
 from reachlab.kinematics import calibrate
 from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, worker_pool
+from reachlab.signals.smoothing import LAZY_MODULES
 
 DEFAULT_OUT = Path("data/processed")
 OUTPUTS = (TRIALS_FILE, SUBJECT_MEANS_FILE, TARGET_SUMMARY_FILE)
@@ -179,7 +180,7 @@ def _process(raw: Path, out: Path, cfg: IngestConfig, pending: list[Source], tak
             if progress is not None:
                 progress(src.name, results[-1][1]["ok"])
         return results
-    with worker_pool(min(jobs, len(chunks))) as pool:
+    with worker_pool(min(jobs, len(chunks)), preload=LAZY_MODULES) as pool:
         futures = [pool.submit(_run_chunk, raw, out, cfg, chunk, taken) for chunk in chunks]
         for fut in as_completed(futures):
             for item in fut.result():

@@ -22,6 +22,9 @@ import numpy as np
 
 from reachlab.errors import InputShapeError, ParameterError
 
+#: third-party modules this module loads on first use; process pools import them before forking
+LAZY_MODULES = ("scipy.signal",)
+
 
 def _check(n: int, window: int, order: int, deriv: int, rate_hz: float, source) -> None:
     where = f"{source}: " if source is not None else ""

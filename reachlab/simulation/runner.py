@@ -31,6 +31,7 @@ from reachlab.body.model import build_body
 from reachlab.errors import FileFormatError
 from reachlab.io.atomic import remove_stale_temporaries, write_parquet, write_text
 from reachlab.processes import worker_pool
+from reachlab.signals.smoothing import LAZY_MODULES
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
 from reachlab.vocabulary import JERK, METRIC_NAMES
@@ -220,7 +221,7 @@ def local_map(jobs: int):
         if jobs <= 1 or len(items) <= 1:
             yield from map(fn, items)
             return
-        with worker_pool(jobs) as pool:
+        with worker_pool(jobs, preload=LAZY_MODULES) as pool:
             yield from pool.map(fn, items, chunksize=1)
     return _map
 
