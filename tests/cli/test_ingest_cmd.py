@@ -62,3 +62,21 @@ def test_config_file(raw, tmp_path):
 def test_unusable_input_exit_code_2(tmp_path):
     r = runner.invoke(app, ["ingest", str(tmp_path / "missing"), "--out", str(tmp_path / "out")])
     assert r.exit_code == 2 and "input directory" in r.output
+
+
+def test_a_static_trial_is_listed_as_static(raw, tmp_path):
+    import dataclasses
+
+    import numpy as np
+
+    from reachlab.io import read_sensor_trial, write_sensor_trial
+
+    src = sorted(raw.glob("*.txt"))[0]
+    tr = read_sensor_trial(src)
+    still = dataclasses.replace(tr, path=None, orientation_rad={k: np.repeat(v[:1], len(v), 0) for k, v in
+                                                                tr.orientation_rad.items()},
+                                position_m={k: np.repeat(v[:1], len(v), 0) for k, v in tr.position_m.items()})
+    write_sensor_trial(still, src)
+    r = runner.invoke(app, ["ingest", str(raw), "--out", str(tmp_path / "out")])
+    assert r.exit_code == 0, r.output
+    assert f"1 static trial(s), no reach (movement = none; events and reach metrics left empty): {src.name}" in r.output
