@@ -2,11 +2,15 @@
 from __future__ import annotations
 
 import contextlib
+import csv
+import io
 import warnings
 
 import typer
 from rich.console import Console
 from rich.markup import escape
+from rich.progress import Progress
+from rich.table import Table
 
 from reachlab.errors import ReachlabError
 
@@ -131,13 +135,65 @@ def lambda0_value(text):
         return text
 
 
-def expand(values: list[str], all_values, what: str) -> list[str]:
-    """``all`` → every value; otherwise the values as given (order kept, duplicates dropped)."""
+def split_values(values) -> list[str]:
+    """Repeatable and comma-separated alike: ``--cost error,power --cost com`` → ``[error, power, com]``."""
     out: list[str] = []
     for v in values:
+        for item in str(v).split(","):
+            if item.strip() and item.strip() not in out:
+                out.append(item.strip())
+    return out
+
+
+def expand(values: list[str], all_values, what: str) -> list[str]:
+    """``all`` → every value; otherwise the values as given (repeated or comma-separated; order kept,
+    duplicates dropped)."""
+    out: list[str] = []
+    for v in split_values(values):
         for item in (all_values if v == "all" else [v]):
             if item not in out:
                 out.append(item)
     if not out:
         raise typer.BadParameter(f"no {what} given")
     return out
+
+
+def emit_table(title: str, headers, rows, /, *, justify=None, out: Console | None = None) -> None:
+    """A box-drawn table on a terminal; plain CSV lines (the title as a ``#`` comment) when piped.
+
+    ``rows``: sequences of plain (unescaped) strings; ``justify``: per-column "left"/"right".
+    """
+    con = out or console
+    if not con.is_terminal:
+        buf = io.StringIO()
+        writer = csv.writer(buf, lineterminator="\n")
+        writer.writerow(headers)
+        writer.writerows(rows)
+        con.print(f"# {title}\n" + buf.getvalue().rstrip("\n"), markup=False, highlight=False, soft_wrap=True)
+        return
+    table = Table(title=escape(title))
+    for k, head in enumerate(headers):
+        table.add_column(escape(str(head)), justify=(justify or {}).get(k, "left"), no_wrap=k < 3)
+    for row in rows:
+        table.add_row(*[escape(str(v)) for v in row])
+    con.print(table)
+
+
+def progress_bar(*columns, transient: bool = False) -> Progress:
+    """A progress bar on stderr, shown only on a terminal (no frames in a piped stderr)."""
+    return Progress(*columns, console=err_console, transient=transient, disable=not err_console.is_terminal)
+
+
+def status(message: str):
+    """A spinner on a terminal; nothing when the output is piped."""
+    return console.status(message) if console.is_terminal else contextlib.nullcontext()
+
+
+def flag_option(default: bool, name: str, help: str):
+    """A boolean ``--name/--no-name`` flag (no value placeholder in the help)."""
+    return typer.Option(default, f"--{name}/--no-{name}", metavar="", help=help)
+
+
+def jobs_option(default=1, help: str = "Worker processes."):
+    """``-j/--jobs``, the same on every command that runs in parallel."""
+    return typer.Option(default, "--jobs", "-j", min=1, help=help)

@@ -5,22 +5,26 @@ from pathlib import Path
 
 import typer
 from rich.markup import escape
-from rich.table import Table
 
 from reachlab.cli.common import (
     console,
     damping_option,
+    emit_table,
     err_console,
+    flag_option,
     formulation_option,
     initial_posture_option,
     interruptible,
     jacobian_option,
+    jobs_option,
     lambda0_option,
     lambda0_value,
     seed_option,
     simulate_settings,
+    split_values,
     start_noise_option,
     starts_option,
+    status,
     subject_from_options,
     target_plane_option,
     user_errors,
@@ -30,12 +34,8 @@ from reachlab.vocabulary import JERK, METRIC_LABELS
 
 def _print_display(df, title):
     text = df.attrs.get("text_columns") or {c: c for c in df.columns}
-    table = Table(title=title)
-    for col, head in text.items():
-        table.add_column(head or "")
-    for row in df[list(text)].itertuples(index=False):
-        table.add_row(*[f"{v:.3g}" if isinstance(v, float) else str(v) for v in row])
-    console.print(table)
+    emit_table(title, [head or "" for head in text.values()],
+               [[f"{v:.3g}" if isinstance(v, float) else str(v) for v in row] for row in df[list(text)].itertuples(index=False)])
 
 
 def print_summary(result, out: Path) -> None:
@@ -102,13 +102,14 @@ def print_reproduction(result) -> None:
 
 def command(
     cost: list[str] = typer.Option([], "--cost", help="Extra cost(s) to compare with the paper's four "
-                                   "(built-in, entry point, file.py:Name or module:Name; repeatable)."),
+                                   "(built-in, entry point, file.py:Name or module:Name; repeatable or "
+                                   "comma-separated)."),
     reference: str = typer.Option(None, "--reference", help="An ingest output DIR, or 'paper' "
                                   "(the paper's published mean ± SEM). \\[default: paper]"),
     out: Path = typer.Option(Path("reports"), "--out", help="Report directory (tables go to OUT/tables)."),
     sim_dir: Path = typer.Option(None, "--sim-dir", help="Simulation cache (default OUT/simulations)."),
     correction: str = typer.Option(None, "--correction", help="holm, fdr or none (per table). \\[default: none]"),
-    jobs: int = typer.Option(1, "--jobs", min=1, help="Parallel simulation processes."),
+    jobs: int = jobs_option(1, "Parallel simulation processes."),
     lambda0: str = lambda0_option(),
     formulation: str = formulation_option(),
     damping: str = damping_option(),
@@ -121,8 +122,8 @@ def command(
     mass: float = typer.Option(None, "--mass", help="Simulated body mass, kg. \\[default: 68.59, the paper's mean]"),
     height: float = typer.Option(None, "--height", help="Simulated stature, m. \\[default: 1.6912]"),
     sex: str = typer.Option(None, "--sex", help="male, female or mixed. \\[default: mixed]"),
-    personalised: bool = typer.Option(False, "--personalised", help="Also simulate every subject with their own "
-                                      "body and test against their own trials (needs --reference DIR, --subjects)."),
+    personalised: bool = flag_option(False, "personalised", "Also simulate every subject with their own body and "
+                                     "test against their own trials (needs --reference DIR, --subjects)."),
     subjects: Path = typer.Option(None, "--subjects", help="subjects.csv for --personalised."),
     metric: list[str] = typer.Option([], "--metric", help="Metrics to test (repeatable; default com_ap_mm, "
                                      "com_ml_mm, total_energy_J; any per-trial metric, e.g. peak_hand_speed_m_s, "
@@ -144,7 +145,7 @@ def command(
                                 starts=starts, start_noise_rad=start_noise, seed=seed, mass_kg=mass, height_m=height,
                                 sex=sex)
         cmp = load_config(config).compare
-        settings = CompareSettings(costs=tuple(cost) or cmp.costs, reference=reference or cmp.reference,
+        settings = CompareSettings(costs=tuple(split_values(cost)) or cmp.costs, reference=reference or cmp.reference,
                                    correction=correction or cmp.correction, alpha=cmp.alpha,
                                    subject=subject_from_options(sim.mass_kg, sim.height_m, sim.sex),
                                    simulation=sim.settings, equivalence_margins=parse_margins(tost),
@@ -152,7 +153,7 @@ def command(
         if personalised and (settings.reference == "paper" or subjects is None):
             raise typer.BadParameter("--personalised needs --reference DIR (an ingest output) and --subjects CSV")
         with interruptible(f"compare into {out}", "run it again to resume (finished runs are kept)"), \
-                console.status("simulating and testing …"):
+                status("simulating and testing …"):
             result = run_comparison(settings, out_dir=out, sim_dir=sim_dir, jobs=jobs)
             extra = _personalised(settings, subjects, out, sim_dir, jobs) if personalised else {}
     print_summary(result, out)

@@ -6,14 +6,14 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 
-from reachlab.cli.common import console, user_errors
+from reachlab.cli.common import console, jobs_option, user_errors
 
 
 def command(
     workspace: Path = typer.Option(Path("reachlab-demo"), "--workspace", help="Workspace directory (created)."),
     subjects: int = typer.Option(15, "--subjects", min=2, help="Synthetic subjects (the paper had 15)."),
     seed: int = typer.Option(0, "--seed", help="Seed of the synthetic cohort."),
-    jobs: int = typer.Option(2, "--jobs", min=1, help="Worker processes."),
+    jobs: int = jobs_option(2, "Worker processes."),
 ):
     """Run the whole study on built-in synthetic data and write the PDF report."""
     from reachlab.study.demo import STAGES, run_demo

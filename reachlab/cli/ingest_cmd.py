@@ -5,9 +5,9 @@ from pathlib import Path
 
 import typer
 from rich.markup import escape
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
 
-from reachlab.cli.common import console, interruptible, user_errors
+from reachlab.cli.common import console, flag_option, interruptible, jobs_option, progress_bar, user_errors
 
 
 def print_summary(report) -> None:
@@ -39,8 +39,8 @@ def _static_trials(out_dir) -> list[str]:
 def command(
     raw_dir: Path = typer.Argument(..., help="Directory with the sensor-trial files and subjects.csv."),
     out: Path = typer.Option(Path("data/processed"), "--out", help="Output directory."),
-    jobs: int = typer.Option(1, "--jobs", "-j", help="Worker processes (per-subject chunks)."),
-    force: bool = typer.Option(False, "--force", help="Recompute every trial even if its inputs are unchanged."),
+    jobs: int = jobs_option(1, "Worker processes (per-subject chunks)."),
+    force: bool = flag_option(False, "force", "Recompute every trial even if its inputs are unchanged."),
     config: Path = typer.Option(None, "--config", help="reachlab.toml with an \\[ingest] section."),
 ):
     """Ingest sensor trials: joint angles, inverse dynamics, events and metrics into Parquet tables.
@@ -68,8 +68,8 @@ def _run(raw_dir, out, jobs, force, config):
 
     with user_errors():
         cfg = load_config(config)
-        with Progress(TextColumn("ingest"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      TextColumn("{task.description}"), console=console, transient=True) as bar:
+        with progress_bar(TextColumn("ingest"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                          TextColumn("{task.description}"), transient=True) as bar:
             task = bar.add_task("", total=None)
 
             def plan(n_pending, n_cached):

@@ -5,6 +5,8 @@ import importlib
 
 import typer
 
+from reachlab._version import __version__
+
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="reachlab: optimisation-based full-body reaching (Sha & Thomas) on Pinocchio.")
 
@@ -22,8 +24,15 @@ COMMANDS = {
 }
 
 
+def _version(value: bool):
+    if value:
+        typer.echo(f"reachlab {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def _root():
+def _root(version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, metavar="",
+                                       help="Print the version and exit.")):
     """reachlab: optimisation-based full-body reaching (Sha & Thomas) on Pinocchio."""
 
 

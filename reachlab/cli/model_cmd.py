@@ -2,9 +2,8 @@
 from __future__ import annotations
 
 import typer
-from rich.table import Table
 
-from reachlab.cli.common import console, subject_from_options, user_errors
+from reachlab.cli.common import console, emit_table, subject_from_options, user_errors
 
 
 def model_summary(body) -> dict:
@@ -37,12 +36,10 @@ def command(
         subj = subject_from_options(mass, height, sex)
         body = build_body(subj)
         s = model_summary(body)
-    table = Table(title=f"reachlab body model — {subj.sex}, {subj.mass_kg:g} kg, {subj.height_m:g} m")
-    for col in ("segment", "mass (kg)", "length (m)", "COM from frame origin (m)"):
-        table.add_column(col, justify="right" if col != "segment" else "left")
-    for r in s["segments"].itertuples():
-        table.add_row(r.segment, f"{r.mass_kg:.3f}", f"{r.length_m:.4f}", f"{r.com_local_z_m:+.4f}")
-    console.print(table)
+    emit_table(f"reachlab body model — {subj.sex}, {subj.mass_kg:g} kg, {subj.height_m:g} m",
+               ("segment", "mass (kg)", "length (m)", "COM from frame origin (m)"),
+               [(r.segment, f"{r.mass_kg:.3f}", f"{r.length_m:.4f}", f"{r.com_local_z_m:+.4f}")
+                for r in s["segments"].itertuples()], justify={1: "right", 2: "right", 3: "right"})
     console.print(f"total model mass: {s['total_mass_kg']:.3f} kg (feet excluded; thigh and shank doubled)")
     console.print(f"standing COM height: {s['com_height_m']:.4f} m "
                   f"({s['com_height_m'] / subj.height_m:.3f} × stature)")

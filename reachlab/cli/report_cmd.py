@@ -6,7 +6,7 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 
-from reachlab.cli.common import console, user_errors
+from reachlab.cli.common import console, status, user_errors
 
 
 def command(
@@ -14,12 +14,14 @@ def command(
     processed: Path = typer.Option(None, "--processed", help="Ingest output for the experimental curves "
                                    "(default: the comparison's reference directory, if any)."),
     out: Path = typer.Option(None, "--out", help="PDF path (default REPORTS/reachlab-report.pdf)."),
+    sim_dir: Path = typer.Option(None, "--sim-dir", help="Simulation folder (default: the one 'reachlab compare' "
+                                 "recorded, else REPORTS/simulations)."),
 ):
     """Build the figures (REPORTS/figures, PDF + PNG) and the PDF report of the last comparison."""
     from reachlab.study.publish import build_study_report
 
     with user_errors():
-        with console.status("building figures and report …"):
-            path = build_study_report(reports, processed_dir=processed, out=out)
+        with status("building figures and report …"):
+            path = build_study_report(reports, processed_dir=processed, out=out, sim_dir=sim_dir)
     console.print(f"report: {escape(str(path))}")
     console.print(f"figures: {escape(str(reports / 'figures'))}  tables: {escape(str(reports / 'tables'))}")

@@ -7,20 +7,23 @@ import numpy as np
 import pandas as pd
 import typer
 from rich.markup import escape
-from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
-from rich.table import Table
+from rich.progress import BarColumn, TextColumn, TimeElapsedColumn
 
 from reachlab.cli.common import (
     console,
     damping_option,
+    emit_table,
     err_console,
     expand,
+    flag_option,
     formulation_option,
     initial_posture_option,
     interruptible,
     jacobian_option,
+    jobs_option,
     lambda0_option,
     lambda0_value,
+    progress_bar,
     seed_option,
     simulate_settings,
     start_noise_option,
@@ -36,18 +39,13 @@ def print_metrics(records, *, title: str) -> int:
     """Print the metrics table and every non-converged/failed run with its reason; return #problems."""
     from reachlab.simulation.runner import metrics_table
 
-    table = Table(title=title)
     cols = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
             "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J", "weighted_cost",
             "kkt_residual", "p6_norm", "cpu_s")
-    for c in cols:
-        text = c in cols[:3] or c == "stop_reason"
-        table.add_column(c, justify="left" if text else "right", no_wrap=text, min_width=5 if text else None)
     ok = metrics_table(records) if len(records) else records
-    for r in ok.itertuples(index=False):
-        table.add_row(*[_fmt(getattr(r, c)) for c in cols])
     if len(ok):  # every run failed: no empty table, only the reasons below
-        console.print(table)
+        emit_table(title, cols, [[_fmt(getattr(r, c)) for c in cols] for r in ok.itertuples(index=False)],
+                   justify={k: "right" for k, c in enumerate(cols) if c not in cols[:3] + ("stop_reason",)})
     problems = 0
     for r in records.itertuples(index=False):
         if getattr(r, "error", ""):
@@ -68,15 +66,17 @@ def _fmt(v):
         return "yes" if v else "NO"
     if isinstance(v, float):
         return "" if v != v else f"{v:.4g}"
-    return escape(str(v))
+    return str(v)
 
 
 def command(
-    target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (repeatable)."),
+    target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (repeatable or "
+                                     "comma-separated)."),
     cost: list[str] = typer.Option(["all"], "--cost", help="error, power, com, power+com, jerk, all, a "
-                                   "'+'-joined combination, or a plug-in file.py:Name / module:Name (repeatable)."),
+                                   "'+'-joined combination, or a plug-in file.py:Name / module:Name (repeatable or "
+                                   "comma-separated)."),
     out: Path = typer.Option(Path("reports/simulations"), "--out", help="Output directory."),
-    jobs: int = typer.Option(1, "--jobs", min=1, help="Parallel worker processes."),
+    jobs: int = jobs_option(1, "Parallel worker processes."),
     lambda0: str = lambda0_option(),
     formulation: str = formulation_option(),
     damping: str = damping_option(),
@@ -90,7 +90,7 @@ def command(
     height: float = typer.Option(None, "--height", help="Stature, m. \\[default: 1.6912]"),
     sex: str = typer.Option(None, "--sex", help="male, female or mixed. \\[default: mixed]"),
     config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] settings (options override)."),
-    strict: bool = typer.Option(False, "--strict", help="Exit 1 if any run did not converge."),
+    strict: bool = flag_option(False, "strict", "Exit 1 if any run did not converge."),
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
     from reachlab.io.atomic import write_csv
@@ -123,8 +123,8 @@ def command(
         specs = with_starts([RunSpec(subj.mass_kg, subj.height_m, subj.sex, t, c, cfg.settings, q0[t])
                              for t in targets for c in costs])
         with interruptible(f"simulate into {out}", "run it again to resume (finished runs are kept)"), \
-                Progress(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
-                         TimeElapsedColumn(), console=err_console, transient=True) as bar:
+                progress_bar(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
+                         TimeElapsedColumn(), transient=True) as bar:
             task = bar.add_task("simulating", total=len(specs))
             records = run_specs(specs, out, jobs=jobs, progress=lambda rec: bar.advance(task))
         write_csv(metrics_table(records), out / METRICS_FILE)

@@ -5,19 +5,22 @@ from pathlib import Path
 
 import typer
 from rich.markup import escape
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 from reachlab.cli.common import (
     console,
     damping_option,
     err_console,
     expand,
+    flag_option,
     formulation_option,
     initial_posture_option,
     interruptible,
     jacobian_option,
+    jobs_option,
     lambda0_option,
     lambda0_value,
+    progress_bar,
     seed_option,
     simulate_settings,
     start_noise_option,
@@ -27,21 +30,11 @@ from reachlab.cli.common import (
 )
 
 
-def split_costs(values: list[str]) -> list[str]:
-    """``--cost error,power --cost com`` → ``["error", "power", "com"]``."""
-    out: list[str] = []
-    for v in values:
-        for c in v.split(","):
-            if c.strip() and c.strip() not in out:
-                out.append(c.strip())
-    return out
-
-
 def command(
     subjects: Path = typer.Option(..., "--subjects", help="subjects.csv (subject, sex, age_yr, mass_kg, height_m)."),
     target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (repeatable)."),
-    cost: list[str] = typer.Option(["error,power,com,power+com"], "--cost",
-                                   help="Comma-separated costs (built-in, plug-in file.py:Name, module:Name)."),
+    cost: list[str] = typer.Option(["all"], "--cost", help="Costs, repeatable or comma-separated: error, power, com, "
+                                   "power+com, all (the four), a plug-in file.py:Name or module:Name."),
     lambda0_grid: str = typer.Option(None, "--lambda0-grid", help="e.g. power=1e-10:1e-6:5,com=1e1:1e4:4 "
                                      "(geometric LO:HI:N per term, SI)."),
     lambda0: str = lambda0_option(),
@@ -56,11 +49,11 @@ def command(
     processed: Path = typer.Option(None, "--processed", help="Ingest output: with initial posture 'auto', each "
                                    "subject starts from their own mean measured onset posture."),
     config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[simulate] settings (options override)."),
-    jobs: int = typer.Option(None, "--jobs", min=1, help="Local worker processes (default: all cores)."),
+    jobs: int = jobs_option(None, "Local worker processes (default: all cores)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
                                   "(needs reachlab\\[cluster])."),
     out: Path = typer.Option(..., "--out", help="Output directory (sweep.parquet, runs/)."),
-    trajectories: bool = typer.Option(False, "--trajectories", help="Also keep each run's 1 ms trajectory."),
+    trajectories: bool = flag_option(False, "trajectories", "Also keep each run's 1 ms trajectory."),
 ):
     """Sweep personalised simulations; resumable; one tidy Parquet table of inputs and metrics.
 
@@ -68,7 +61,7 @@ def command(
     """
     from reachlab.io.subjects import read_subjects
     from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
-    from reachlab.vocabulary import TARGETS
+    from reachlab.vocabulary import PAPER_STRATEGIES, TARGETS
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")
@@ -80,12 +73,12 @@ def command(
         cfg = simulate_settings(config, lambda0=lambda0_value(lambda0), jacobian=jacobian, formulation=formulation,
                                 damping=damping, target_plane=target_plane, initial_posture=initial_posture,
                                 starts=starts, start_noise_rad=start_noise, seed=seed)
-        specs = sweep_specs(read_subjects(subjects), targets, split_costs(cost), grid=parse_grid(lambda0_grid),
+        specs = sweep_specs(read_subjects(subjects), targets, expand(cost, PAPER_STRATEGIES, "cost"), grid=parse_grid(lambda0_grid),
                             settings=cfg.settings, postures=subject_postures(cfg.initial_posture, processed))
         columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                    TextColumn("ETA"), TimeRemainingColumn())
         with interruptible(f"sweep into {out}", "run it again to resume (finished runs are kept)"), \
-                Progress(*columns, console=err_console) as bar:
+                progress_bar(*columns) as bar:
             task = bar.add_task("sweep", total=len(specs))
             table = run_sweep(specs, out, jobs=jobs, scheduler=scheduler, keep_trajectory=trajectories,
                               progress=lambda rec: bar.advance(task))

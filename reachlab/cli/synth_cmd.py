@@ -5,9 +5,9 @@ from pathlib import Path
 
 import typer
 from rich.markup import escape
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
 
-from reachlab.cli.common import console, user_errors
+from reachlab.cli.common import console, flag_option, progress_bar, user_errors
 
 
 def command(
@@ -15,9 +15,9 @@ def command(
     seed: int = typer.Option(0, "--seed", help="Random seed; the same seed gives byte-identical files."),
     out: Path = typer.Option(Path("data/raw/synthetic"), "--out", help="Output directory."),
     trials: int = typer.Option(3, "--trials", help="Trials per target."),
-    optional_sensors: bool = typer.Option(False, "--optional-sensors",
-                                          help="Also strap head and hand sensors (the paper had none)."),
-    noise: bool = typer.Option(True, "--noise/--no-noise",
+    optional_sensors: bool = flag_option(False, "optional-sensors", "Also strap head and hand sensors (the paper "
+                                         "had none)."),
+    noise: bool = typer.Option(True, "--noise/--no-noise", metavar="",
                                help="Sensor noise: 0.5° per angle, 1.8 mm per coordinate (the paper's "
                                     "resolution)."),
 ):
@@ -32,8 +32,8 @@ def command(
             from reachlab.errors import ParameterError
 
             raise ParameterError(f"--subjects/--trials: expected positive integers, got {subjects}/{trials}")
-        with Progress(TextColumn("synth"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      console=console, transient=True) as bar:
+        with progress_bar(TextColumn("synth"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                          transient=True) as bar:
             task = bar.add_task("", total=subjects * trials * 3)
             written = synth_cohort(out, subjects=subjects, seed=seed, trials=trials,
                                    optional_sensors=optional_sensors, noise=noise,

@@ -136,15 +136,20 @@ def methods_config(settings, result, processed, body) -> dict:
 
 
 def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,
-                       extra_tables: dict | None = None) -> Path:
-    """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring)."""
+                       extra_tables: dict | None = None, sim_dir=None) -> Path:
+    """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring).
+
+    ``sim_dir``: the simulation folder; default the one ``compare`` recorded in ``compare.json``
+    (``--sim-dir``), else ``reports_dir/simulations``.
+    """
     reports = Path(reports_dir)
     settings = load_settings(reports / SETTINGS_FILE)
     processed = Path(processed_dir) if processed_dir is not None else (
         Path(settings.reference) if settings.reference != "paper" else None)
     if processed is not None and not (processed / TRIALS_FILE).exists():
         raise ParameterError(f"no processed data in {processed}: expected trials.parquet (run 'reachlab ingest')")
-    sim_dir = recorded_sim_dir(reports / SETTINGS_FILE) or reports / SIMULATIONS_DIR
+    sim_dir = Path(sim_dir) if sim_dir is not None else (
+        recorded_sim_dir(reports / SETTINGS_FILE) or reports / SIMULATIONS_DIR)
     result = run_comparison(settings, out_dir=reports, sim_dir=sim_dir, require_cached=True)
     tables = {k: v for k, v in result.tables.items() if k != "starts"}  # the raw per-start table stays a CSV
     if settings.reference != "paper":

@@ -22,6 +22,16 @@ def test_compare_and_report_errors(small_study, tmp_path):
     empty.mkdir()
     r = runner.invoke(app, ["report", "--reports", str(reports), "--processed", str(empty)])
     assert r.exit_code == 2 and "no processed data" in r.output
+    # the simulations moved elsewhere: found with --sim-dir
+    import shutil
+
+    moved = shutil.move(str(reports / "simulations"), str(tmp_path / "elsewhere"))
+    r = runner.invoke(app, ["report", "--reports", str(reports)])
+    assert r.exit_code == 2 and "no simulations" in r.output
+    r = runner.invoke(app, ["report", "--reports", str(reports), "--sim-dir", moved])
+    assert r.exit_code == 0, r.output
+    assert (reports / "reachlab-report.pdf").stat().st_size > 10_000
+    shutil.move(moved, str(reports / "simulations"))
     # no simulations: the cache was removed
     for p in (reports / "simulations" / "runs").glob("*"):
         p.unlink()
