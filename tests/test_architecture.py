@@ -10,9 +10,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1] / "reachlab"
 
 #: unit (a top-level module or subpackage of reachlab) → the units it may import (docs/architecture.md)
-FOUNDATION = {"errors", "units", "rotations", "vocabulary", "fields", "_version", "processes"}
+FOUNDATION = {"errors", "units", "rotations", "vocabulary", "fields", "_version", "processes", "limits"}
 ALLOWED = {
-    "errors": set(), "_version": set(), "vocabulary": set(), "fields": set(),
+    "errors": set(), "_version": set(), "vocabulary": set(), "fields": set(), "limits": set(),
     "units": {"errors"}, "rotations": {"errors"}, "processes": {"errors"},
     "io": FOUNDATION,
     "body": FOUNDATION,

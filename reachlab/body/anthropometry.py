@@ -29,6 +29,7 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
+from reachlab.limits import HEIGHT_LIMITS_M, HEIGHT_PLAUSIBLE_M, MASS_LIMITS_KG, MASS_PLAUSIBLE_KG
 from reachlab.units import MM_PER_M
 
 REFERENCE_STATURE_M = {"male": 1.741, "female": 1.735}
@@ -57,11 +58,10 @@ class PlausibilityWarning(UserWarning):
     """A value that is possible but unlikely for an adult (it is used as given)."""
 
 
-#: outside these a value is not a person's (an error); outside the plausible ranges, a warning
-POSSIBLE_MASS_KG = (2.0, 500.0)
-POSSIBLE_HEIGHT_M = (0.4, 3.0)
-PLAUSIBLE_MASS_KG = (20.0, 250.0)
-PLAUSIBLE_HEIGHT_M = (1.0, 2.3)
+#: outside these a value is not a person's to model (an error; the upper bounds are the reader's,
+#: :mod:`reachlab.limits`); outside the plausible ranges there, a warning
+POSSIBLE_MASS_KG = (2.0, MASS_LIMITS_KG[1])
+POSSIBLE_HEIGHT_M = (0.4, HEIGHT_LIMITS_M[1])
 
 
 @dataclass(frozen=True)
@@ -84,17 +84,16 @@ class Subject:
             v = getattr(self, name)
             if not isinstance(v, (int, float, np.floating, np.integer)) or not np.isfinite(v) or v <= 0:
                 raise ParameterError(f"Subject.{name}: expected a positive finite number, got {v!r}")
-        if self.height_m > 3.0:
-            raise ParameterError(
-                f"Subject.height_m: expected metres (0 < h ≤ 3), got {self.height_m!r} (centimetres?)")
-        for name, (lo, hi), unit in (("mass_kg", POSSIBLE_MASS_KG, "kg"), ("height_m", POSSIBLE_HEIGHT_M, "m")):
+        if self.height_m > HEIGHT_LIMITS_M[1]:
+            raise ParameterError(f"Subject.height_m: expected metres (0 < h ≤ {HEIGHT_LIMITS_M[1]:g}), got "
+                                 f"{self.height_m!r} (centimetres?)")
+        for name, (lo, hi), (plo, phi), unit in (("mass_kg", POSSIBLE_MASS_KG, MASS_PLAUSIBLE_KG, "kg"),
+                                                 ("height_m", POSSIBLE_HEIGHT_M, HEIGHT_PLAUSIBLE_M, "m")):
             v = float(getattr(self, name))
             if not lo <= v <= hi:
                 raise ParameterError(f"Subject.{name}: expected a person's value in {unit} ({lo:g}–{hi:g}), got {v!r}")
-        for name, (lo, hi), unit in (("mass_kg", PLAUSIBLE_MASS_KG, "kg"), ("height_m", PLAUSIBLE_HEIGHT_M, "m")):
-            v = float(getattr(self, name))
-            if not lo <= v <= hi:
-                warnings.warn(f"Subject.{name} = {v:g} {unit} is implausible for an adult (expected {lo:g}–{hi:g} "
+            if not plo <= v <= phi:
+                warnings.warn(f"Subject.{name} = {v:g} {unit} is implausible for an adult (expected {plo:g}–{phi:g} "
                               f"{unit}); the model is scaled from it as given", PlausibilityWarning, stacklevel=3)
         if not isinstance(self.sex, str) or self.sex.lower() not in SEXES:
             raise ParameterError(f"Subject.sex: expected one of {SEXES}, got {self.sex!r}")

@@ -10,19 +10,10 @@ import pandas as pd
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
 from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines
+from reachlab.limits import HEIGHT_LIMITS_M, HEIGHT_PLAUSIBLE_M, MASS_LIMITS_KG, MASS_PLAUSIBLE_KG
 
 SUBJECT_COLUMNS = ("subject", "sex", "age_yr", "mass_kg", "height_m")
 SEXES = {"male": "male", "m": "male", "female": "female", "f": "female"}
-#: Physically possible body mass, kg: (0, 500] (the heaviest people on record weighed ~600 kg;
-#: nobody able to stand and reach comes near 500) → outside: error.
-MASS_LIMITS_KG = (0.0, 500.0)
-#: Physically possible standing height, m: (0, 3] (the tallest person on record: 2.72 m) →
-#: outside: error (values that look like cm or mm say so).
-HEIGHT_LIMITS_M = (0.0, 3.0)
-#: Plausible adult mass, kg: outside [20, 250] the reader warns (a typo, lb for kg, ...).
-MASS_PLAUSIBLE_KG = (20.0, 250.0)
-#: Plausible adult standing height, m: outside [1.0, 2.3] the reader warns.
-HEIGHT_PLAUSIBLE_M = (1.0, 2.3)
 _EXPECTED = f"a header row {', '.join(SUBJECT_COLUMNS)} and one row per subject"
 
 
