@@ -20,20 +20,9 @@ def print_summary(report) -> None:
                   + ("" if report.wrote else " — nothing changed, no file written"))
     for source, reason in report.failed:
         console.print(f"  [red]FAILED[/] {escape(source)}: {escape(reason)}")
-    static = _static_trials(report.out_dir)
-    if static:
-        console.print(f"  {len(static)} static trial(s), no reach (movement = none; events and reach metrics "
-                      f"left empty): {escape(', '.join(static[:5]))}{' …' if len(static) > 5 else ''}")
-
-
-def _static_trials(out_dir) -> list[str]:
-    """Sources of the quiet-standing trials in an ingest output (none if it has no table yet)."""
-    from reachlab.ingest.layout import STATIC, TRIALS_FILE, load_trials
-
-    if not (out_dir / TRIALS_FILE).is_file():
-        return []
-    trials = load_trials(out_dir)
-    return sorted(trials.loc[trials["ok"] & (trials["movement"] == STATIC), "source"].astype(str))
+    if report.static:
+        console.print(f"  {len(report.static)} static trial(s), no reach (movement = none; events and reach metrics "
+                      f"left empty): {escape(', '.join(report.static[:5]))}{' …' if len(report.static) > 5 else ''}")
 
 
 def command(

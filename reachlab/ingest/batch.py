@@ -37,6 +37,7 @@ from reachlab.body.model import build_body
 from reachlab.errors import ParameterError, ReachlabError
 from reachlab.ingest import manifest as mf
 from reachlab.ingest.layout import (
+    STATIC,
     SUBJECT_MEANS_FILE,
     TARGET_SUMMARY_FILE,
     TRAJECTORY_DIR,
@@ -74,6 +75,7 @@ class IngestReport:
     failed : ``(source, reason)`` of every failed trial (failures are retried on every run).
     removed : sources of the previous run that no longer exist (their outputs were deleted).
     wrote : whether any file was written.
+    static : sources of the ok trials that are quiet standing (``movement = none``: no reach).
     """
 
     out_dir: Path
@@ -82,6 +84,7 @@ class IngestReport:
     failed: tuple[tuple[str, str], ...]
     removed: tuple[str, ...]
     wrote: bool
+    static: tuple[str, ...] = ()
 
     @property
     def exit_code(self) -> int:
@@ -293,7 +296,8 @@ def _update(raw: Path, out: Path, cfg: IngestConfig, sources, new: dict, *, jobs
     failed = tuple((n, e["error"]) for n, (_, e) in sorted(current.items()) if not e["ok"])
     ok = tuple(n for n, _, e in sorted(results, key=lambda r: r[0]) if e["ok"])
     skipped = tuple(n for n, (_, e) in sorted(cached.items()) if e["ok"])
-    return IngestReport(out, ok, skipped, failed, removed, wrote)
+    static = tuple(n for n, (row, e) in sorted(current.items()) if e["ok"] and row.get("movement") == STATIC)
+    return IngestReport(out, ok, skipped, failed, removed, wrote, static)
 
 
 def _remove_outputs(out: Path, old_sources: dict, current: dict) -> tuple[str, ...]:
