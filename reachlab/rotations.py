@@ -65,3 +65,15 @@ def decompose_euler_zyx(R) -> np.ndarray:
     az = np.arctan2(R[..., 1, 0], R[..., 0, 0])
     roll = np.arctan2(R[..., 2, 1], R[..., 2, 2])
     return np.stack([az, el, roll], axis=-1)
+
+
+def quaternion_to_matrix(q_wxyz) -> np.ndarray:
+    """Rotation matrices ``S + (3, 3)`` of quaternions ``S + (4,)`` given scalar first (w, x, y, z).
+
+    The quaternions are normalised first; ``(cos(a/2), sin(a/2), 0, 0)`` gives :func:`rot_x` of ``a``.
+    """
+    q = np.asarray(q_wxyz, dtype=float)
+    w, x, y, z = np.moveaxis(q / np.linalg.norm(q, axis=-1, keepdims=True), -1, 0)
+    return np.stack([np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+                     np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+                     np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1)], -2)

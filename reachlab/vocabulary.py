@@ -66,3 +66,44 @@ METRIC_LABELS = MappingProxyType({
 MEASURE_LABELS = MappingProxyType({
     "com_ap_mm": "Anterior-posterior", "com_ml_mm": "Mediolateral", "total_energy_J": "Total energy",
 })
+#: per-trial force-plate checks (``reachlab.ingest.plates``): bottom-up vs top-down ankle moment, COP vs COM;
+#: trials-table columns beside METRIC_NAMES (NaN for a trial without plates), not movement metrics
+FORCE_PLATE_METRICS: tuple[str, ...] = ("ankle_moment_rmse_Nm", "ankle_moment_r", "cop_com_rmse_mm")
+#: force-plate metric → label with unit
+FORCE_PLATE_LABELS = MappingProxyType({
+    "ankle_moment_rmse_Nm": "ankle moment RMSE, plates vs model (N·m)",
+    "ankle_moment_r": "ankle flexion moment r, plates vs model",
+    "cop_com_rmse_mm": "COP–COM horizontal RMS distance (mm)",
+})
+
+# -- report labels ----------------------------------------------------------------------------------
+#: table column → header with unit, as printed in the PDF report (columns not listed get a header
+#: made from their name and unit suffix, :data:`UNIT_SUFFIX_LABELS`)
+COLUMN_LABELS = MappingProxyType({
+    "target": "Target", "cost": "Strategy", "strategy": "Strategy", "formulation": "Formulation",
+    "target_plane": "Target plane", "metric": "Quantity", "measure": "Measure", "term": "Cost term",
+    "check": "Check", "message": "Message", "curve": "Curve", "subject": "Subject",
+    "total_power_sq_J2": "Total power² (J²)", "final_com_sq_m2": "Final COM² (m²)", "cpu_s": "CPU time (s)",
+    "iterations": "Iterations", "final_error_mm": "Final error (mm)", "converged": "Converged",
+    "paper_total_power_sq_J2": "Paper: total power² (J²)", "paper_final_com_sq_m2": "Paper: final COM² (m²)",
+    "paper_cpu_s": "Paper: CPU time (s)", "com_ap_mm": "Final COM AP (mm)", "com_ml_mm": "Final COM ML (mm)",
+    "total_energy_J": "Total energy (J)", "movement_time_s": "Movement time (s)",
+    "peak_hand_speed_m_s": "Peak hand speed (m/s)", "n_starts": "Starts", "value_start0": "Start 0",
+    "min": "Min", "max": "Max", "max_abs_dev": "Max |Δ|", "rel_dev": "Relative deviation",
+    "within": "Within tolerance", "n_not_converged": "Not converged", "n_missing": "Missing",
+    "lambda0_used": "λ₀ used", "lambda0_used_all": "λ₀ used (all)", "lambda0_rule": "λ₀ by the rule 1/J",
+    "J_min_error": "J at min Error", "lambda0_J_min_error": "λ₀·J at min Error", "rmse": "RMSE", "nrmse": "NRMSE",
+    "r": "r", "n": "n", "t": "t", "p": "p", "p_adj": "p (adjusted)", "ref_mean": "Reference mean",
+    "ref_sem": "Reference SEM", "printed_marker": "Printed marker", "recomputed_marker": "Recomputed marker",
+    "weighted_cost": "Weighted cost",
+})
+#: unit suffix of a column or metric name → the unit as printed
+UNIT_SUFFIX_LABELS = MappingProxyType({
+    "_mm": "mm", "_m": "m", "_m2": "m²", "_J": "J", "_J2": "J²", "_s": "s", "_m_s": "m/s", "_W": "W",
+    "_Nm": "N·m", "_kg": "kg", "_rad": "rad", "_deg": "deg", "_hz": "Hz",
+})
+#: multiple-comparison correction (``reachlab compare --correction``) → how the report names it
+CORRECTION_LABELS = MappingProxyType({
+    "none": "none (uncorrected p values)", "holm": "Holm–Bonferroni within each family (Table 3, Table 4)",
+    "fdr": "Benjamini–Hochberg FDR within each family (Table 3, Table 4)",
+})

@@ -22,7 +22,7 @@ ALLOWED = {
     "trajectory": FOUNDATION | {"signals"},
     "ingest": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "trajectory"},
     "simulation": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory"},
-    "synth": FOUNDATION | {"io", "body", "kinematics", "signals"},
+    "synth": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "simulation"},
     "stats": FOUNDATION | {"io", "signals", "ingest"},
     "figures": FOUNDATION | {"io", "body", "signals", "trajectory", "stats"},
     "report": FOUNDATION | {"io", "body", "stats", "figures"},
@@ -40,7 +40,8 @@ PURE_NUMERICS = ("simulation.optimiser", "simulation.constrained", "simulation.k
 #: names of the shared vocabulary: assigned in reachlab/vocabulary.py and nowhere else
 VOCABULARY = ("TARGETS", "TARGET_PLANES", "JOINTS", "AXES", "DOF_NAMES", "N_DOF", "STRATEGY_TERMS", "PAPER_STRATEGIES",
               "PAPER_COSTS", "JERK", "EXPERIMENT", "STRATEGY_LABELS", "STRATEGY_ABBREVIATIONS", "METRIC_NAMES",
-              "PAPER_METRICS", "TABLE_METRICS", "METRIC_LABELS", "MEASURE_LABELS")
+              "PAPER_METRICS", "TABLE_METRICS", "METRIC_LABELS", "MEASURE_LABELS", "FORCE_PLATE_METRICS",
+              "FORCE_PLATE_LABELS")
 #: function-level imports outside cli/ (module, imported name): each buys start-up time or guards an extra
 LAZY_OK = {("signals.smoothing", "scipy.signal"), ("stats.corrections", "statsmodels.stats.multitest"),
            ("stats.ttest", "statsmodels.stats.weightstats"), ("stats.agreement", "spm1d"),

@@ -161,3 +161,45 @@ def energies(model, data, q, v):
 def total_mass(model) -> float:
     """Sum of all body masses, kg."""
     return float(pin.computeTotalMass(model))
+
+
+def root_wrench(model, data, q, v, a, *, n_axes: int = 3):
+    """Wrench the universe exerts on the tree through the root joint, and the root coordinates' axes.
+
+    After RNEA, ``data.f[1]`` is the spatial force transmitted by joint 1 (local frame, about its
+    origin; gravity included as Pinocchio's fictitious base acceleration).  Returns, in the world
+    frame, force ``(T, 3)``, moment about joint 1's origin ``(T, 3)`` and the unit axes of the first
+    ``n_axes`` coordinates ``(T, n_axes, 3)`` (all on joints placed at that origin).
+    """
+    n = q.shape[0]
+    force, moment, axes = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, n_axes, 3))
+    col = [("X", "Y", "Z").index(model.joints[j].shortname()[-1]) for j in range(1, n_axes + 1)]
+    for t in range(n):
+        pin.rnea(model, data, q[t], v[t], a[t])
+        placement = data.liMi[1]
+        rot = placement.rotation
+        force[t], moment[t] = rot @ data.f[1].linear, rot @ data.f[1].angular
+        for k in range(n_axes):
+            axes[t, k] = placement.rotation[:, col[k]]
+            if k + 2 <= n_axes:
+                placement = placement * data.liMi[k + 2]
+    return force, moment, axes
+
+
+def centroidal_momentum(model, data, q, v, a=None):
+    """Whole-body COM ``(T, 3)``, centroidal momentum ``(T, 6)`` and, given ``a``, its rate ``(T, 6)``.
+
+    Momentum rows are ``(linear, angular about the COM)`` in the world frame (kg·m/s, kg·m²/s; rate
+    N, N·m); the rate is None without ``a``.
+    """
+    n = q.shape[0]
+    com, h = np.empty((n, 3)), np.empty((n, 6))
+    dh = None if a is None else np.empty((n, 6))
+    for t in range(n):
+        if a is None:
+            hg = pin.computeCentroidalMomentum(model, data, q[t], v[t])
+        else:
+            dh[t] = pin.computeCentroidalMomentumTimeVariation(model, data, q[t], v[t], a[t]).vector
+            hg = data.hg
+        com[t], h[t] = data.com[0], hg.vector
+    return com, h, dh

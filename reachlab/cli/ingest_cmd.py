@@ -26,7 +26,7 @@ def print_summary(report) -> None:
 
 
 def command(
-    raw_dir: Path = typer.Argument(..., help="Directory with the sensor-trial files and subjects.csv."),
+    raw_dir: Path = typer.Argument(..., help="Directory with the trial files (sensor trials, a described export or joint angles: [ingest] kind/format/mapping) and subjects.csv."),
     out: Path = typer.Option(Path("data/processed"), "--out", help="Output directory."),
     jobs: int = jobs_option(1, "Worker processes (per-subject chunks)."),
     force: bool = flag_option(False, "force", "Recompute every trial even if its inputs are unchanged."),
@@ -38,7 +38,8 @@ def command(
 
     Unchanged inputs are not recomputed (--force recomputes).
 
-    A bad trial is listed with its reason and the batch goes on; exit code 1 if any trial failed.
+    A bad trial is listed with its reason and the batch goes on; exit code 1 if any trial failed
+    or the folder holds files ingest cannot use (C3D, TRC, unknown types: listed with the reason).
 
     One run at a time per output folder: a second one waits for the first (exit code 2 if the
     folder is still in use after 10 minutes).  Ctrl-C or SIGTERM stops the workers, removes the

@@ -21,6 +21,7 @@ COMMANDS = {
     "report": "report_cmd",
     "demo": "demo_cmd",
     "init": "init_cmd",
+    "export": "export_cmd",
 }
 
 

@@ -6,6 +6,7 @@ Trajectory tables are SI (``docs/CONTRACTS.md``); target positions m.
 """
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 
@@ -33,7 +34,7 @@ def _check_table(df, where: str) -> pd.DataFrame:
 def _check_experiment(experiment) -> dict:
     if experiment is None:
         return {}
-    if not isinstance(experiment, dict):
+    if not isinstance(experiment, Mapping):
         raise ParameterError(f"experiment: expected a dict target -> list of DataFrames, got "
                              f"{type(experiment).__name__}")
     out = {}
@@ -48,7 +49,7 @@ def _check_experiment(experiment) -> dict:
 
 
 def _check_simulations(simulations) -> dict:
-    if not isinstance(simulations, dict) or not simulations:
+    if not isinstance(simulations, Mapping) or not simulations:
         raise ParameterError("simulations: expected a non-empty dict (target, cost) -> trajectory table; "
                              "the study has no simulations")
     out = {}
@@ -62,9 +63,17 @@ def _check_simulations(simulations) -> dict:
 def _check_points(mapping, name: str) -> dict:
     if mapping is None:
         return {}
-    if not isinstance(mapping, dict):
+    if not isinstance(mapping, Mapping):
         raise ParameterError(f"{name}: expected a dict target -> value, got {type(mapping).__name__}")
     return {str(k): v for k, v in mapping.items()}
+
+
+def _check_synthetic(synthetic, experiment) -> bool:
+    if synthetic is None:
+        return any(bool(df.attrs.get("synthetic", False)) for trials in experiment.values() for df in trials)
+    if not isinstance(synthetic, (bool, np.bool_)):
+        raise ParameterError(f"synthetic: expected True, False or None (from the trials), got {synthetic!r}")
+    return bool(synthetic)
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +99,12 @@ class StudyCurves:
     target_positions : dict, optional
         ``target -> (3,)`` target position (drawn in Figures 3 and 5; used for the hand
         distance when a table lacks ``hand_dist_m``).
+    synthetic : bool, optional
+        The experimental data are synthetic: every figure then carries a "SYNTHETIC DATA"
+        label and its files the same statement in their metadata.  Default: from the data,
+        True when any trial table has ``df.attrs['synthetic']`` true (real data: no mark).
+        Pass the ``synthetic`` column of the ingested trials table when the trial tables
+        do not carry it.
 
     Notes
     -----
@@ -100,6 +115,7 @@ class StudyCurves:
     simulations: dict
     observed_posture: dict = field(default_factory=dict)
     target_positions: dict = field(default_factory=dict)
+    synthetic: bool | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "experiment", MappingProxyType(_check_experiment(self.experiment)))
@@ -113,6 +129,7 @@ class StudyCurves:
                 raise ParameterError(f"target_positions[{k!r}]: expected a finite (3,) position in m, got {v!r}")
             pos[k] = a
         object.__setattr__(self, "target_positions", MappingProxyType(pos))
+        object.__setattr__(self, "synthetic", _check_synthetic(self.synthetic, self.experiment))
         # Memo of derived data (experimental summaries, observed postures), filled on first use:
         # the figure files and the report re-draw the same figures from the same study.
         object.__setattr__(self, "_memo", {})

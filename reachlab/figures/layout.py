@@ -1,7 +1,11 @@
-"""Shared drawing helpers: figure creation, experimental bands, one figure-level legend.
+"""Shared drawing helpers: figure creation, experimental bands, one figure-level legend, the
+synthetic-data mark.
 
 Figures are plain :class:`matplotlib.figure.Figure` objects (no pyplot, no global backend
-switch): PNGs are rendered by Agg, PDFs by matplotlib's PDF backend.
+switch): PNGs are rendered by Agg, PDFs by matplotlib's PDF backend.  A figure of a study whose
+experimental data are synthetic (:attr:`StudyCurves.synthetic`) carries a corner label
+(:func:`mark_synthetic`); :func:`reachlab.figures.output.save_figure` finds it and writes the
+same statement into the PNG/PDF/SVG metadata.
 
 Units
 -----
@@ -19,11 +23,14 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from reachlab.errors import ParameterError
-from reachlab.figures.style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry
+from reachlab.figures.style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry, band_kwargs
+from reachlab.stats.textfmt import SYNTHETIC_LABEL
 from reachlab.vocabulary import EXPERIMENT
 
-BAND_COLOR = "0.75"
-BAND_ALPHA = 0.6
+#: ``gid`` of the synthetic-data corner label (how :func:`is_marked_synthetic` finds it).
+SYNTHETIC_GID = "reachlab-synthetic-data"
+#: colour of the synthetic-data label (dark red, as the report's alert marks).
+SYNTHETIC_COLOR = "#B22222"
 
 
 @contextlib.contextmanager
@@ -77,14 +84,36 @@ class LegendEntries:
 
 
 def band(ax, x, mean, se, *, style, zorder: float = 1.0):
-    """Experimental mean line with a ± SE band; returns a legend handle (line, patch)."""
+    """Experimental mean line with a ± SE band (:func:`~reachlab.figures.style.band_kwargs` in the
+    strategy's colour); returns a legend handle ``(patch, line)``, or the line when SE is all NaN."""
     line, = ax.plot(x, mean, **style.line_kwargs())
-    patch = None
     se = np.asarray(se, dtype=float)
-    if np.any(np.isfinite(se)):
-        ax.fill_between(x, mean - se, mean + se, color=BAND_COLOR, alpha=BAND_ALPHA, linewidth=0, zorder=zorder)
-        patch = Patch(color=BAND_COLOR, alpha=BAND_ALPHA, linewidth=0)
-    return (patch, line) if patch is not None else line
+    if not np.any(np.isfinite(se)):
+        return line
+    ax.fill_between(x, mean - se, mean + se, zorder=zorder, label="_se_band", **band_kwargs(style.color))
+    return band_patch(style.color), line
+
+
+def band_patch(color) -> Patch:
+    """Legend patch of an SE band or ellipse in ``color``."""
+    return Patch(**band_kwargs(color))
+
+
+def mark_synthetic(fig, synthetic: bool, /) -> None:
+    """Label ``fig`` (Figure or SubFigure) "SYNTHETIC DATA" in its top right corner if ``synthetic``.
+
+    The label is the figure's super-title (constrained layout keeps room for it, so it never
+    covers a panel) with ``gid`` :data:`SYNTHETIC_GID`.
+    """
+    if synthetic:
+        fig.suptitle(SYNTHETIC_LABEL, x=0.995, ha="right", fontsize=7.5, weight="bold", color=SYNTHETIC_COLOR,
+                     gid=SYNTHETIC_GID)
+
+
+def is_marked_synthetic(fig) -> bool:
+    """Whether ``fig`` or one of its subfigures carries the :func:`mark_synthetic` label."""
+    figs = [fig, *getattr(fig, "subfigs", [])]
+    return any(t.get_gid() == SYNTHETIC_GID and t.get_visible() for f in figs for t in f.texts)
 
 
 def legend_labels(fig) -> list[str]:

@@ -1,5 +1,9 @@
 """Writing figures: vector PDF + PNG, atomically; all of Figures 2–6 at once.
 
+A figure of synthetic data (labelled by :func:`reachlab.figures.layout.mark_synthetic`) states it
+in its files' metadata too: PNG text chunks ``Description`` and ``Comment``, PDF ``Subject`` and
+``Keywords``, SVG ``Description`` and ``Keywords``.  Figures of real data carry none of these.
+
 Units
 -----
 Resolution in dots per inch.
@@ -12,11 +16,12 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
-from reachlab.figures.layout import figure_rc
+from reachlab.figures.layout import figure_rc, is_marked_synthetic
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import figure5
 from reachlab.figures.timeseries import figure2, figure6
 from reachlab.io.atomic import atomic_path
+from reachlab.stats.textfmt import SYNTHETIC_LABEL, SYNTHETIC_NOTE
 
 DEFAULT_DIR = Path("reports") / "figures"
 FORMATS = ("pdf", "png")
@@ -35,20 +40,25 @@ FIGURES = {
                 "time-normalised trials. x marks the target."),
     "figure4": (figure4, "Centre-of-mass movement",
                 "Whole-body COM displacement from the start posture in the horizontal plane (AP = x, "
-                "ML = y). Grey ellipses: bidirectional standard error of the experiment (semi-axes SE_AP, "
+                "ML = y). Shaded ellipses: bidirectional standard error of the experiment (semi-axes SE_AP, "
                 "SE_ML) every 10 % of the movement; dots: position at target contact."),
     "figure5": (figure5, "Posture adopted at target contact",
                 "Stick figures (sagittal view, x–z) at target contact. Upper panels: one row per target, one "
                 "column per strategy (in legend order), all on the same scale; lower row: min Power+COM over "
-                "the observed mean posture. Thin light segments: left side. x marks the target."),
+                "the observed mean posture. Line widths by body part (trunk widest), open circles: joints of the "
+                "right side and the leg, thin light segments: left side, grey line: floor. x marks the target."),
     "figure6": (figure6, "Total joint power",
                 "Total joint power Σ|τᵢ·q̇ᵢ| (sum over the 36 DoF of the absolute joint power) over time. "
                 "Experiment: mean ± SE of the time-normalised trials against % × mean movement time."),
 }
 
 
-def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200) -> dict[str, Path]:
+def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200,
+                synthetic: bool | None = None) -> dict[str, Path]:
     """Write ``fig`` as ``<out_dir>/<name>.<fmt>`` for each format, atomically.
+
+    ``synthetic``: write the synthetic-data statement into each file's metadata (module
+    docstring); default: whether ``fig`` carries the synthetic-data label.
 
     The figure's layout engine (constrained layout) runs once, for the first format; the
     other formats reuse those axes positions, so the PNG matches the PDF.  The engine is
@@ -68,6 +78,9 @@ def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200) 
     bad = [f for f in formats if f not in ("pdf", "png", "svg")]
     if bad:
         raise ParameterError(f"formats: expected some of ('pdf', 'png', 'svg'), got {bad}")
+    synthetic = is_marked_synthetic(fig) if synthetic is None else synthetic
+    if not isinstance(synthetic, bool):
+        raise ParameterError(f"synthetic: expected True, False or None (from the figure), got {synthetic!r}")
     out = {}
     engine = fig.get_layout_engine()
     try:
@@ -75,7 +88,7 @@ def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200) 
             for fmt in formats:
                 path = Path(out_dir) / f"{name}.{fmt}"
                 with atomic_path(path, suffix=f".{fmt}.tmp") as tmp:
-                    fig.savefig(tmp, format=fmt, dpi=dpi, metadata=_metadata(fmt, name))
+                    fig.savefig(tmp, format=fmt, dpi=dpi, metadata=_metadata(fmt, name, synthetic))
                 out[fmt] = path
                 if engine is not None and not isinstance(engine, PlaceHolderLayoutEngine):
                     # laid out once (by the first format, the vector PDF by default): the other
@@ -87,12 +100,16 @@ def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200) 
     return out
 
 
-def _metadata(fmt: str, name: str) -> dict:
+def _metadata(fmt: str, name: str, synthetic: bool) -> dict:
+    keywords = f"{SYNTHETIC_LABEL.split(':')[0].lower()}, reachlab"
     if fmt == "pdf":
-        return {"Title": f"reachlab {name}", "Creator": "reachlab", "CreationDate": None}
+        mark = {"Subject": SYNTHETIC_NOTE, "Keywords": keywords} if synthetic else {}
+        return {"Title": f"reachlab {name}", "Creator": "reachlab", "CreationDate": None, **mark}
     if fmt == "png":
-        return {"Software": "reachlab"}
-    return {}
+        return {"Software": "reachlab", **({"Description": SYNTHETIC_NOTE, "Comment": SYNTHETIC_NOTE} if synthetic
+                                           else {})}
+    return {"Title": f"reachlab {name}", **({"Description": SYNTHETIC_NOTE, "Keywords": [keywords]} if synthetic
+                                            else {})}
 
 
 def draw_figure(name: str, study: StudyCurves, /, **kwargs):

@@ -11,11 +11,12 @@ Positions and displacements in mm (converted with :mod:`reachlab.units`).
 from __future__ import annotations
 
 import numpy as np
-from matplotlib.patches import Ellipse, Patch
+from matplotlib.patches import Ellipse
 
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
-from reachlab.figures.layout import BAND_ALPHA, BAND_COLOR, LegendEntries, figure_rc, new_figure, note, target_title
+from reachlab.figures.layout import LegendEntries, band_patch, figure_rc, mark_synthetic, new_figure, note, target_title
+from reachlab.figures.style import band_kwargs
 from reachlab.figures.timeseries import _check_study
 from reachlab.trajectory.curves import available, quantity
 from reachlab.units import m_to_mm
@@ -95,16 +96,21 @@ def figure3(study: StudyCurves, /, *, fig=None, styles=None, n_points: int = 101
             _draw_plane(ax, study, [target], "transverse", legend, n_points)
             ax.set_title(f"{'CDEFGH'[k]}  Transverse, {target}", loc="left")
         legend.draw(fig)
+        mark_synthetic(fig, study.synthetic)
     return fig
 
 
-def _se_ellipses(ax, mean_mm, se_mm, pct, every: float) -> None:
+def _se_ellipses(ax, mean_mm, se_mm, pct, every: float, color) -> int:
+    """SE ellipses (:func:`~reachlab.figures.style.band_kwargs` in ``color``); returns how many."""
     wanted = np.arange(0.0, 100.0 + 1e-9, every)
+    drawn = 0
     for k in np.unique(np.abs(pct[None, :] - wanted[:, None]).argmin(axis=1)):
         sx, sy = se_mm[k, 0], se_mm[k, 1]
         if np.isfinite(sx) and np.isfinite(sy) and (sx > 0 or sy > 0):
-            ax.add_patch(Ellipse((mean_mm[k, 0], mean_mm[k, 1]), 2 * sx, 2 * sy, facecolor=BAND_COLOR,
-                                 alpha=BAND_ALPHA, edgecolor="none", zorder=1))
+            ax.add_patch(Ellipse((mean_mm[k, 0], mean_mm[k, 1]), 2 * sx, 2 * sy, zorder=1, gid="se_ellipse",
+                                 **band_kwargs(color)))
+            drawn += 1
+    return drawn
 
 
 def figure4(study: StudyCurves, /, *, fig=None, styles=None, n_points: int = 101, se_every: float = 10.0,
@@ -137,9 +143,9 @@ def figure4(study: StudyCurves, /, *, fig=None, styles=None, n_points: int = 101
             for name, style, path, summary in _paths(study, target, "com_disp", legend, n_points):
                 line, = ax.plot(path[:, 0], path[:, 1], **style.line_kwargs())
                 ax.plot(path[-1, 0], path[-1, 1], marker="o", markersize=3, color=style.color, zorder=style.zorder)
-                if summary is not None:
-                    _se_ellipses(ax, path, m_to_mm(summary.se), summary.pct, se_every)
-                    line = (Patch(color=BAND_COLOR, alpha=BAND_ALPHA, linewidth=0), line)
+                if summary is not None and _se_ellipses(ax, path, m_to_mm(summary.se), summary.pct, se_every,
+                                                        style.color):
+                    line = (band_patch(style.color), line)
                 legend.add(name, line)
                 drawn += 1
             if not drawn:
@@ -150,4 +156,5 @@ def figure4(study: StudyCurves, /, *, fig=None, styles=None, n_points: int = 101
             ax.set_ylabel("ML displacement, left + (mm)")
         axes[-1].set_xlabel("AP displacement, anterior + (mm)")
         legend.draw(fig)
+        mark_synthetic(fig, study.synthetic)
     return fig

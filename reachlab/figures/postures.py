@@ -13,13 +13,16 @@ mm (converted with :mod:`reachlab.units`), spacing in m.
 from __future__ import annotations
 
 from dataclasses import replace
+from types import MappingProxyType
 
 import numpy as np
+from matplotlib.colors import to_rgba
+from matplotlib.patches import Circle
 
 from reachlab.body.geometry import SEGMENT_ENDPOINTS
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
-from reachlab.figures.layout import LegendEntries, figure_rc, new_figure, note, target_title
+from reachlab.figures.layout import LegendEntries, figure_rc, mark_synthetic, new_figure, note, target_title
 from reachlab.figures.timeseries import _check_study
 from reachlab.trajectory.curves import contact_posture, mean_contact_posture, posture_points
 from reachlab.units import m_to_mm
@@ -29,19 +32,76 @@ LAYOUTS = ("side_by_side", "overlay", "shifted")
 REQUIRED_LANDMARKS = tuple(dict.fromkeys(n for pair in SEGMENT_ENDPOINTS.values() for n in pair))
 
 
+#: line width of each segment relative to the strategy's line width: trunk widest, hands thinnest
+SEGMENT_WIDTHS = MappingProxyType({"pelvis": 2.8, "abdomen": 2.8, "thorax": 2.8, "thigh": 2.4, "shank": 2.0,
+                                   "upper_arm": 1.7, "forearm": 1.35, "hand": 0.9, "shoulder": 1.4, "head": 0.9})
+#: landmark pairs drawn to join the arms to the trunk (a drawing aid, not model segments)
+SHOULDER_LINKS = MappingProxyType({f"{s}_shoulder": ("c7", f"{s}_shoulder_jc") for s in "rl"})
+#: landmarks marked as joints (open circles) on the right side and the single leg
+JOINT_LANDMARKS = ("ankle_jc", "knee_jc", "hip_jc", "c7", "r_shoulder_jc", "r_elbow_jc", "r_wrist_jc")
+#: head circle: radius as a fraction of the vertex–C7 distance (its top touches the vertex)
+HEAD_RADIUS_FRACTION = 0.36
+LEFT_ALPHA, LEFT_WIDTH = 0.4, 0.6
+#: base line width (pt) of the observed posture drawn over a simulated one (lower row)
+OBSERVED_LINEWIDTH = 1.0
+
+
+def _xz_mm(points: dict, name: str, dx_m: float) -> np.ndarray:
+    return m_to_mm(np.asarray(points[name], float) + np.array([dx_m, 0.0, 0.0]))[[0, 2]]
+
+
+def _segment_width(seg: str, style) -> float:
+    kind = seg.removeprefix("l_").removeprefix("r_")
+    return style.linewidth * SEGMENT_WIDTHS.get(kind, 1.0) * (LEFT_WIDTH if seg.startswith("l_") else 1.0)
+
+
+def _draw_head(ax, points: dict, style, dx_m: float) -> None:
+    """The head as a lightly filled circle on a neck line from C7."""
+    top, c7 = _xz_mm(points, "vertex", dx_m), _xz_mm(points, "c7", dx_m)
+    length = float(np.linalg.norm(top - c7))
+    if length <= 0:
+        return
+    r = HEAD_RADIUS_FRACTION * length
+    centre = top + (c7 - top) * (r / length)
+    neck = centre + (c7 - centre) * (r / float(np.linalg.norm(c7 - centre)))
+    ax.plot([neck[0], c7[0]], [neck[1], c7[1]], color=style.color, linewidth=_segment_width("head", style),
+            solid_capstyle="round", zorder=style.zorder, gid="segment:neck")
+    ax.add_patch(Circle(centre, r, facecolor=to_rgba(style.color, 0.18), edgecolor=style.color,
+                        linewidth=_segment_width("head", style), zorder=style.zorder, gid="head"))
+
+
 def draw_stick(ax, points: dict, style, /, *, dx_m: float = 0.0, target=None) -> None:
     """Draw one stick figure (x–z projection, mm) shifted by ``dx_m`` along x.
 
     ``points``: landmark name -> (3,) position in m; segments with a missing end are skipped.
-    The left-side segments are drawn thinner and lighter.
+    Segments are drawn solid in the strategy's colour with widths by body part
+    (:data:`SEGMENT_WIDTHS`: trunk widest, hands thinnest), the head as a circle, the arms
+    joined to C7, the joints of the right side and the leg as open circles
+    (:data:`JOINT_LANDMARKS`), the left side thinner and lighter behind, the floor (z = 0) as a
+    thin grey line, and the target as x.  Artists carry ``gid`` ``segment:<name>``, ``head``,
+    ``joints`` and ``floor``.
+
+    Notes
+    -----
+    Units: ``points``, ``dx_m`` and ``target`` in m; drawn in mm; widths in points.
     """
-    for seg, (a, b) in SEGMENT_ENDPOINTS.items():
-        if a not in points or b not in points:
+    segments = {**SEGMENT_ENDPOINTS, **SHOULDER_LINKS}
+    for seg, (a, b) in segments.items():
+        if seg == "head" or a not in points or b not in points:
             continue
-        p = m_to_mm(np.array([points[a], points[b]]) + np.array([dx_m, 0.0, 0.0]))
+        p = np.array([_xz_mm(points, a, dx_m), _xz_mm(points, b, dx_m)])
         left = seg.startswith("l_")
-        ax.plot(p[:, 0], p[:, 2], color=style.color, linestyle="-", solid_capstyle="round",
-                linewidth=style.linewidth * (0.7 if left else 1.3), alpha=0.45 if left else 1.0, zorder=style.zorder)
+        ax.plot(p[:, 0], p[:, 1], color=style.color, linestyle="-", solid_capstyle="round",
+                linewidth=_segment_width(seg, style), alpha=LEFT_ALPHA if left else 1.0,
+                zorder=style.zorder - (0.5 if left else 0.0), gid=f"segment:{seg}")
+    if "vertex" in points and "c7" in points:
+        _draw_head(ax, points, style, dx_m)
+    joints = np.array([_xz_mm(points, n, dx_m) for n in JOINT_LANDMARKS if n in points]).reshape(-1, 2)
+    ax.plot(joints[:, 0], joints[:, 1], linestyle="none", marker="o", markersize=2.2 + style.linewidth,
+            markerfacecolor="white", markeredgecolor=style.color, markeredgewidth=0.9, zorder=style.zorder + 0.5,
+            gid="joints")
+    if not any(line.get_gid() == "floor" for line in ax.lines):
+        ax.axhline(0.0, color="0.65", linewidth=0.8, zorder=0, gid="floor")
     if target is not None:
         t = m_to_mm(np.asarray(target, float) + np.array([dx_m, 0.0, 0.0]))
         ax.plot(t[0], t[2], marker="x", color="k", markersize=5, linestyle="none", zorder=5)
@@ -83,6 +143,7 @@ def _bounds_mm(postures, targets, pad_mm: float = 60.0):
         return None
     xz = m_to_mm(np.array(pts))[:, [0, 2]]
     lo, hi = xz.min(axis=0) - pad_mm, xz.max(axis=0) + pad_mm
+    lo[1] = min(lo[1], -0.5 * pad_mm)  # the floor line (z = 0) stays in view
     return (lo[0], hi[0]), (lo[1], hi[1])
 
 
@@ -147,9 +208,10 @@ def _upper(ax, study, target, legend, styles, layout, spacing_m) -> None:
 def _lower(ax, study, target, legend, styles, compare) -> None:
     obs = observed_posture(study, target)
     sim = simulated_posture(study, target, compare) if compare in study.costs else None
-    if obs:
-        draw_stick(ax, obs, styles[EXPERIMENT], target=study.target_position(target))
-        legend.add_style_line(EXPERIMENT, styles[EXPERIMENT])
+    if obs:  # thinner, over the simulation: the strategy's posture shows around the observed one
+        observed = replace(styles[EXPERIMENT], linewidth=OBSERVED_LINEWIDTH)
+        draw_stick(ax, obs, observed, target=study.target_position(target))
+        legend.add_style_line(EXPERIMENT, observed)
     if sim:
         draw_stick(ax, sim, styles[compare], target=study.target_position(target))
         legend.add_style_line(compare, replace(styles[compare], linestyle="-"))
@@ -220,4 +282,5 @@ def figure5(study: StudyCurves, /, *, fig=None, styles=None, layout: str = "side
             if j == 0:
                 ax.set_ylabel("Vertical z (mm)")
         legend.draw(fig)
+        mark_synthetic(fig, study.synthetic)
     return fig

@@ -1,5 +1,10 @@
 """One colour, line style and label per strategy, shared by every figure and the report.
 
+Every figure takes its strategy colours and line styles from here (:meth:`StyleRegistry.resolve`),
+so a strategy looks the same in Figures 2–6 and the report; the experimental ± SE band and the
+SE ellipses use :func:`band_kwargs` (a translucent fill in the experiment's colour with a thin,
+darker edge, visible even where the band is narrower than the mean line).
+
 Built-in strategies have fixed styles (Okabe–Ito colour-blind-safe colours); any other
 (plug-in) cost name gets a colour from :data:`PLUGIN_PALETTE` chosen deterministically from
 its name (CRC-32), with collisions between the plug-ins of one figure resolved by probing the
@@ -14,6 +19,8 @@ from __future__ import annotations
 import zlib
 from dataclasses import dataclass
 from types import MappingProxyType
+
+from matplotlib.colors import to_rgba
 
 from reachlab.errors import ParameterError
 from reachlab.vocabulary import EXPERIMENT, JERK, PAPER_COSTS, STRATEGY_LABELS
@@ -50,6 +57,27 @@ _BUILTIN = MappingProxyType({
 PLUGIN_PALETTE = ("#56B4E9", "#8C564B", "#9467BD", "#17BECF", "#BCBD22", "#7F7F7F", "#1F3A93",
                   "#B22222", "#2E8B57", "#FF69B4")
 _PLUGIN_LINESTYLES = ((0, (5, 1.5, 1, 1.5)), (0, (1, 1)), (0, (8, 2)), "-")
+
+#: The ± SE band / SE ellipses: fill opacity, edge opacity and edge width (pt), in the band's colour.
+BAND_FACE_ALPHA = 0.25
+BAND_EDGE_ALPHA = 0.8
+BAND_EDGE_WIDTH_PT = 0.7
+
+
+def band_kwargs(color) -> dict:
+    """``facecolor``, ``edgecolor`` and ``linewidth`` of an SE band or ellipse in ``color``.
+
+    The fill is translucent (:data:`BAND_FACE_ALPHA`) and the outline darker
+    (:data:`BAND_EDGE_ALPHA`, :data:`BAND_EDGE_WIDTH_PT` pt), so the band's extent reads even
+    where it is barely wider than the mean line drawn over it.
+
+    Notes
+    -----
+    Units: ``linewidth`` in points.
+    """
+    return dict(facecolor=to_rgba(color, BAND_FACE_ALPHA), edgecolor=to_rgba(color, BAND_EDGE_ALPHA),
+                linewidth=BAND_EDGE_WIDTH_PT)
+
 
 #: matplotlib rc settings of every reachlab figure: print-size fonts, real text in PDFs.
 RC_PARAMS = MappingProxyType({

@@ -15,7 +15,7 @@ import numpy as np
 
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
-from reachlab.figures.layout import LegendEntries, band, figure_rc, new_figure, note, target_title
+from reachlab.figures.layout import LegendEntries, band, figure_rc, mark_synthetic, new_figure, note, target_title
 from reachlab.trajectory.curves import available, simulation_curve
 from reachlab.units import m_to_mm
 from reachlab.vocabulary import EXPERIMENT, JERK
@@ -120,6 +120,7 @@ def figure2(study: StudyCurves, /, *, fig=None, styles=None, x_axis: str = "time
                 if i == len(rows) - 1:
                     ax.set_xlabel(X_LABELS[x_axis])
         legend.draw(fig)
+        mark_synthetic(fig, study.synthetic)
     return fig
 
 
@@ -151,4 +152,5 @@ def figure6(study: StudyCurves, /, *, fig=None, styles=None, x_axis: str = "time
             ax.set_ylabel("Total joint power Σ|τ·q̇| (W)")
         axes[-1].set_xlabel(X_LABELS[x_axis])
         legend.draw(fig)
+        mark_synthetic(fig, study.synthetic)
     return fig

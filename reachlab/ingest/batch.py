@@ -26,7 +26,6 @@ SI; see :mod:`reachlab.ingest.layout` for the table units.
 from __future__ import annotations
 
 import dataclasses
-import warnings
 from concurrent.futures import as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +35,8 @@ from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.errors import ParameterError, ReachlabError
 from reachlab.ingest import manifest as mf
+from reachlab.ingest.angles import process_joint_angle_trial
+from reachlab.ingest.inputs import read_static, read_trial, resolve_inputs, source_subject, unusable_files
 from reachlab.ingest.layout import (
     STATIC,
     SUBJECT_MEANS_FILE,
@@ -51,9 +52,10 @@ from reachlab.ingest.layout import (
     write_trajectory,
 )
 from reachlab.ingest.pipeline import process_trial, trial_id
+from reachlab.ingest.plates import find_plate_file, no_plate_metrics, plate_metrics, read_plate_file, read_trial_plates
 from reachlab.ingest.settings import IngestConfig
 from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha256_file, static_hashes, static_path
-from reachlab.io import FileFormatWarning, lookup_subject, read_sensor_trial, read_subjects
+from reachlab.io import lookup_subject, read_subjects
 from reachlab.io.atomic import write_parquet
 from reachlab.kinematics import calibrate
 from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, worker_pool
@@ -91,6 +93,19 @@ class IngestReport:
         """1 if any trial failed, else 0."""
         return 1 if self.failed else 0
 
+    def __repr__(self) -> str:
+        """Counts, the output folder and the first failures (reasons cut to one line each)."""
+        head = (f"IngestReport: {len(self.ok)} processed, {len(self.skipped)} up to date, {len(self.failed)} failed, "
+                f"{len(self.static)} static, {len(self.removed)} removed; "
+                f"{'files written' if self.wrote else 'nothing written'}")
+        lines = [head, f"  out_dir: {self.out_dir}"]
+        for source, reason in self.failed[:5]:
+            reason = " ".join(str(reason).split())
+            lines.append(f"  failed {source}: {reason[:117] + '...' if len(reason) > 120 else reason}")
+        if len(self.failed) > 5:
+            lines.append(f"  ... and {len(self.failed) - 5} more failures (see .failed)")
+        return "\n".join(lines)
+
 
 def _ingest_config(config) -> IngestConfig:
     if config is None:
@@ -115,6 +130,7 @@ class _Worker:
     def __init__(self, raw_dir: Path, out_dir: Path, cfg: IngestConfig):
         self.raw, self.out, self.cfg = raw_dir, out_dir, cfg
         self.subjects = read_subjects(raw_dir / cfg.subjects_file)
+        self.inputs = resolve_inputs(raw_dir, cfg)
         self.bodies: dict = {}
         self.static: dict = {}
 
@@ -132,29 +148,41 @@ class _Worker:
             if not path.is_file():
                 raise ParameterError(f"static_file: expected the static trial {path} for subject {subject!r}, "
                                      f"but it does not exist")
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", FileFormatWarning)
-                st = read_sensor_trial(path, min_samples=2, max_gap_samples=self.cfg.max_gap_samples)
+            st = read_static(path, subject, self.inputs, self.cfg)
             self.static[subject] = calibrate(st, whole=True)
         return self.static[subject]
+
+    def plates(self, src: Source, res, body) -> dict:
+        """The trial's force-plate metrics (NaN without a plate file; a plate problem is a warning, not a failure)."""
+        try:
+            plates = read_trial_plates(src.path, pattern=self.cfg.force_plates, reader=read_plate_file)
+            if plates is None:
+                return no_plate_metrics()
+            return plate_metrics(res, body, plates, time_offset_s=self.cfg.plate_time_offset_s)
+        except ReachlabError as exc:
+            note = f"force plates not used: {' '.join(str(exc).split())}"
+            res.row["warnings"] = " | ".join(w for w in (res.row["warnings"], note) if w)
+            return no_plate_metrics()
 
     def run(self, src: Source, taken: dict) -> tuple[dict, dict]:
         trial = None
         try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", FileFormatWarning)  # kept in trial.warnings
-                trial = read_sensor_trial(src.path, min_samples=self.cfg.min_samples,
-                                          max_gap_samples=self.cfg.max_gap_samples)
+            trial = read_trial(src.path, self.inputs, self.cfg)  # reader warnings kept in trial.warnings
             tid = trial_id(trial.subject, trial.target, trial.trial)
             if tid in taken:
                 raise ParameterError(f"{src.path}: duplicate trial {tid!r} (subject, target, trial already "
                                      f"given by {taken[tid]})")
             taken[tid] = src.name
             body = self.body(lookup_subject(self.subjects, trial.subject, source=src.path))
-            res = process_trial(trial, body, config=self.cfg, calibration=self.calibration(trial.subject),
-                                source=src.name)
+            if self.inputs.kind == "joint_angles":
+                res = process_joint_angle_trial(trial, body, config=self.cfg, source=src.name)
+            else:
+                res = process_trial(trial, body, config=self.cfg, calibration=self.calibration(trial.subject),
+                                    source=src.name)
+            if self.cfg.force_plates:
+                res.row.update(self.plates(src, res, body))
             out = trajectory_path(self.out, tid)
-            write_trajectory(res.table, out)
+            write_trajectory(res.table, out, subject=str(trial.subject), synthetic=bool(res.row["synthetic"]))
             return res.row, {"sha256": src.sha256, "trial_id": tid, "ok": True,
                              "output": out.relative_to(self.out).as_posix(), "error": ""}
         except Exception as exc:  # the batch goes on; KeyboardInterrupt etc. still stop it
@@ -207,13 +235,24 @@ def _previous(out: Path, new: dict, force: bool):
     return every, every, rows
 
 
-def _no_sources_message(raw: Path, cfg: IngestConfig) -> str:
+def _plate_hashes(raw: Path, cfg: IngestConfig, sources: list[Source]) -> dict[str, str]:
+    """``{relative name: sha256}`` of the trials' force-plate files (part of the run's input key)."""
+    if not cfg.force_plates:
+        return {}
+    found = (find_plate_file(s.path, pattern=cfg.force_plates) for s in sources)
+    return {p.relative_to(raw).as_posix(): sha256_file(p) for p in sorted({f for f in found if f is not None})}
+
+
+def _no_sources_message(raw: Path, cfg: IngestConfig, unusable=()) -> str:
     """Why a folder gave nothing to ingest: the pattern, and what else is there."""
     others = sorted({p.suffix or p.name for p in raw.iterdir()
                      if p.is_file() and not p.name.startswith(".") and p.name != cfg.subjects_file})
     found = f"; found only {', '.join(others)} file(s)" if others else " (the folder has no other files)"
+    expected = ("joint-angle files (OpenSim .mot/.sto or tables, ingest.kind = 'joint_angles')" if cfg.kind ==
+                "joint_angles" else "sensor-trial files (reachlab-sensor-trial text or as ingest.format describes)")
+    why = "".join(f"\n  {reason}" for _, reason in unusable)
     return (f"{raw}: no trial files matching ingest.pattern {cfg.pattern!r}{found}: expected "
-            "reachlab-sensor-trial text files (docs/formats.md)")
+            f"{expected} (docs/formats.md){why}")
 
 
 def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool = False,
@@ -245,19 +284,26 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
     raw, out = Path(raw_dir), Path(DEFAULT_OUT if out_dir is None else out_dir)
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out: expected an output directory, got the existing file {out}")
-    sources = find_sources(raw, config=cfg)
+    inputs = resolve_inputs(raw, cfg) if raw.is_dir() else None
+    sources = find_sources(raw, config=cfg, subject_of=lambda p: source_subject(p, inputs),
+                           exclude=set(inputs.files) if inputs else ())
+    plates = _plate_hashes(raw, cfg, sources)
+    sources = [s for s in sources if s.name not in plates]
+    unusable = [u for u in unusable_files(raw, cfg, sources, inputs) if u[0] not in plates]
     if not sources:
-        raise ParameterError(_no_sources_message(raw, cfg))
+        raise ParameterError(_no_sources_message(raw, cfg, unusable))
     subjects_file = raw / cfg.subjects_file
     read_subjects(subjects_file)  # fail early (exit 2) on a missing or malformed subjects table
     new = {"format": mf.FORMAT, "reachlab_version": __version__, "config": {"ingest": dataclasses.asdict(cfg)},
-           "inputs": {cfg.subjects_file: sha256_file(subjects_file), **static_hashes(raw, cfg)},
+           "inputs": {cfg.subjects_file: sha256_file(subjects_file), **static_hashes(raw, cfg), **inputs.files,
+                      **plates},
            "outputs": list(OUTPUTS)}
     with folder_lock(out, timeout=lock_timeout):
         (out / TRAJECTORY_DIR).mkdir(exist_ok=True)
         mf.remove_stale_temporaries(out)
         try:
-            return _update(raw, out, cfg, sources, new, jobs=jobs, force=force, progress=progress, plan=plan)
+            report = _update(raw, out, cfg, sources, new, jobs=jobs, force=force, progress=progress, plan=plan)
+            return dataclasses.replace(report, failed=report.failed + tuple(unusable))
         except BaseException:
             mf.remove_stale_temporaries(out)  # the stopped workers' temporaries
             raise

@@ -24,7 +24,8 @@ import pyarrow.parquet as pq
 
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
-from reachlab.vocabulary import DOF_NAMES, METRIC_NAMES, TARGETS
+from reachlab.trajectory.metadata import TRIAL, arrow_table
+from reachlab.vocabulary import DOF_NAMES, FORCE_PLATE_METRICS, METRIC_NAMES, TARGETS
 
 #: the processed folder: these tables, one trajectory file per trial, and the ingest manifest
 TRIALS_FILE = "trials.parquet"
@@ -36,8 +37,9 @@ TRAJECTORY_DIR = "trajectories"
 REACH, STATIC = "reach", "none"
 EXTRA_COLUMNS = ("movement", "onset_idx", "contact_idx", "peak_idx", "trial_id", "n_samples", "zero_joints", "leg",
                  "synthetic", "warnings", "error")
+#: force-plate checks (NaN for trials without plates; ``ingest.force_plates``, :mod:`reachlab.ingest.plates`)
 TRIAL_COLUMNS = (("subject", "target", "trial", "source", "ok") + METRIC_NAMES + ("onset_s", "contact_s")
-                 + EXTRA_COLUMNS + tuple(f"q0_{n}" for n in DOF_NAMES))
+                 + FORCE_PLATE_METRICS + EXTRA_COLUMNS + tuple(f"q0_{n}" for n in DOF_NAMES))
 _INT_COLUMNS = ("trial", "onset_idx", "contact_idx", "peak_idx", "n_samples")
 _TEXT_COLUMNS = ("subject", "target", "source", "movement", "trial_id", "zero_joints", "leg", "warnings", "error")
 
@@ -136,16 +138,18 @@ def trajectory_path(processed_dir, trial_id: str, /) -> Path:
     return Path(processed_dir) / TRAJECTORY_DIR / f"{trial_id}.parquet"
 
 
-def write_trajectory(df: pd.DataFrame, path, /) -> Path:
+def write_trajectory(df: pd.DataFrame, path, /, *, subject: str | None = None, synthetic: bool | None = None,
+                     rate_hz: float | None = None) -> Path:
     """Write a trajectory table (all-float columns) to Parquet atomically, fast.
 
     The frame goes to Arrow as one float block (no pandas metadata; the default index is not
     stored) and is written without dictionary encoding or statistics — five times faster than
     ``DataFrame.to_parquet`` for these 250-column tables; :func:`load_trajectory` reads it back
-    identically.
+    identically.  The schema carries the trajectory metadata (units per column, ``subject``,
+    ``synthetic``, ``rate_hz`` — default from ``time_s`` —, the reachlab version; see
+    :mod:`reachlab.trajectory.metadata`).
     """
-    arr = df.to_numpy(dtype=float)
-    table = pa.Table.from_arrays([pa.array(arr[:, k]) for k in range(arr.shape[1])], names=list(df.columns))
+    table = arrow_table(df, kind=TRIAL, subject=subject, synthetic=synthetic, rate_hz=rate_hz)
     with atomic.atomic_path(path, suffix=".parquet.tmp") as tmp:
         pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
     return Path(path)

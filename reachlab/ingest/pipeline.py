@@ -133,17 +133,45 @@ def process_trial(trial, body, /, *, config: IngestConfig | None = None, calibra
     SI; metrics as named.
     """
     cfg = config or IngestConfig()
-    src = trial.path if trial.path is not None else source
     cal = calibration or calibrate(trial, static_s=cfg.static_s)
     ang = joint_angles(trial, cal, leg=cfg.leg)
+    return process_angles(trial, ang, body, config=cfg, source=source,
+                          quiet_samples=None if calibration is not None else cal.n_samples)
+
+
+def process_angles(trial, angles: JointAngles, body, /, *, config: IngestConfig | None = None,
+                   source: str | None = None, quiet_samples: int | None = None,
+                   reach_optional: bool = False) -> TrialResult:
+    """The stages after the joint angles: smoothing → inverse dynamics → hand → events → metrics.
+
+    Parameters
+    ----------
+    trial : the trial the angles belong to (``time_s``, ``rate_hz``, ``subject``, ``target``, ``trial``,
+        ``path``, ``meta``, ``warnings``): a :class:`~reachlab.io.SensorTrial` or a joint-angle trial.
+    angles : its :class:`~reachlab.kinematics.JointAngles`.
+    body, config, source : as :func:`process_trial`.
+    quiet_samples : samples at the start that must be quiet standing (the calibration window); an
+        onset inside it is an error.  ``None``: no such window.
+    reach_optional : a trial whose events cannot be found (e.g. gait: the hand moves throughout) is
+        kept as a trial without a reach (``movement = none``, torques/COM computed) instead of failing.
+
+    Units
+    -----
+    SI; metrics as named.
+    """
+    cfg = config or IngestConfig()
+    src = trial.path if trial.path is not None else source
+    ang = angles
     sm = smooth_angles(ang, rate_hz=trial.rate_hz, window=cfg.window, order=cfg.order, source=src)
     dyn = inverse_dynamics(body, sm.q, sm.qd, sm.qdd)
     hk = hand_kinematics(dyn.hand, rate_hz=trial.rate_hz, window=cfg.window, order=cfg.order, source=src)
     try:
         ev = detect_events(hk.speed, threshold=cfg.speed_threshold, peak_fraction=cfg.peak_fraction, source=src)
-    except NoMovement as exc:
+    except EventError as exc:
+        if not (reach_optional or isinstance(exc, NoMovement)):
+            raise
         return _static_result(trial, body, cfg, sm, ang, dyn, hk, source, str(exc))
-    if calibration is None and ev.onset < cal.n_samples:
+    if quiet_samples is not None and ev.onset < quiet_samples:
         at = trial.time_s[ev.onset] - trial.time_s[0]
         raise EventError(f"{src}: movement onset at sample {ev.onset} ({at:.3f} s) lies inside the "
                          f"static calibration window (first static_s={cfg.static_s:g} s): "

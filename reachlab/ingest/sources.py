@@ -60,8 +60,11 @@ def peek_subject(path, /) -> str:
     return ""
 
 
-def find_sources(raw_dir, /, *, config: IngestConfig) -> list[Source]:
+def find_sources(raw_dir, /, *, config: IngestConfig, subject_of=None, exclude=()) -> list[Source]:
     """Trial files of ``raw_dir`` matching ``config.pattern`` (sorted; hidden and static files excluded).
+
+    ``subject_of(path)`` peeks a file's subject (default: the ``# subject:`` preamble line);
+    ``exclude``: names relative to ``raw_dir`` that are not trials (a format description, a mapping).
 
     Raises
     ------
@@ -75,11 +78,11 @@ def find_sources(raw_dir, /, *, config: IngestConfig) -> list[Source]:
     out = []
     for p in sorted(raw.glob(config.pattern)):
         rel = p.relative_to(raw).as_posix()
-        if not p.is_file() or p.name.startswith(".") or p.name == config.subjects_file:
+        if not p.is_file() or p.name.startswith(".") or p.name == config.subjects_file or rel in exclude:
             continue
         if static is not None and static.match(rel):
             continue
-        out.append(Source(p, rel, sha256_file(p), peek_subject(p)))
+        out.append(Source(p, rel, sha256_file(p), (subject_of or peek_subject)(p)))
     return out
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from types import MappingProxyType
 
 import pandas as pd
@@ -17,6 +18,7 @@ import pandas as pd
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
 from reachlab.report.provenance import check_provenance
+from reachlab.vocabulary import CORRECTION_LABELS
 
 #: table key -> report section title, in report order.
 TABLE_SECTIONS = {"claims": "Reproduction of the paper", "table2": "Table 2", "table3": "Table 3",
@@ -25,11 +27,18 @@ TABLE_SECTIONS = {"claims": "Reproduction of the paper", "table2": "Table 2", "t
 OPTIONAL_TABLE_SECTIONS = {"lambda0": "Lambda0 in the open", "robustness": "Robustness over starts",
                            "table3_paper": "Table 3 vs paper summary", "table4_paper": "Table 4 vs paper summary",
                            "ranking_paper": "Ranking vs paper summary", "curves": "Curve agreement",
-                           "personalised": "Personalised tests", "personalised_curves": "Personalised curves"}
+                           "personalised": "Personalised tests", "personalised_curves": "Personalised curves",
+                           "force_plates": "Force plates"}
 FIGURE_SECTIONS = {"figure2": "Figure 2", "figure3": "Figure 3", "figure4": "Figure 4", "figure5": "Figure 5",
                    "figure6": "Figure 6"}
 #: every section of the report, in order.
-SECTIONS = ("Provenance", "Methods", "Table 1", *TABLE_SECTIONS.values(), *FIGURE_SECTIONS.values(), "Self-checks")
+SECTIONS = ("Summary", "Provenance", "Methods", "Table 1", *TABLE_SECTIONS.values(), *FIGURE_SECTIONS.values(),
+            "Self-checks")
+FIGURE_SUFFIXES = (".pdf", ".svg")
+SYNTHETIC_NOTICE = ("SYNTHETIC DATA: the experimental trials behind this report are synthetic (generated, "
+                    "not measured on human subjects). No result here is evidence about human movement.")
+PAPER_REFERENCE_NOTICE = ("REFERENCE = PAPER SUMMARY: the experiment in Tables 3 and 4 is the paper's published "
+                          "group mean ± SEM, not raw subject data; t-tests use the summary route.")
 
 
 def _check_tables(tables) -> dict:
@@ -67,12 +76,45 @@ def _check_self_checks(checks) -> dict:
 
 def _check_figures(figures) -> dict:
     if not isinstance(figures, dict):
-        raise ParameterError(f"figures: expected a dict name -> callable(fig), got {type(figures).__name__}")
-    bad = [k for k, f in figures.items() if k not in FIGURE_SECTIONS or not callable(f)]
-    if bad:
-        raise ParameterError(f"figures: expected keys among {list(FIGURE_SECTIONS)} mapped to callables "
-                             f"drawing into a matplotlib (Sub)Figure, got {bad}")
-    return dict(figures)
+        raise ParameterError(f"figures: expected a dict name -> callable(fig) or PDF/SVG path, got "
+                             f"{type(figures).__name__}")
+    out = {}
+    for k, f in figures.items():
+        if k not in FIGURE_SECTIONS:
+            raise ParameterError(f"figures: expected keys among {list(FIGURE_SECTIONS)}, got {k!r}")
+        if callable(f):
+            out[k] = f
+            continue
+        if not isinstance(f, (str, Path)) or Path(f).suffix.lower() not in FIGURE_SUFFIXES or not Path(f).is_file():
+            raise ParameterError(f"figures[{k!r}]: expected a callable drawing into a matplotlib (Sub)Figure or "
+                                 f"an existing vector figure file {FIGURE_SUFFIXES}, got {f!r}")
+        out[k] = Path(f)
+    return out
+
+
+def _check_statistics(statistics, config) -> dict:
+    if statistics is None:
+        statistics = config.get("statistics") if isinstance(config.get("statistics"), dict) else {}
+    if not isinstance(statistics, Mapping):
+        raise ParameterError(f"statistics: expected a dict with 'alpha' and 'correction', got "
+                             f"{type(statistics).__name__}")
+    alpha, correction = statistics.get("alpha"), statistics.get("correction")
+    if alpha is not None and not (isinstance(alpha, (int, float)) and 0 < float(alpha) < 1):
+        raise ParameterError(f"statistics['alpha']: expected a significance level in (0, 1), got {alpha!r}")
+    if correction is not None and correction not in CORRECTION_LABELS:
+        raise ParameterError(f"statistics['correction']: expected one of {list(CORRECTION_LABELS)}, got "
+                             f"{correction!r}")
+    return {"alpha": None if alpha is None else float(alpha), "correction": correction}
+
+
+def _check_data(data) -> dict:
+    if not isinstance(data, Mapping):
+        raise ParameterError(f"data: expected a dict (source, subjects, trials, targets), got {type(data).__name__}")
+    for key in ("subjects", "trials"):
+        value = data.get(key)
+        if value is not None and not (isinstance(value, int) and value >= 0):
+            raise ParameterError(f"data[{key!r}]: expected a count (int >= 0), got {value!r}")
+    return dict(data)
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,8 +139,15 @@ class ReportInputs:
     joint_table : DataFrame, optional
         Table 1 as used (default :func:`reachlab.body.joints.joint_table`).
     figures : dict, optional
-        ``figure2 … figure6 -> callable(fig)`` drawing into a matplotlib (Sub)Figure; replaces
-        the re-drawing from ``study`` for that figure.
+        ``figure2 … figure6 -> callable(fig)`` drawing into a matplotlib Figure, or the path of
+        that figure already written as PDF/SVG (embedded as is); replaces the re-drawing from
+        ``study`` for that figure.
+    statistics : dict, optional
+        ``alpha`` and ``correction`` of the tests behind Tables 3–4, the ranking and the claims
+        (stated in every table caption); default ``config['statistics']``.
+    data : dict, optional
+        What the experimental data are, for the first page: ``source`` (text), ``subjects``,
+        ``trials`` (counts), ``targets`` (names).
     title : str
         Title-page title.
 
@@ -113,6 +162,8 @@ class ReportInputs:
     self_checks: dict = field(default_factory=dict)
     joint_table: pd.DataFrame | None = None
     figures: dict = field(default_factory=dict)
+    statistics: Mapping | None = None
+    data: Mapping = field(default_factory=dict)
     title: str = "reachlab report: optimisation-based full-body reaching (Sha & Thomas)"
 
     def __post_init__(self):
@@ -121,6 +172,8 @@ class ReportInputs:
         object.__setattr__(self, "tables", MappingProxyType(_check_tables(self.tables)))
         object.__setattr__(self, "self_checks", MappingProxyType(_check_self_checks(self.self_checks)))
         object.__setattr__(self, "figures", MappingProxyType(_check_figures(self.figures)))
+        object.__setattr__(self, "statistics", MappingProxyType(_check_statistics(self.statistics, self.config)))
+        object.__setattr__(self, "data", MappingProxyType(_check_data(self.data)))
         if self.study is not None and not isinstance(self.study, StudyCurves):
             raise ParameterError(f"study: expected a reachlab.figures.StudyCurves or None, got "
                                  f"{type(self.study).__name__}")
@@ -142,6 +195,17 @@ class ReportInputs:
     def reference_is_paper_summary(self) -> bool:
         """The experimental reference is the paper's published summary."""
         return self.provenance["reference_is_paper_summary"]
+
+    @property
+    def notices(self) -> list[str]:
+        """The prominent first-page notices (synthetic data, reference = the paper's summary)."""
+        return ([SYNTHETIC_NOTICE] if self.synthetic_data else []) + \
+               ([PAPER_REFERENCE_NOTICE] if self.reference_is_paper_summary else [])
+
+    @property
+    def alert(self) -> str:
+        """The short alert printed in every footer ('' when neither flag is set)."""
+        return " · ".join(n.split(":")[0] for n in self.notices)
 
     @property
     def failed_checks(self) -> list[str]:

@@ -16,7 +16,8 @@ from reachlab.errors import ParameterError
 
 #: distribution name -> label of the packages whose versions are recorded.
 DEPENDENCIES = {"reachlab": "reachlab", "numpy": "numpy", "scipy": "scipy", "pandas": "pandas",
-                "pin": "pinocchio", "statsmodels": "statsmodels", "matplotlib": "matplotlib"}
+                "pin": "pinocchio", "statsmodels": "statsmodels", "matplotlib": "matplotlib",
+                "typst": "typst"}
 REQUIRED_KEYS = ("versions", "config", "date", "input_hashes", "synthetic_data", "reference_is_paper_summary")
 
 

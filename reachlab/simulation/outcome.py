@@ -84,6 +84,39 @@ class SimulationResult:
         """The ``metrics.csv`` row of this run (columns :data:`METRICS_COLUMNS`)."""
         return {c: getattr(self, c) if hasattr(self, c) else self.metrics[c] for c in METRICS_COLUMNS}
 
+    def __repr__(self) -> str:
+        """Status, solver effort and the paper's metrics in a few lines (arrays only by their size).
+
+        Units
+        -----
+        As the metric names say: mm, J, J², m², s.
+        """
+        m = self.metrics
+        num = lambda k: f"{float(m[k]):.4g}" if isinstance(m.get(k), (int, float, np.number)) else "n/a"  # noqa: E731
+        start = f", start {self.start}" if self.start else ""
+        status = "converged" if self.converged else "NOT converged"
+        lam = ", ".join(f"{k}={v:.3g}" for k, v in self.lambda0.items()) or "none"
+        message = " ".join(str(self.message).split())
+        effort = (f"after {self.iterations} iterations, {self.n_evals} evaluations" if self.n_evals
+                  else "without optimisation")
+        return "\n".join([
+            f"SimulationResult: {self.target} target, cost {self.cost!r} ({self.formulation} formulation{start}): "
+            f"{status} {effort}, {self.cpu_s:.2f} s CPU",
+            f"  final error {num('final_error_mm')} mm; COM AP {num('com_ap_mm')} mm, ML {num('com_ml_mm')} mm; "
+            f"energy {num('total_energy_J')} J; power² {num('total_power_sq_J2')} J²; "
+            f"movement time {num('movement_time_s')} s",
+            f"  λ₀: {lam}; {np.size(self.x)} parameters (.x); trajectory {self.trajectory.shape[0]} samples × "
+            f"{self.trajectory.shape[1]} columns (.trajectory)",
+            f"  {message[:157] + '...' if len(message) > 160 else message}",
+        ])
+
+    def _repr_html_(self) -> str:
+        """The summary (as :meth:`__repr__`) and the :meth:`row` of metrics as a one-row table (Jupyter)."""
+        lines = [s.strip().replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+                 for s in repr(self).splitlines()]
+        return (f"<p><b>{lines[0]}</b><br>{'<br>'.join(lines[1:])}</p>"
+                + pd.DataFrame([self.row()]).to_html(index=False, na_rep=""))
+
 
 #: relative slack on the error bound: the reported error (vectorised forward kinematics on the 1 ms grid)
 #: and the optimiser's (Pinocchio's frame placement) agree to round-off, not to the last bit

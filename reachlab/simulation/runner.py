@@ -29,11 +29,12 @@ from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.errors import FileFormatError
-from reachlab.io.atomic import remove_stale_temporaries, write_parquet, write_text
+from reachlab.io.atomic import atomic_path, remove_stale_temporaries, write_text
 from reachlab.processes import worker_pool
 from reachlab.signals.smoothing import LAZY_MODULES
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
+from reachlab.trajectory.metadata import SIMULATION, arrow_table
 from reachlab.vocabulary import JERK, METRIC_NAMES
 
 #: a simulation folder: one record + trajectory per run under ``runs/``, and the tables of a
@@ -187,7 +188,10 @@ def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
     """Write a finished run (trajectory first, then the record that marks it finished)."""
     runs = Path(out_dir) / RUNS_DIR
     if trajectory is not None:
-        write_parquet(trajectory, runs / f"{spec.stem()}.parquet")
+        table = arrow_table(trajectory, kind=SIMULATION, synthetic=True, rate_hz=1.0 / spec.settings.dt_s,
+                            subject=spec.label or f"{spec.sex}, {spec.mass_kg:g} kg, {spec.height_m:g} m")
+        with atomic_path(runs / f"{spec.stem()}.parquet", suffix=".parquet.tmp") as tmp:
+            pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
     spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "cost", "start",
                                                   "label")},
                  "initial_posture": spec.initial_posture, "settings": spec.settings.to_dict()}

@@ -135,6 +135,14 @@ class SimulationSettings:
             raise ParameterError(f"simulation settings: unknown keys {unknown}: expected among {sorted(known)}")
         return cls(**d)
 
+    def __repr__(self) -> str:
+        """Only the fields that differ from the defaults, e.g. ``SimulationSettings(formulation='constrained')``
+        (``eval`` of it gives the same settings)."""
+        default = SimulationSettings()
+        changed = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(SimulationSettings)
+                   if getattr(self, f.name) != getattr(default, f.name)]
+        return f"{type(self).__name__}({', '.join(changed)})"
+
 
 def simulation_settings(cfg) -> SimulationSettings:
     """The :class:`SimulationSettings` part of a ``[simulate]`` config (which adds the subject)."""

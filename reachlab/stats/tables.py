@@ -7,6 +7,15 @@ written CSV can be read back and compared); Tables 3 and 4 add
 selects what the Markdown/LaTeX versions show and ``df.attrs['caption']``
 their caption; the CSV always holds every column.
 
+A table of synthetic data (``write_table(..., synthetic=True)``, or
+``df.attrs['synthetic']``) states it in every file: the CSV's first line is the
+comment ``# SYNTHETIC DATA: ...`` (read it back with :func:`read_table_csv`, or
+``pandas.read_csv(path, comment="#")``: text cells holding ``#`` are quoted so
+that stays lossless), the Markdown starts with an italic line and the LaTeX
+caption with the same sentence.  Whether data are synthetic comes from the
+data: :func:`synthetic_reference` reads the ingested trials table's
+``synthetic`` column.
+
 Units
 -----
 As the metric names say: ``*_mm`` mm, ``*_J`` J, ``*_J2`` J², ``*_m2`` m²,
@@ -14,6 +23,7 @@ As the metric names say: ``*_mm`` mm, ``*_J`` J, ``*_J2`` J², ``*_m2`` m²,
 """
 from __future__ import annotations
 
+import csv
 import math
 from pathlib import Path
 
@@ -21,11 +31,13 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
-from reachlab.io.atomic import write_csv, write_text
+from reachlab.ingest import load_trials
+from reachlab.ingest.layout import TRIALS_FILE
+from reachlab.io.atomic import atomic_path, write_text
 from reachlab.stats.paper_check import describe_check_row, paper_marker_check
 from reachlab.stats.reference import load_paper_simulations, load_reference, ordered
 from reachlab.stats.sim_vs_reference import rank_strategies
-from reachlab.stats.textfmt import DEFAULT_FLOAT_FORMAT, float_formatter, to_latex, to_markdown
+from reachlab.stats.textfmt import DEFAULT_FLOAT_FORMAT, SYNTHETIC_NOTE, float_formatter, to_latex, to_markdown
 from reachlab.vocabulary import MEASURE_LABELS, PAPER_STRATEGIES, STRATEGY_LABELS, TARGETS
 
 TABLE2_COLUMNS = ("total_power_sq_J2", "final_com_sq_m2", "cpu_s", "iterations", "final_error_mm", "converged")
@@ -33,7 +45,7 @@ NOT_CONVERGED = "\u2020"  # dagger appended to displays of simulations that did 
 
 
 def write_table(df: pd.DataFrame, out_dir, name: str, /, *, caption: str | None = None,
-                float_format=DEFAULT_FLOAT_FORMAT, text_columns=None) -> dict[str, Path]:
+                float_format=DEFAULT_FLOAT_FORMAT, text_columns=None, synthetic: bool | None = None) -> dict[str, Path]:
     """Write ``<name>.csv``, ``<name>.md`` and ``<name>.tex`` atomically.
 
     Parameters
@@ -51,6 +63,9 @@ def write_table(df: pd.DataFrame, out_dir, name: str, /, *, caption: str | None 
     text_columns : sequence or dict, optional
         Columns (or ``column -> header``) shown in Markdown/LaTeX (default
         ``df.attrs['text_columns']``, else all).
+    synthetic : bool, optional
+        The table rests on synthetic experimental data: each file says so (module
+        docstring).  Default ``df.attrs['synthetic']``, else False (real data: no mark).
 
     Returns
     -------
@@ -66,12 +81,61 @@ def write_table(df: pd.DataFrame, out_dir, name: str, /, *, caption: str | None 
     float_formatter(float_format)
     caption = caption if caption is not None else df.attrs.get("caption")
     text = _text_view(df, text_columns if text_columns is not None else df.attrs.get("text_columns"))
+    synthetic = df.attrs.get("synthetic", False) if synthetic is None else synthetic
+    if not isinstance(synthetic, (bool, np.bool_)):
+        raise ParameterError(f"synthetic: expected True or False, got {synthetic!r}")
     out = Path(out_dir)
     paths = {"csv": out / f"{name}.csv", "md": out / f"{name}.md", "tex": out / f"{name}.tex"}
-    write_csv(df, paths["csv"])
-    write_text(paths["md"], to_markdown(text, caption=caption, float_format=float_format))
-    write_text(paths["tex"], to_latex(text, caption=caption, label=f"tab:{name}", float_format=float_format))
+    _write_csv(df, paths["csv"], synthetic=bool(synthetic))
+    write_text(paths["md"], to_markdown(text, caption=caption, float_format=float_format, synthetic=bool(synthetic)))
+    write_text(paths["tex"], to_latex(text, caption=caption, label=f"tab:{name}", float_format=float_format,
+                                      synthetic=bool(synthetic)))
     return paths
+
+
+def _has_hash(df: pd.DataFrame) -> bool:
+    """Whether a header or text cell holds ``#`` (which ``read_csv(comment="#")`` would cut unquoted)."""
+    if any("#" in str(c) for c in df.columns):
+        return True
+    text = df.select_dtypes(exclude=["number", "bool", "datetime"])
+    return any(text[c].astype(str).str.contains("#", regex=False).any() for c in text.columns)
+
+
+def _write_csv(df: pd.DataFrame, path: Path, *, synthetic: bool) -> None:
+    quoting = csv.QUOTE_NONNUMERIC if _has_hash(df) else csv.QUOTE_MINIMAL
+    with atomic_path(path, suffix=".csv.tmp") as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        if synthetic:
+            fh.write(f"# {SYNTHETIC_NOTE}\n")
+        df.to_csv(fh, index=False, quoting=quoting, lineterminator="\n")
+
+
+def read_table_csv(path, /, **kwargs) -> pd.DataFrame:
+    """Read a CSV written by :func:`write_table` (``#`` comment lines skipped).
+
+    ``kwargs`` go to :func:`pandas.read_csv`.  ``attrs['synthetic']`` of the result says whether
+    the file is marked as synthetic data (its first line is the ``# SYNTHETIC DATA`` comment).
+    """
+    path = Path(path)
+    try:
+        with open(path, encoding="utf-8") as fh:
+            first = fh.readline()
+    except OSError as exc:
+        raise ParameterError(f"{path}: expected a table CSV written by reachlab, cannot read it ({exc})") from None
+    df = pd.read_csv(path, comment="#", **kwargs)
+    df.attrs["synthetic"] = first.startswith(f"# {SYNTHETIC_NOTE.split(':')[0]}")
+    return df
+
+
+def synthetic_reference(reference) -> bool:
+    """Whether ``reference`` is an ingested folder whose trials table marks any trial synthetic.
+
+    ``"paper"`` (the published summary), ``None`` or a folder without a trials table are not
+    synthetic; the answer comes from the ``synthetic`` column of the folder's trials table.
+    """
+    if reference is None or str(reference) == "paper" or not (Path(reference) / TRIALS_FILE).is_file():
+        return False
+    trials = load_trials(reference)
+    return bool(trials["synthetic"].any()) if "synthetic" in trials.columns else False
 
 
 def _text_view(df: pd.DataFrame, columns) -> pd.DataFrame:

@@ -16,10 +16,12 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from reachlab import stats
 from reachlab.body.anthropometry import Subject
+from reachlab.body.joints import limits_rad
 from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
@@ -37,6 +39,7 @@ from reachlab.simulation.runner import (
 )
 from reachlab.simulation.settings import FORMULATIONS, SimulationSettings
 from reachlab.stats import compare_curves
+from reachlab.stats.ground import force_plate_summary
 from reachlab.study import reproduction
 from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
@@ -64,6 +67,14 @@ class CompareSettings:
     metrics: tuple = PAPER_METRICS
     claim_variants: tuple = CLAIM_VARIANTS
 
+    def __repr__(self) -> str:
+        """Only the fields that differ from the defaults, e.g. ``CompareSettings(reference='data/processed')``
+        (``eval`` of it, with the names imported, gives the same settings)."""
+        default = CompareSettings()
+        changed = [f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self)
+                   if getattr(self, f.name) != getattr(default, f.name)]
+        return f"CompareSettings({', '.join(changed)})"
+
 
 @dataclass(frozen=True, eq=False)
 class ComparisonResult:
@@ -88,6 +99,41 @@ class ComparisonResult:
         best = g.sort_values(["metric", "mean_abs_t"]).groupby("metric", sort=False).head(1)
         return best.reset_index(drop=True)
 
+    def __repr__(self) -> str:
+        """Runs, tests, the ranking and where the tables went, in a few lines (no table dumps)."""
+        rec, comp = self.records, self.comparisons
+        costs = list(dict.fromkeys(rec["cost"])) if "cost" in rec else []
+        n_ok = int(rec["converged"].fillna(False).astype(bool).sum()) if "converged" in rec else 0
+        ref = self.reference
+        where = str(ref["source"].iloc[0]) if "source" in ref and len(ref) else "?"
+        n_ref = int(ref["n"].max()) if "n" in ref and len(ref) else 0
+        n_ns = int((comp["marker"] == "ns").sum()) if "marker" in comp else 0
+        lines = [f"ComparisonResult: {len(rec)} simulations ({', '.join(map(str, costs))}) at "
+                 f"{rec['target'].nunique() if 'target' in rec else 0} targets, {n_ok} converged",
+                 f"  reference: {where} (n = {n_ref}); {len(comp)} t-tests, {n_ns} not significant (ns)"]
+        rank = self.tables.get("ranking")
+        if rank is not None and {"rank", "cost"} <= set(rank.columns):
+            ns = rank["ns_display"] if "ns_display" in rank else [""] * len(rank)
+            lines.append("  ranking: " + ", ".join(f"{r}. {c}" + (f" ({n} ns)" if n else "")
+                                                  for r, c, n in zip(rank["rank"], rank["cost"], ns)))
+        claims = self.tables.get("claims")
+        if claims is not None and {"held", "this_configuration"} <= set(claims.columns):
+            own = claims[claims["this_configuration"].astype(bool)]
+            lines.append(f"  paper's claims held (this configuration): {int(own['held'].astype(bool).sum())} of "
+                         f"{len(own)}")
+        csv = [p["csv"] for p in self.paths.values() if isinstance(p, dict) and "csv" in p]
+        folder = f" in {Path(csv[0]).parent}" if csv else ""
+        lines.append(f"  tables{folder}: {', '.join(self.tables)}")
+        return "\n".join(lines)
+
+    def _repr_html_(self) -> str:
+        """The summary (as :meth:`__repr__`) and the ranking table (Jupyter)."""
+        lines = [s.strip().replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+                 for s in repr(self).splitlines()]
+        rank = self.tables.get("ranking")
+        table = rank.to_html(index=False, float_format=lambda v: f"{v:.3g}") if rank is not None else ""
+        return f"<p><b>{lines[0]}</b><br>{'<br>'.join(lines[1:])}</p><h4>Ranking</h4>{table}"
+
 
 def strategies(extra=()) -> tuple:
     """The paper's four strategies followed by the extra costs (duplicates dropped)."""
@@ -101,7 +147,8 @@ def strategies(extra=()) -> tuple:
 def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dict:
     """Per-target start posture (rad tuple, or None = neutral) for ``initial_posture = spec``.
 
-    ``zero``: neutral; a directory: the mean onset posture of that ingest output's trials;
+    ``zero``: neutral; a directory: the mean onset posture of that ingest output's trials (clipped to
+    the Table 1 ranges);
     ``auto``: the mean onset posture of ``reference`` when it is an ingest output (as the paper:
     "the mean values from neutral standing posture derived from experimental data"), else
     neutral.  ``subject`` restricts the mean to one subject's trials (personalised runs).
@@ -111,7 +158,11 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
     if spec == "zero":
         return dict.fromkeys(targets)
 
-    return {t: tuple(float(v) for v in mean_initial_posture(Path(spec), target=t, subject=subject))
+    lower, upper = limits_rad()
+    # a measured mean can lie a hair outside Table 1 (sensor noise on the locked DoFs, e.g. elbow
+    # ab/adduction ±0.01°): the simulation starts at the nearest posture inside the ranges
+    return {t: tuple(float(v) for v in np.clip(mean_initial_posture(Path(spec), target=t, subject=subject),
+                                               lower, upper))
             for t in targets}
 
 
@@ -306,7 +357,13 @@ def run_comparison(settings: CompareSettings = CompareSettings(), /, *, out_dir=
     tables = build_tables(sim, records, comparisons, reference, curves, settings.alpha)
     tables.update(reproduction.reproduction_tables(settings, all_records, variants, own_specs, own_all, reference,
                                                    sim_dir, body))
-    paths = {name: stats.write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"))
+    if _is_dir_reference(settings.reference):  # only when some trial had force plates (ingest.force_plates)
+        plates = force_plate_summary(load_trials(settings.reference))
+        if len(plates):
+            tables["force_plates"] = plates
+    synthetic = stats.tables.synthetic_reference(settings.reference)  # from the trials table: files say so
+    paths = {name: stats.write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"),
+                                     synthetic=synthetic)
              for name, df in tables.items()}
     save_settings(settings, out_dir / SETTINGS_FILE, sim_dir=sim_dir if sim_dir != out_dir / SIMULATIONS_DIR else None)
     return ComparisonResult(records, sim, reference, comparisons, curves, tables, paths, experiment, all_records)

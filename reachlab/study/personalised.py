@@ -25,6 +25,7 @@ from reachlab.io.subjects import read_subjects
 from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.simulation.settings import SimulationSettings
 from reachlab.stats import adjust_pvalues, compare_curves, paired_ttest, write_table
+from reachlab.stats.tables import synthetic_reference
 from reachlab.study.compare import AGREEMENT_QUANTITIES, experimental_trials_by_subject, strategies
 from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
 from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
@@ -108,6 +109,7 @@ def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="repor
     tables = {"personalised": paired_table(sweep, load_subject_means(processed_dir), alpha=alpha,
                                            correction=correction),
               "personalised_curves": curve_table(sweep, sim_dir, processed_dir, plane=settings.target_plane)}
+    synthetic = synthetic_reference(processed_dir)
     for name, df in tables.items():
-        write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"))
+        write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"), synthetic=synthetic)
     return tables

@@ -362,10 +362,17 @@ def real_file(rel: str) -> Path:
 
 
 def _real_folder(ctx):
-    """The good trial, subjects.csv and every real data file (not *.txt: ignored by the default pattern)."""
+    """The good trial, subjects.csv and every real data file (not *.txt: listed as unusable, not read as trials)."""
     ctx.raw()
     for rel in REAL_FILES:
         shutil.copy2(real_file(rel), ctx.raw() / Path(rel).name)
+
+
+def _every_real_file_listed(ctx, result):
+    """Each real file is named on a FAILED line of its own (unusable files are not trials: no trials row)."""
+    failed = [ln for ln in result.output.splitlines() if ln.strip().startswith("FAILED")]
+    missing = [Path(rel).name for rel in REAL_FILES if not any(f"FAILED {Path(rel).name}:" in ln for ln in failed)]
+    assert not missing, f"not listed as unusable: {missing}"
 
 
 def _real_as_trial(rel):
@@ -615,8 +622,10 @@ def _other_cases():
 
 
 def _real_cases():
-    c = [Case("real-files-beside-a-trial", _real_folder, ING, 0, r"^ingest: 1 trial file\(s\) .*1 ok.*0 failed",
-              kind="ok", good=(GOOD,))]
+    # the good trial is processed; each real file beside it is listed as unusable, with what to do (exit 1)
+    c = [Case("real-files-beside-a-trial", _real_folder, ING, 1,
+              r"FAILED walking2\.c3d: .*cannot ingest a C3D.*run inverse kinematics first", kind="failed",
+              good=(GOOD,), check=_every_real_file_listed)]
     for rel in REAL_FILES:
         name = Path(rel).name
         c.append(Case(f"real-{name}-as-trial", _real_as_trial(rel), ING_CFG, 1,

@@ -22,7 +22,7 @@ def test_demo_end_to_end(tmp_path):
     # what reproduces: the claims open the results, λ₀ and the spread over the demo's starts follow
     for name in ("claims", "lambda0", "robustness", "starts"):
         assert (ws / "reports" / "tables" / f"{name}.csv").exists(), name
-    heads = [p.extract_text().split("\n")[0] for p in pypdf.PdfReader(pdf).pages]
+    heads = [item.title for item in pypdf.PdfReader(pdf).outline if not isinstance(item, list)]  # sections flow
     for section in ("Reproduction of the paper", "Lambda0 in the open", "Robustness over starts"):
         assert section in heads, section
     assert heads.index("Reproduction of the paper") < heads.index("Table 2")

@@ -1,6 +1,8 @@
 """reachlab.figures.inputs: StudyCurves, what the figures draw from (validation, memoised summaries)."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -62,3 +64,21 @@ def test_study_validation_messages(study):
     no_lm = good[[c for c in good.columns if not c.startswith("lm_")]]
     with pytest.raises(ReachlabError, match="landmark"):
         figure5(StudyCurves(experiment={}, simulations={("high", "power"): no_lm}))
+
+
+def test_synthetic_comes_from_the_trials_or_is_given(study):
+    """``synthetic`` from the trial tables' ``attrs['synthetic']`` (any trial), else as given; never assumed."""
+    assert _fresh(study).synthetic is False
+    trials = {t: [df.copy() for df in dfs] for t, dfs in study.experiment.items()}
+    assert all(not df.attrs.get("synthetic") for dfs in trials.values() for df in dfs)
+    trials["low"][1].attrs["synthetic"] = True
+    marked = StudyCurves(experiment=trials, simulations=dict(study.simulations))
+    assert marked.synthetic is True
+    trials["low"][1].attrs["synthetic"] = False
+    assert StudyCurves(experiment=trials, simulations=dict(study.simulations)).synthetic is False
+    assert StudyCurves(experiment={}, simulations=dict(study.simulations), synthetic=True).synthetic is True
+    assert StudyCurves(experiment=marked.experiment, simulations=marked.simulations, synthetic=False).synthetic is False
+    again = dataclasses.replace(study, synthetic=True)  # the study's own read-only mappings are accepted
+    assert again.synthetic is True and again.targets == study.targets and again.costs == study.costs
+    with pytest.raises(ReachlabError, match=r"synthetic: expected True, False or None.*'yes'"):
+        StudyCurves(experiment={}, simulations=dict(study.simulations), synthetic="yes")

@@ -1,12 +1,26 @@
 """reachlab.figures.output: Figures 2–6 drawn and saved (files not blank, legends, one layout per save)."""
 from __future__ import annotations
 
+import dataclasses
+
 import matplotlib.image as mpimg
 import numpy as np
 import pytest
+from PIL import Image
+from pypdf import PdfReader
 
-from reachlab.figures import (FIGURES, StudyCurves, draw_figure, figure5, legend_labels, make_all_figures,
-                              posture_points, save_figure)
+from reachlab.errors import ReachlabError
+from reachlab.figures import (
+    FIGURES,
+    StudyCurves,
+    draw_figure,
+    figure5,
+    legend_labels,
+    make_all_figures,
+    posture_points,
+    save_figure,
+)
+from reachlab.stats.textfmt import SYNTHETIC_NOTE
 from tests.figures.synthetic import PLUGIN
 
 
@@ -53,3 +67,37 @@ def test_save_figure_lays_out_once_and_restores_engine(tmp_path, study):
     before = [ax.get_position().bounds for ax in fig.axes]
     save_figure(fig, tmp_path, "f6b", formats=("png",), dpi=40)
     np.testing.assert_allclose([ax.get_position().bounds for ax in fig.axes], before, atol=0.02)
+
+
+def _pdf_info(path) -> dict:
+    return dict(PdfReader(path).metadata or {})
+
+
+def test_synthetic_study_files_say_so_in_metadata(tmp_path, study):
+    """A synthetic study's PNG/PDF/SVG files carry the statement; a real study's carry none of it."""
+    fake = dataclasses.replace(study, synthetic=True)
+    for label, st in (("synthetic", fake), ("real", study)):
+        fig = draw_figure("figure6", st)
+        paths = save_figure(fig, tmp_path / label, "figure6", formats=("pdf", "png", "svg"), dpi=40)
+        png = Image.open(paths["png"]).text
+        pdf = _pdf_info(paths["pdf"])
+        svg = paths["svg"].read_text()
+        assert png["Software"] == "reachlab" and pdf["/Title"] == "reachlab figure6"
+        if label == "synthetic":
+            assert png["Description"] == png["Comment"] == SYNTHETIC_NOTE
+            assert pdf["/Subject"] == SYNTHETIC_NOTE and "synthetic data" in pdf["/Keywords"]
+            assert SYNTHETIC_NOTE in svg and "SYNTHETIC DATA" in svg
+        else:
+            assert not {"Description", "Comment"} & set(png), png
+            assert "/Subject" not in pdf and "/Keywords" not in pdf
+            assert "SYNTHETIC" not in svg and "synthetic" not in svg.lower()
+
+
+def test_save_figure_synthetic_override_and_make_all(tmp_path, study):
+    fig = draw_figure("figure4", study)
+    png = save_figure(fig, tmp_path, "forced", formats=("png",), dpi=30, synthetic=True)["png"]
+    assert Image.open(png).text["Description"] == SYNTHETIC_NOTE  # metadata even without the label
+    with pytest.raises(ReachlabError, match="synthetic"):
+        save_figure(fig, tmp_path, "bad", formats=("png",), synthetic="yes")
+    paths = make_all_figures(dataclasses.replace(study, synthetic=True), tmp_path / "all", formats=("png",), dpi=30)
+    assert all(Image.open(p["png"]).text.get("Description") == SYNTHETIC_NOTE for p in paths.values())

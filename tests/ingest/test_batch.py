@@ -15,15 +15,19 @@ import pandas as pd
 import pytest
 
 import reachlab
-from reachlab.vocabulary import DOF_NAMES
-from reachlab.study.config import Config
-from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
-from reachlab.ingest import (ingest, load_subject_means, load_target_summary, load_trajectory, load_trials,
-                             mean_initial_posture)
-from reachlab.vocabulary import METRIC_NAMES
-
+from reachlab.ingest import (
+    ingest,
+    load_subject_means,
+    load_target_summary,
+    load_trajectory,
+    load_trials,
+    mean_initial_posture,
+)
+from reachlab.ingest.settings import IngestConfig
+from reachlab.study.config import Config
 from reachlab.synth import synth_cohort
+from reachlab.vocabulary import DOF_NAMES, METRIC_NAMES
 
 from .badfiles import BAD, make_bad
 from .faults import assert_nothing_survives, expected_code, kill_when_busy, needs_proc, run_to_end, start, tree
@@ -360,3 +364,20 @@ def test_two_ingests_into_one_folder(three_subjects, tmp_path):
                 r.join()
         assert [r.exitcode for r in runs] == [0, 0], f"repetition {k}"
         assert tree(out) == expected, f"repetition {k}"
+
+
+def test_report_repr_shows_counts_and_first_failures():
+    failed = tuple((f"S{k:02d}_high_1.txt", f"S{k:02d}_high_1.txt: row {k}, column 'q': expected\na number, got ''"
+                    + " (detail)" * 30 * (k == 0)) for k in range(7))
+    rep = reachlab.ingest.IngestReport(reachlab.ingest.batch.DEFAULT_OUT, ("a.txt", "b.txt"), ("c.txt",), failed,
+                                       (), True, ("b.txt",))
+    text = repr(rep)
+    lines = text.splitlines()
+    assert lines[0] == ("IngestReport: 2 processed, 1 up to date, 7 failed, 1 static, 0 removed; files written")
+    assert lines[1] == "  out_dir: data/processed"
+    assert [ln.split(":")[0] for ln in lines[2:7]] == [f"  failed S{k:02d}_high_1.txt" for k in range(5)]
+    assert "row 3, column 'q': expected a number, got ''" in lines[5]       # one line per reason
+    assert lines[2].endswith("...") and max(map(len, lines)) < 200            # long reasons are cut
+    assert lines[7] == "  ... and 2 more failures (see .failed)" and len(lines) == 8
+    clean = repr(reachlab.ingest.IngestReport(reachlab.ingest.batch.DEFAULT_OUT, (), ("a.txt",), (), (), False))
+    assert clean.splitlines()[0].endswith("nothing written") and len(clean.splitlines()) == 2

@@ -6,16 +6,16 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ReachlabError
-from reachlab.signals.events import detect_events
 from reachlab.ingest import hand_kinematics, process_trial, smooth_angles, trial_id
+from reachlab.ingest.settings import IngestConfig
 from reachlab.io import lookup_subject, read_sensor_trial, read_subjects
 from reachlab.kinematics import calibrate, joint_angles
-from reachlab.trajectory.schema import columns
-from reachlab.vocabulary import DOF_NAMES
+from reachlab.signals.events import detect_events
 from reachlab.signals.metrics import movement_metrics
 from reachlab.synth import read_truth, synth_cohort
+from reachlab.trajectory.schema import columns
+from reachlab.vocabulary import DOF_NAMES
 
 
 @pytest.fixture(scope="module")

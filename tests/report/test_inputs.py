@@ -18,3 +18,14 @@ def test_bad_inputs_name_the_problem(tables):
         ReportInputs(prov, self_checks={"energy": 0.1})
     with pytest.raises(ReachlabError, match="StudyCurves"):
         ReportInputs(prov, study="not a study")
+
+
+def test_statistics_and_data_are_checked(tables):
+    prov = make_provenance({"statistics": {"alpha": 0.01, "correction": "fdr"}})
+    assert dict(ReportInputs(prov).statistics) == {"alpha": 0.01, "correction": "fdr"}
+    with pytest.raises(ReachlabError, match=r"statistics\['alpha'\].*\(0, 1\)"):
+        ReportInputs(prov, statistics={"alpha": 5, "correction": "none"})
+    with pytest.raises(ReachlabError, match="correction"):
+        ReportInputs(prov, statistics={"alpha": 0.05, "correction": "bonferroni"})
+    with pytest.raises(ReachlabError, match=r"data\['subjects'\]"):
+        ReportInputs(prov, data={"subjects": -1})

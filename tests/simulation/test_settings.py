@@ -1,8 +1,11 @@
 """reachlab.simulation.settings: the one settings object, validated and round-tripped."""
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import reachlab as rl
 from reachlab.simulation.settings import SimulationSettings
+from tests.conftest import CHANGES
 
 
 @pytest.mark.parametrize("kwargs, word", [
@@ -20,3 +23,17 @@ def test_settings_round_trip():
     assert SimulationSettings.from_dict(s.to_dict()) == s
     with pytest.raises(rl.ReachlabError, match="unknown"):
         SimulationSettings.from_dict({"dampng": "identity"})
+
+
+def test_settings_repr_shows_only_what_differs_and_evaluates_back():
+    assert repr(SimulationSettings()) == "SimulationSettings()"
+    s = SimulationSettings(formulation="constrained", lambda0={"power": 1e-3}, starts=4)
+    assert repr(s) == "SimulationSettings(lambda0={'power': 0.001}, formulation='constrained', starts=4)"
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.dictionaries(st.sampled_from(sorted(CHANGES)), st.booleans()))
+def test_settings_repr_round_trips(chosen):
+    s = SimulationSettings(**{k: CHANGES[k] for k, use in chosen.items() if use})
+    assert eval(repr(s), {"SimulationSettings": SimulationSettings}) == s
+    assert repr(s).count("=") == sum(chosen.values())

@@ -6,9 +6,21 @@ import pandas as pd
 import pytest
 
 from reachlab.errors import ParameterError
-from reachlab.stats import (compare_to_reference, diagnostics_table, paper_marker_check, ranking_table, table2,
-                            table3, table4, write_table)
-from reachlab.stats.textfmt import latex_escape, to_latex, to_markdown
+from reachlab.ingest import load_trials
+from reachlab.ingest.layout import TRIALS_FILE
+from reachlab.io.atomic import write_parquet
+from reachlab.stats import (
+    compare_to_reference,
+    diagnostics_table,
+    paper_marker_check,
+    ranking_table,
+    table2,
+    table3,
+    table4,
+    write_table,
+)
+from reachlab.stats.tables import read_table_csv, synthetic_reference
+from reachlab.stats.textfmt import SYNTHETIC_NOTE, latex_escape, to_latex, to_markdown
 
 
 @pytest.fixture
@@ -186,3 +198,53 @@ def test_tables_3_4_sem_from_sd_only_reference(paper_sim, explicit):
     t4 = table4(paper_sim, comp, **kw)
     exp4 = t4[t4.strategy == "Experiment"].iloc[0]
     assert exp4["middle_sem"] == pytest.approx(21.47, rel=1e-12) and exp4["middle_display"] == "50.86±21.47"
+
+
+def test_synthetic_table_files_say_so_and_read_back(tmp_path, paper_sim, comparisons):
+    t3 = table3(paper_sim, comparisons)
+    t3.loc[0, "strategy"] = "min Error #1, ok"  # a '#' and a comma in a text cell survive comment="#"
+    paths = write_table(t3, tmp_path / "syn", "table3", synthetic=True)
+    csv_lines = paths["csv"].read_text().splitlines()
+    assert csv_lines[0] == f"# {SYNTHETIC_NOTE}"
+    back = read_table_csv(paths["csv"], keep_default_na=False, na_values=[""])
+    assert back.attrs["synthetic"] is True
+    plain = pd.read_csv(paths["csv"], comment="#", keep_default_na=False, na_values=[""])  # a pandas user
+    for got in (back, plain):
+        assert list(got.columns) == list(t3.columns) and got["strategy"].iloc[0] == "min Error #1, ok"
+        num = ["high", "middle", "low", "high_sem", "high_p", "low_p"]
+        np.testing.assert_allclose(got[num].to_numpy(float), t3[num].to_numpy(float), rtol=1e-15, equal_nan=True)
+        assert list(got["high_display"]) == list(t3["high_display"])
+    md, tex = paths["md"].read_text(), paths["tex"].read_text()
+    assert md.startswith(f"*{SYNTHETIC_NOTE}.*\n\n{t3.attrs['caption']}")
+    assert tex.startswith(f"% {SYNTHETIC_NOTE}\n") and r"\caption{SYNTHETIC DATA: the experimental" in tex
+
+
+def test_real_table_files_carry_no_mark(tmp_path, paper_sim, comparisons):
+    t3 = table3(paper_sim, comparisons)
+    paths = write_table(t3, tmp_path, "table3")
+    text = {k: p.read_text() for k, p in paths.items()}
+    assert all("SYNTHETIC" not in t and "synthetic" not in t.lower() for t in text.values())
+    assert text["csv"].splitlines()[0].startswith("strategy,cost,measure")
+    assert read_table_csv(paths["csv"]).attrs["synthetic"] is False
+    # the flag may ride on the table itself; an explicit argument wins
+    t3.attrs["synthetic"] = True
+    assert write_table(t3, tmp_path / "a", "t")["csv"].read_text().startswith("# SYNTHETIC DATA")
+    assert not write_table(t3, tmp_path / "b", "t", synthetic=False)["csv"].read_text().startswith("#")
+    with pytest.raises(ParameterError, match="synthetic: expected True or False"):
+        write_table(t3, tmp_path / "c", "t", synthetic="yes")
+    assert not (tmp_path / "c").exists() or not any((tmp_path / "c").iterdir())
+
+
+def test_synthetic_reference_reads_the_trials_table(small_study, tmp_path):
+    _, processed = small_study
+    assert load_trials(processed)["synthetic"].all()
+    assert synthetic_reference(processed) is True and synthetic_reference(str(processed)) is True
+    assert synthetic_reference("paper") is False and synthetic_reference(None) is False
+    assert synthetic_reference(tmp_path) is False  # no trials table
+    real = tmp_path / "real"
+    real.mkdir()
+    write_parquet(load_trials(processed).assign(synthetic=False), real / TRIALS_FILE)
+    assert synthetic_reference(real) is False
+    write_parquet(load_trials(processed).assign(synthetic=[True] + [False] * (len(load_trials(processed)) - 1)),
+                  real / TRIALS_FILE)
+    assert synthetic_reference(real) is True, "any synthetic trial marks the reference"

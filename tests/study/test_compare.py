@@ -97,7 +97,7 @@ def test_raw_route_uses_subject_means(raw_result):
 
 def test_curve_agreement_table(raw_result):
     res, _, out = raw_result
-    curves = pd.read_csv(out / "tables" / "curves.csv")
+    curves = pd.read_csv(out / "tables" / "curves.csv", comment="#")  # synthetic data: a '# SYNTHETIC DATA' line
     assert set(curves["cost"]) == {"error", "power", "com", "power+com", "jerk"}
     jerk = curves[curves["cost"] == "jerk"]
     assert not jerk["curve"].str.startswith("com_disp").any()  # min jerk has no COM
@@ -134,3 +134,41 @@ def test_a_broken_reference_fails_before_anything_is_simulated(small_study, tmp_
     with pytest.raises(FileFormatError, match="trajectory of ok trial .* is missing"):
         run_comparison(CompareSettings(reference=str(processed)), out_dir=tmp_path / "reports")
     assert not (tmp_path / "reports").exists()
+
+
+def test_result_and_settings_repr(result):
+    res, out = result
+    lines = repr(res).splitlines()
+    n_conv = int(res.records["converged"].sum())
+    assert lines[0] == (f"ComparisonResult: {len(res.records)} simulations (error, power, com, power+com, "
+                        f"error+angular_jerk, jerk) at 3 targets, {n_conv} converged")
+    n_ns = int((res.comparisons["marker"] == "ns").sum())
+    assert lines[1].endswith(f"(n = 15); {len(res.comparisons)} t-tests, {n_ns} not significant (ns)")
+    rank = res.tables["ranking"]
+    assert lines[2].startswith(f"  ranking: 1. {rank['cost'].iloc[0]} ({rank['ns_display'].iloc[0]} ns), 2. ")
+    claims = res.tables["claims"]
+    own = claims[claims["this_configuration"]]
+    assert lines[3] == f"  paper's claims held (this configuration): {int(own['held'].sum())} of {len(own)}"
+    assert lines[4].startswith(f"  tables in {out / 'tables'}: table2, table3")
+    assert len(lines) == 5 and max(map(len, lines)) < 400
+    html = res._repr_html_()
+    assert html.count("<tr") == len(rank) + 1 and "<h4>Ranking</h4>" in html
+    s = CompareSettings(reference="data/processed", costs=(PLUGIN,), simulation=SimulationSettings(starts=4))
+    assert repr(CompareSettings()) == "CompareSettings()"
+    assert repr(s) == f"CompareSettings(costs=({PLUGIN!r},), reference='data/processed', " \
+                      "simulation=SimulationSettings(starts=4))"
+    assert eval(repr(s), {"CompareSettings": CompareSettings, "SimulationSettings": SimulationSettings}) == s
+
+
+def test_measured_start_postures_lie_within_table1(small_study):
+    """The mean onset posture is clipped to the Table 1 ranges (a locked DoF's noise cannot start a run outside)."""
+    from reachlab.body.joints import limits_rad
+    from reachlab.ingest import mean_initial_posture
+    from reachlab.study.compare import initial_postures
+    _, processed = small_study
+    lower, upper = limits_rad()
+    got = initial_postures(str(processed), ["high", "low"])
+    for target, q0 in got.items():
+        q0 = np.asarray(q0)
+        assert np.all(q0 >= lower) and np.all(q0 <= upper)
+        np.testing.assert_array_equal(q0, np.clip(mean_initial_posture(processed, target=target), lower, upper))

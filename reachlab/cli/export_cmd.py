@@ -1,0 +1,31 @@
+"""``reachlab export``: joint angles, moments, COM and hand of a processed or simulations folder for OpenSim."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+
+from reachlab.cli.common import console, emit_table, err_console, user_errors
+
+
+def command(
+    folder: Path = typer.Argument(..., help="A processed folder (reachlab ingest: every ok trial) or a simulations "
+                                  "folder (reachlab simulate: every succeeded run)."),
+    fmt: str = typer.Option("mot", "--format", help="mot (angles .mot in degrees, moments/COM/hand .sto), sto "
+                            "(all .sto) or csv (plain CSV in SI, units in the column names)."),
+    out: Path = typer.Option(..., "--out", help="Output directory (created; files of the same names are replaced)."),
+):
+    """Export joint angles (.mot, degrees), net joint moments, COM and hand trajectories (.sto) or CSV for OpenSim."""
+    from reachlab.study.export import export
+
+    with user_errors():
+        res = export(folder, out_dir=out, fmt=fmt)
+    for item, reason in res.skipped:
+        err_console.print(f"warning: skipped {escape(item)}: {escape(reason)}")
+    rows = [[item, ", ".join(p.name for p in paths)] for item, paths in res.written]
+    what = "trial" if res.kind == "processed" else "run"
+    n = f"{len(res.items)} {what}{'' if len(res.items) == 1 else 's'}"
+    emit_table(f"reachlab export — {n} of {folder} → {out}", [what, "files"], rows)
+    console.print(f"wrote {len(res.files)} files (format {res.format}) for {n} ({res.kind} folder) "
+                  f"to {escape(str(out))}" + (f"; {len(res.skipped)} skipped" if res.skipped else ""))

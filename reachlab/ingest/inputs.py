@@ -1,0 +1,149 @@
+"""What the trial files of an ingest run are and how each is read (the ``kind``/``format``/``mapping`` settings).
+
+* ``kind = "sensors"``: the built-in ``reachlab-sensor-trial 1`` reader
+  (:func:`reachlab.io.read_sensor_trial`) unless ``format`` describes the lab's own export
+  (:func:`reachlab.io.described.read_described_trial`).
+* ``kind = "joint_angles"``: OpenSim ``.mot``/``.sto`` or a table (layout from ``format``) through
+  the DoF ``mapping`` (:func:`reachlab.io.joint_angle_trial.read_joint_angle_trial`).
+
+Files of the input folder that are none of these (C3D, TRC, unknown types, files the pattern
+misses) are listed by :func:`unusable_files`, each with the reason.
+
+Units
+-----
+None (paths); the readers convert to SI.
+"""
+from __future__ import annotations
+
+import dataclasses
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+from reachlab.errors import FileFormatError
+from reachlab.ingest.settings import IngestConfig
+from reachlab.ingest.sources import peek_subject as preamble_subject
+from reachlab.ingest.sources import sha256_file, static_regex
+from reachlab.io import FileFormatWarning, read_sensor_trial
+from reachlab.io.described import read_described_trial
+from reachlab.io.joint_angle_trial import MAPPINGS, DofMapping, load_dof_mapping, read_joint_angle_trial
+from reachlab.io.trial_format import BUILTIN, TrialFormat, load_trial_format, peek_subject
+
+#: file types ingest recognises but cannot read as trials → why
+FOREIGN = {
+    ".c3d": "C3D motion-capture file (markers and analog channels): ingest reads sensor orientations or joint "
+            "angles; run inverse kinematics first (e.g. OpenSim) and ingest the .mot with kind = 'joint_angles'",
+    ".trc": "TRC marker trajectories: ingest reads sensor orientations or joint angles; run inverse kinematics "
+            "first (e.g. OpenSim) and ingest the .mot with kind = 'joint_angles'",
+}
+#: suffixes of files that accompany data (documentation, settings, images) and are never trials
+COMPANIONS = frozenset({".md", ".rst", ".pdf", ".toml", ".json", ".yaml", ".yml", ".html", ".png", ".jpg",
+                        ".jpeg", ".svg", ".log", ".xml", ".osim"})
+
+
+@dataclass(frozen=True)
+class Inputs:
+    """The resolved reading settings: ``fmt`` ``None`` = the built-in format; ``files`` = description and
+    mapping files read from the input folder (name → SHA-256, part of the run key)."""
+
+    kind: str
+    fmt: TrialFormat | None
+    mapping: DofMapping | None
+    files: dict
+
+
+def resolve_inputs(raw_dir, cfg: IngestConfig, /) -> Inputs:
+    """Load the format description and the DoF mapping ``cfg`` names (files relative to ``raw_dir``).
+
+    Raises
+    ------
+    ReachlabError
+        A description or mapping file is missing or invalid.
+    """
+    raw, files = Path(raw_dir), {}
+    fmt = cfg.format
+    if isinstance(fmt, str) and fmt != BUILTIN:
+        path = raw / fmt
+        fmt = load_trial_format(path)
+        files[cfg.format] = sha256_file(path)
+    elif fmt == BUILTIN:
+        fmt = None
+    mapping = None
+    if cfg.kind == "joint_angles":
+        if cfg.mapping not in MAPPINGS:
+            files[cfg.mapping] = sha256_file(raw / cfg.mapping) if (raw / cfg.mapping).is_file() else ""
+            mapping = load_dof_mapping(raw / cfg.mapping)
+        else:
+            mapping = load_dof_mapping(cfg.mapping)
+        fmt = fmt or TrialFormat()
+    return Inputs(cfg.kind, fmt, mapping, files)
+
+
+def source_subject(path, inputs: Inputs, /) -> str:
+    """The subject of a trial file without reading it (for grouping; ``""`` if unknown)."""
+    if inputs.fmt is None:
+        return preamble_subject(path)
+    return peek_subject(inputs.fmt, path)
+
+
+def read_trial(path, inputs: Inputs, cfg: IngestConfig, /):
+    """Read one trial file → :class:`~reachlab.io.SensorTrial` or :class:`~reachlab.io.joint_angle_trial.JointAngleTrial`.
+
+    Reader warnings are not issued (they are kept in the trial's ``warnings``).
+
+    Raises
+    ------
+    FileFormatError
+        A foreign file type (:data:`FOREIGN`) or anything the reader rejects.
+    """
+    path = Path(path)
+    if path.suffix.lower() in FOREIGN:
+        raise FileFormatError(f"cannot ingest a {FOREIGN[path.suffix.lower()]}", path=path)
+    kw = dict(min_samples=cfg.min_samples, max_gap_samples=cfg.max_gap_samples)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FileFormatWarning)
+        if inputs.kind == "joint_angles":
+            return read_joint_angle_trial(path, inputs.mapping, fmt=inputs.fmt, **kw)
+        if inputs.fmt is None:
+            return read_sensor_trial(path, **kw)
+        return read_described_trial(path, inputs.fmt, **kw)
+
+
+def read_static(path, subject: str, inputs: Inputs, cfg: IngestConfig, /):
+    """A subject's static (calibration) trial: any length >= 2 samples; its name need not carry target or trial."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FileFormatWarning)
+        if inputs.fmt is None:
+            return read_sensor_trial(path, min_samples=2, max_gap_samples=cfg.max_gap_samples)
+        fmt = dataclasses.replace(inputs.fmt, file_name="*", subject=subject, target=inputs.fmt.target or "middle",
+                                  trial=0 if inputs.fmt.trial is None else inputs.fmt.trial)
+        return read_described_trial(path, fmt, min_samples=2, max_gap_samples=cfg.max_gap_samples)
+
+
+def unusable_files(raw_dir, cfg: IngestConfig, sources, inputs: Inputs, /) -> list[tuple[str, str]]:
+    """``(name, why)`` of the input folder's top-level files ingest does not use.
+
+    Not listed: the trial files (``sources``), the subjects table, static-trial files, the
+    description/mapping files, hidden files and companions (:data:`COMPANIONS`: documentation,
+    settings, images).  C3D/TRC files and ``.mot``/``.sto`` files of a sensor ingest say what to do
+    instead; other files are of a type ingest cannot read or are missed by ``ingest.pattern``.
+    """
+    raw = Path(raw_dir)
+    taken = {s.name for s in sources} | {cfg.subjects_file} | set(inputs.files)
+    static = static_regex(cfg.static_file)
+    out = []
+    for p in sorted(raw.iterdir()):
+        name, suffix = p.name, p.suffix.lower()
+        if (not p.is_file() or name.startswith(".") or name in taken or suffix in COMPANIONS
+                or (static is not None and static.match(name)) or name.upper().startswith(("README", "LICENSE"))):
+            continue
+        if suffix in FOREIGN:
+            why = f"cannot ingest a {FOREIGN[suffix]}"
+        elif suffix in (".mot", ".sto") and cfg.kind == "sensors":
+            why = ("OpenSim motion/storage file: set ingest.kind = 'joint_angles' (and ingest.pattern) to ingest "
+                   "joint angles")
+        else:
+            why = (f"not a trial file: not matched by ingest.pattern {cfg.pattern!r} (kind {cfg.kind!r}); "
+                   f"rename it, change the pattern, or move it out of the input folder")
+        out.append((name, f"{raw / name}: {why}"))
+    return out

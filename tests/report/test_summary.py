@@ -1,0 +1,44 @@
+"""reachlab.report.summary: a first page a reader can stop at (data, ranking, claims, runs, self-checks, links)."""
+from __future__ import annotations
+
+import pypdf
+
+from reachlab.report import TABLE_SECTIONS
+from reachlab.vocabulary import CORRECTION_LABELS
+from tests.report.conftest import DATA
+from tests.report.test_build import flat, outline_titles
+
+
+def test_first_page_holds_the_answers(full_report, tables):
+    _, _, texts = full_report
+    first = flat(texts[:1])
+    assert f"{DATA['subjects']} subjects, {DATA['trials']} trials" in first and DATA["source"] in first
+    ranking = tables["ranking"]
+    pos = [first.index(f"{r.rank} {r.strategy} {r.ns_display}") for r in ranking.itertuples()]
+    assert pos == sorted(pos), "strategies listed in rank order"
+    assert ranking.attrs["definition"][:60] in first
+    own = tables["claims"][tables["claims"]["this_configuration"]]
+    for r in own.itertuples():
+        mark = "n/a" if r.held is None or str(r.held) == "<NA>" else ("✓ held" if r.held else "✗ not held")
+        assert f"{r.claim} {r.statement[:20]}" in first and mark in first, r.claim
+    assert "of 2" in first, "held in k of the 2 variants"
+    assert "Every simulation converged." in first or "Not converged:" in first
+    assert "All 3 self-checks passed" in first
+    assert CORRECTION_LABELS["none"] in first
+
+
+def test_first_page_links_go_to_their_sections(full_report):
+    path, _, _ = full_report
+    reader = pypdf.PdfReader(path)
+    starts = {title: page for title, page in outline_titles(reader)}
+    named = reader.named_destinations
+    annots = [a.get_object() for a in reader.pages[0].get("/Annots", [])]
+    links = [a for a in annots if a["/Subtype"] == "/Link"]
+    targets = set()
+    for a in links:
+        dest = a["/Dest"] if "/Dest" in a else a["/A"]["/D"]
+        targets.add(reader.get_destination_page_number(named[str(dest)]))
+    text = flat(pypdf.PdfReader(path).pages[0].extract_text().split())
+    for section in ("Provenance", "Ranking", TABLE_SECTIONS["claims"], "Diagnostics", "Self-checks"):
+        assert starts[section] in targets, section
+        assert f"→ {section} (p. {starts[section] + 1})" in text, section
