@@ -3,7 +3,8 @@
 Every DoF follows ``q(t) = q_f · s(τ)`` during the reach (``τ = (t − t_onset) / T_reach``) and
 ``q_f · (1 − s(τ))`` during the return, with the minimum-jerk profile
 ``s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`` (zero velocity and acceleration at both ends); q̇ and q̈ are
-analytic.
+analytic.  :func:`embed_reach` puts any other reach (e.g. a simulated one, q̇ = q̈ = 0 at both
+ends) in the same timeline, the return still min-jerk back to the start posture.
 
 Units
 -----
@@ -80,6 +81,38 @@ def trial_motion(time_s, q_final, timing: Timing, /) -> tuple[np.ndarray, np.nda
     a, ad, add = profile(time_s, timing)
     qf = np.asarray(q_final, dtype=float)
     return np.outer(a, qf), np.outer(ad, qf), np.outer(add, qf)
+
+
+def embed_reach(time_s, reach, timing: Timing, /) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """q, q̇, q̈ ``(T, n)``: the reach ``reach`` from onset to contact, the pause, a min-jerk return.
+
+    Parameters
+    ----------
+    time_s : (T,) trial sample times.
+    reach : callable ``reach(t, k)`` → ``(len(t), n)``, the k-th time derivative (k = 0, 1, 2) of
+        the reach at times ``t`` in ``[0, timing.reach_s]`` from its onset; it should start and
+        end at rest (q̇ = q̈ = 0), as the simulation's polynomial controller does.
+    timing : the trial's design times (``reach_s`` the reach's duration).
+
+    Units
+    -----
+    s in; rad, rad/s, rad/s² out.
+    """
+    t = np.asarray(time_s, dtype=float)
+    if timing.end_s > float(t[-1]):
+        raise ParameterError(f"timing: expected the return to end within the trial ({float(t[-1]):.3f} s), "
+                             f"got {timing.end_s:.3f} s")
+    rel = np.clip(t - timing.onset_s, 0.0, timing.reach_s)
+    moving = (t > timing.onset_s) & (t < timing.contact_s)  # outside: at rest in the start or end posture
+    q = np.asarray(reach(rel, 0), dtype=float)
+    ends = np.asarray(reach(np.array([0.0, timing.reach_s]), 0), dtype=float)
+    q0, qf = ends[0], ends[1]
+    qd, qdd = np.zeros_like(q), np.zeros_like(q)
+    qd[moving], qdd[moving] = reach(rel[moving], 1), reach(rel[moving], 2)
+    s2, d2, dd2 = min_jerk((t - timing.return_start_s) / timing.return_s)
+    step = qf - q0
+    return (q - np.outer(s2, step), qd - np.outer(d2 / timing.return_s, step),
+            qdd - np.outer(dd2 / timing.return_s**2, step))
 
 
 def draw_timing(rng: np.random.Generator, *, reach_s: float, duration_s: float = 5.0) -> Timing:

@@ -28,3 +28,31 @@ def test_synth_bad_arguments(tmp_path):
 def test_synth_help():
     r = runner.invoke(app, ["synth", "--help"])
     assert r.exit_code == 0 and "--seed" in r.output and "synthetic" in r.output
+
+
+def test_synth_from_weights(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "w"
+    r = runner.invoke(app, ["synth", "--subjects", "1", "--trials", "1", "--out", str(out), "--from-weights",
+                            "power=0.6,com=0.4", "--weight-sd", "0.05", "--terms", "power,com", "--terms", "jerk"])
+    assert r.exit_code == 0, r.output
+    assert "3 synthetic trial(s) of 1 subject(s)" in r.output and "truth/weights.csv" in r.output
+    df = pd.read_csv(out / "truth" / "weights.csv")
+    assert list(df.columns) == ["subject", "target", "w_power", "w_com", "w_jerk"]
+    assert list(df["target"]) == ["high", "middle", "low"] and (df["w_jerk"] == 0).all()
+    assert df[["w_power", "w_com"]].sum(axis=1).sub(1).abs().max() < 1e-12
+    assert df["w_power"].nunique() == 1  # one subject: the same weights at every target
+
+
+def test_synth_bad_weights_one_line_errors(tmp_path):
+    for args, match in [(["--from-weights", "power=0.6,com=0.5"], "summing to 1"),
+                        (["--from-weights", "power=0.6,speed=0.4"], "unknown cost term 'speed'"),
+                        (["--from-weights", "power=1.5,com=-0.5"], "≥ 0"),
+                        (["--from-weights", "power=0.6,com=0.4", "--terms", "power"], "not among --terms"),
+                        (["--terms", "power"], "only with --from-weights")]:
+        r = runner.invoke(app, ["synth", "--subjects", "1", "--out", str(tmp_path / "x"), *args])
+        assert r.exit_code == 2, r.output
+        lines = [line for line in r.output.splitlines() if line.strip()]
+        assert len(lines) == 1 and lines[0].startswith("error: --") and match in lines[0], r.output
+    assert not (tmp_path / "x").exists()

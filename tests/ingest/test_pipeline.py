@@ -132,7 +132,9 @@ FILTER_BIAS_SEEDS = range(8)
 @pytest.mark.parametrize("seed", FILTER_BIAS_SEEDS)
 def test_paper_filter_bias_without_noise(tmp_path, seed):
     e = compare((tmp_path, synth_cohort(tmp_path, subjects=1, seed=seed, trials=1, noise=False)), IngestConfig())
-    assert e["com_mm"] <= 2.0
+    # measured ≤ 2.10 mm over FILTER_BIAS_SEEDS (seed 7) since the cohort's COM excursions were
+    # calibrated to the paper's Table 3 spread (larger AP/ML excursions, more smoothing bias)
+    assert e["com_mm"] <= 2.3, e
     assert e["angle_rmse_deg"] < 0.1
     assert e["tau_rms_rel"] <= 0.05, e
     # the 0.5 s filter widens the ~0.65 s reach and flattens its accelerations (documented limits)
