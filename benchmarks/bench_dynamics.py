@@ -5,23 +5,11 @@ Aim ≤ 1.5×, acceptance ≤ 2×.
 """
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pinocchio as pin
+from _timing import interleaved
 
 import reachlab as rl
-
-
-def interleaved(fns, repeats=25):
-    """Time several functions alternately (so machine noise hits them alike): (best, median) each."""
-    times = [[] for _ in fns]
-    for _ in range(repeats):
-        for k, fn in enumerate(fns):
-            t0 = time.perf_counter()
-            fn()
-            times[k].append(time.perf_counter() - t0)
-    return [(min(t), float(np.median(t))) for t in times]
 
 
 def main(T: int = 600):

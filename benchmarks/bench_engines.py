@@ -7,25 +7,13 @@ off: the rigid-body part, the same quantity as the bare RNEA loop).  Prints the 
 """
 from __future__ import annotations
 
-import time
-
 import mujoco
 import numpy as np
 import pinocchio as pin
+from _timing import interleaved
 
 import reachlab as rl
 from reachlab.body.export import export_coordinates, to_mjcf
-
-
-def interleaved(fns, repeats=50):
-    """Time several functions alternately (so machine noise hits them alike): (best, median) each."""
-    times = [[] for _ in fns]
-    for _ in range(repeats):
-        for k, fn in enumerate(fns):
-            t0 = time.perf_counter()
-            fn()
-            times[k].append(time.perf_counter() - t0)
-    return [(min(t), float(np.median(t))) for t in times]
 
 
 def main(n: int = 50):
@@ -58,7 +46,7 @@ def main(n: int = 50):
     ref = reachlab_id()
     rel = np.linalg.norm(mujoco_inverse() - ref[:, idx], axis=1) / np.linalg.norm(ref, axis=1)
     rel_rnea = np.linalg.norm(pinocchio_rnea() - ref, axis=1) / np.linalg.norm(ref, axis=1)
-    timings = interleaved([reachlab_id, pinocchio_rnea, mujoco_inverse])
+    timings = interleaved([reachlab_id, pinocchio_rnea, mujoco_inverse], repeats=50)
     print(f"{n} random states, 36 DoF, pinocchio {pin.__version__}, mujoco {mujoco.__version__}")
     for label, (best, med) in zip(("rl.inverse_dynamics (RNEA + COM, landmarks)", "bare pinocchio.rnea loop",
                                    "mujoco.mj_inverse loop (exported MJCF)"), timings):

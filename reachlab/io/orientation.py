@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from reachlab.errors import InputShapeError, ParameterError
-from reachlab.rotations import rot_x, rot_y, rot_z
+from reachlab.rotations import quaternion_to_matrix, rot_x, rot_y, rot_z
 
 TAIT_BRYAN = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 PROPER_EULER = ("XYX", "XZX", "YXY", "YZY", "ZXZ", "ZYZ")
@@ -78,12 +78,7 @@ def quaternion_matrices(quat, order: str = "wxyz") -> np.ndarray:
     n = np.linalg.norm(q, axis=1)
     if (n == 0).any():
         raise InputShapeError(f"quaternions: expected non-zero length, got 0 at sample {int(np.argmin(n))}")
-    w, x, y, z = (q / n[:, None]).T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], axis=-1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], axis=-1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], axis=-1),
-    ], axis=-2)
+    return quaternion_to_matrix(q)
 
 
 def matrix_deviation(cells) -> np.ndarray:
