@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 
-from reachlab.vocabulary import TARGETS
 from reachlab.study.sweep import run_sweep, sweep_specs
 from reachlab.synth.cohort import draw_subjects
+from reachlab.vocabulary import TARGETS
 
 
 def timed(label, specs, **kw):
