@@ -23,13 +23,14 @@ ALLOWED = {
     "ingest": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "trajectory"},
     "simulation": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory"},
     "synth": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "simulation"},
+    "inverse": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory", "ingest", "simulation"},
     "stats": FOUNDATION | {"io", "signals", "ingest"},
     "figures": FOUNDATION | {"io", "body", "signals", "trajectory", "stats"},
     "report": FOUNDATION | {"io", "body", "stats", "figures"},
     "study": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "trajectory", "ingest", "simulation",
-                           "synth", "stats", "figures", "report"},
+                           "synth", "stats", "figures", "report", "inverse"},
     "cli": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory", "ingest", "simulation", "synth", "stats",
-                         "figures", "report", "study"},
+                         "figures", "report", "study", "inverse"},
     "data": set(),
     "__main__": {"cli"},   # python -m reachlab
 }

@@ -140,7 +140,7 @@ def _target(body, target, settings, duration_s):
 
 
 def simulate(body, target="high", cost="power+com", *, settings: SimulationSettings | None = None,
-             initial_posture=None, start: int = 0, duration_s: float | None = None,
+             initial_posture=None, start: int = 0, duration_s: float | None = None, x0=None,
              **overrides) -> SimulationResult:
     """Simulate a reach of ``body`` to ``target`` minimising ``cost``.
 
@@ -156,6 +156,8 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
         ``damping="marquardt"`` …), overriding it.
     initial_posture : (36,) rad (default: neutral, zeros).
     start : 0 = the paper's start; k ≥ 1 a seeded perturbation of it (see module docstring).
+    x0 : (n_params,) parameters to start the optimiser from instead (a warm start, e.g. the
+        solution at nearby weights), projected onto the ranges; ``start`` is then only recorded.
 
     Units
     -----
@@ -183,7 +185,8 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     problem = Problem.create(body, ctrl, pos, terms, [lam[t.name] for t in terms],
                              gauss_legendre(duration, settings.n_nodes))
     projector = RangeProjector(ctrl, body.lower, body.upper, uniform(duration, settings.dt_s).t)
-    x0 = start_parameters(ctrl, projector, settings, int(start))
+    x0 = start_parameters(ctrl, projector, settings, int(start)) if x0 is None else projector.project(
+        check_finite_array("x0", x0, shape=(ctrl.n_params,)))
     solve = _solve_constrained if settings.formulation == "constrained" and terms else _solve_lm
     # The solver's matrices are small (~10³ × 72): multi-threaded BLAS only adds synchronisation
     # (measured 6× slower on 2 cores), so the solve runs on one BLAS thread.

@@ -1,0 +1,225 @@
+"""Fitting the weights of a cost mix to a subject's reach (inverse optimal control).
+
+Find w on the simplex (w ≥ 0, Σw = 1) over ``terms`` minimising D(x*(w)) — the
+:mod:`~reachlab.inverse.discrepancy` between the constrained simulation with those weights
+(:mod:`~reachlab.inverse.implicit`) and the reference, summed over references when several are
+fitted jointly (leave-one-target-out).  Each term is normalised by its value Jₖ⁰ at the min
+Error solution of that body, target, start posture and duration (computed once per fit).
+
+Outer searches
+--------------
+``"simplex"`` (derivative-free baseline): the simplex grid of step ``grid_step`` (vertices and
+edges included, so weights exactly 0 are tried), then Nelder–Mead from the best grid point in
+the coordinates v ∈ ℝᴷ⁻¹, w = Π(v, 1 − Σv) with Π the Euclidean projection onto the simplex
+(edges and vertices stay reachable), within ``max_inner_solves``.
+
+``"hypergradient"``: SLSQP on w with bounds [0, 1] and Σw = 1, with the exact gradient
+dD/dw through the inner problem's KKT conditions (:meth:`InnerProblem.hypergradient`), inner
+solves warm-started from the previous solution.
+
+Units
+-----
+Weights dimensionless; D as :mod:`reachlab.inverse.discrepancy`.
+"""
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from itertools import product
+
+import numpy as np
+from scipy.optimize import minimize
+
+from reachlab.errors import ParameterError
+from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights
+from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.reference import Reference
+from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.settings import SimulationSettings
+
+METHODS = ("hypergradient", "simplex")
+
+
+@dataclass(frozen=True, eq=False)
+class WeightFit:
+    """The fitted mix.
+
+    Attributes
+    ----------
+    terms : the terms fitted.
+    weights : ``{term: w}`` on the simplex.
+    discrepancy : D at the fitted weights (summed over the references).
+    components : per reference ``target`` the RMSEs ``{"angles_rad", "hand_m", "com_m"}``.
+    n_inner_solves : inner (constrained) simulations run.
+    converged : the outer search met its tolerance and the final inner solves converged.
+    method, message : how it was found.
+    seconds : wall time of the fit.
+    simulations : the :class:`~reachlab.simulation.outcome.SimulationResult` at the fitted weights,
+        one per reference.
+
+    Units
+    -----
+    D dimensionless; RMSEs in rad and m; seconds s.
+    """
+
+    terms: tuple
+    weights: dict
+    discrepancy: float
+    components: dict
+    n_inner_solves: int
+    converged: bool
+    method: str
+    message: str
+    seconds: float = 0.0
+    simulations: tuple = field(default=(), repr=False)
+
+    @property
+    def simulation(self):
+        """The simulation at the fitted weights (the first reference's)."""
+        return self.simulations[0]
+
+
+def check_terms(terms) -> tuple[str, ...]:
+    """``terms`` as a tuple of ≥ 2 distinct resolvable term names; a one-line ParameterError otherwise."""
+    if isinstance(terms, str):
+        terms = [t.strip() for t in terms.split(",") if t.strip()]
+    terms = tuple(str(t) for t in terms)
+    for t in terms:
+        resolve_cost(t)  # unknown → ParameterError naming it
+        if t == "error":
+            raise ParameterError("terms: 'error' is the constraint, not a cost term to weight")
+    if len(set(terms)) != len(terms):
+        raise ParameterError(f"terms: expected distinct terms, got {list(terms)}")
+    if len(terms) < 2:
+        raise ParameterError(f"terms: nothing to fit with a single term {list(terms)}: give at least two")
+    return terms
+
+
+def project_simplex(v) -> np.ndarray:
+    """Euclidean projection of ``v`` onto the probability simplex (Duchi et al. 2008)."""
+    v = np.asarray(v, dtype=float)
+    u = np.sort(v)[::-1]
+    css = np.cumsum(u) - 1.0
+    k = np.flatnonzero(u - css / np.arange(1, v.size + 1) > 0)[-1]
+    return np.maximum(v - css[k] / (k + 1.0), 0.0)
+
+
+def simplex_grid(k: int, step: float) -> np.ndarray:
+    """All points of the simplex in ℝᵏ with coordinates multiples of ``step`` (1/step an integer)."""
+    n = int(round(1.0 / step))
+    if n < 1 or abs(n * step - 1.0) > 1e-9:
+        raise ParameterError(f"grid_step: expected 1/n for an integer n ≥ 1, got {step!r}")
+    pts = [c for c in product(range(n + 1), repeat=k - 1) if sum(c) <= n]
+    return np.array([[*c, n - sum(c)] for c in pts], dtype=float) / n
+
+
+class _Objective:
+    """D(w) summed over references, with warm starts and a count of inner solves."""
+
+    def __init__(self, body, refs, terms, settings, weights):
+        self.terms, self.n_solves, self.best = terms, 0, (np.inf, None, None)
+        self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
+                                   duration_s=r.duration_s) for r in refs]
+        self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
+        self.warm = [None] * len(refs)
+        self.cache: dict = {}
+
+    def __call__(self, w, *, gradient: bool = False):
+        w = project_simplex(w)
+        key = (tuple(np.round(w, 12)), gradient)
+        if key in self.cache:
+            return self.cache[key]
+        total, grad, sols, parts = 0.0, np.zeros(w.size), [], []
+        for i, (ip, model) in enumerate(zip(self.inner, self.models)):
+            sol = ip.solve(dict(zip(self.terms, w)), x0=self.warm[i], polish=False)
+            self.n_solves += 1
+            self.warm[i] = sol.x
+            d, g = model(sol.x, gradient=gradient)
+            total += d.value
+            if gradient:
+                grad += ip.hypergradient(sol, g)
+            sols.append(sol)
+            parts.append(d)
+        if total < self.best[0]:
+            self.best = (total, w, (sols, parts))
+        self.cache[key] = (total, grad if gradient else None, sols, parts)
+        return self.cache[key]
+
+
+def _simplex_search(obj: _Objective, k: int, *, grid_step: float, max_solves: int):
+    for w in simplex_grid(k, grid_step):
+        obj(w)
+    _, w0, _ = obj.best
+    per = len(obj.inner)
+    budget = max(max_solves // per - len(obj.cache), 1)
+    res = minimize(lambda v: obj(np.append(v, 1.0 - v.sum()))[0], w0[:-1], method="Nelder-Mead",
+                   options={"maxfev": budget, "xatol": 1e-3, "fatol": 1e-6,
+                            "initial_simplex": _initial_simplex(w0[:-1], grid_step / 2)})
+    return res.nfev < budget or res.success, str(res.message)
+
+
+def _initial_simplex(v0, size):
+    pts = [v0] + [v0 + size * np.eye(v0.size)[i] * (-1 if v0[i] + size > 1 else 1) for i in range(v0.size)]
+    return np.array(pts)
+
+
+def _hypergradient_search(obj: _Objective, k: int, *, max_solves: int, w0=None):
+    per = len(obj.inner)
+    w0 = np.full(k, 1.0 / k) if w0 is None else np.asarray(w0, dtype=float)
+    res = minimize(lambda w: obj(w, gradient=True)[0], w0, jac=lambda w: obj(w, gradient=True)[1], method="SLSQP",
+                   bounds=[(0.0, 1.0)] * k, constraints=[{"type": "eq", "fun": lambda w: w.sum() - 1.0,
+                                                         "jac": lambda w: np.ones_like(w)}],
+                   options={"maxiter": max(max_solves // per, 1), "ftol": 1e-8})
+    return bool(res.success), str(res.message)
+
+
+def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
+                weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
+                max_inner_solves: int = 60, grid_step: float = 0.25, w0=None) -> WeightFit:
+    """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
+
+    Parameters
+    ----------
+    body : the subject's :class:`~reachlab.body.Body`.
+    reference : a :class:`~reachlab.inverse.reference.Reference`, or a sequence of them (fitted
+        jointly: D summed).
+    terms : ≥ 2 cost-term names (``"power,com,jerk"`` or a list).
+    settings : simulation settings (formulation forced to constrained).
+    weights : the discrepancy's :class:`DiscrepancyWeights`.
+    method : ``"hypergradient"`` or ``"simplex"`` (module docstring).
+    max_inner_solves : bound on inner simulations (over all references).
+    grid_step : the simplex grid of the ``"simplex"`` method.
+    w0 : start of the hypergradient search (default: equal weights).
+
+    Raises
+    ------
+    ParameterError
+        An unknown term, fewer than two terms, an unknown method, or no reference.
+
+    Units
+    -----
+    As :class:`WeightFit`.
+    """
+    t_start = time.perf_counter()
+    terms = check_terms(terms)
+    if method not in METHODS:
+        raise ParameterError(f"method: expected one of {METHODS}, got {method!r}")
+    refs = (reference,) if isinstance(reference, Reference) else tuple(reference) if isinstance(
+        reference, Sequence) else ()
+    if not refs or not all(isinstance(r, Reference) for r in refs):
+        raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
+    settings = settings or SimulationSettings()
+    obj = _Objective(body, refs, terms, settings, weights)
+    if method == "simplex":
+        ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
+    else:
+        ok, msg = _hypergradient_search(obj, len(terms), max_solves=max_inner_solves, w0=w0)
+    total, w, (sols, parts) = obj.best
+    sims = tuple(ip.result(s) for ip, s in zip(obj.inner, sols))
+    converged = ok and all(s.converged for s in sims)
+    return WeightFit(terms=terms, weights=dict(zip(terms, w.tolist())), discrepancy=float(total),
+                     components={r.target: p.components() for r, p in zip(refs, parts)},
+                     n_inner_solves=obj.n_solves, converged=converged, method=method,
+                     message=f"{method}: {msg}; {obj.n_solves} inner solves", seconds=time.perf_counter() - t_start,
+                     simulations=sims)

@@ -1,0 +1,389 @@
+"""The inner problem of a fit and its derivative with respect to the weights (implicit differentiation).
+
+For weights w on the simplex the inner problem is the constrained simulation of
+:func:`reachlab.simulation.weighted.simulate_weighted`:
+
+    x*(w) = argmin f(x; w) = Σₖ wₖ fₖ(x),  fₖ = Jₖ(x)/Jₖ⁰,
+            s.t. h(x) = ‖e_f(x)‖² − tol² ≤ 0 and the joint ranges lower ≤ G x ≤ upper,
+
+solved by SLSQP (:func:`reachlab.simulation.constrained.solve_constrained`, warm-started), then
+*polished*: on the active set 𝒜 (the error bound when ‖e_f‖ = tol, and the range rows at their
+bound with a positive multiplier) Newton-type iterations on the KKT equations
+
+    ∇f(x; w) + A(x)ᵀλ = 0,   g_𝒜(x) = 0
+
+with the Gauss-Newton Hessian of the Lagrangian (2SᵀS + 2ν EᵀE) as the iteration matrix
+(a chord method: linear convergence to the exact KKT point, ~1e-12 in a few dozen cheap steps).
+
+The hypergradient of an outer objective D(x*(w)) follows from differentiating those equations:
+[H Aᵀ; A 0][dx/dwₖ; dλ/dwₖ] = [−∇fₖ; 0] (∂(∇ₓf)/∂wₖ = ∇fₖ = ∇Jₖ/Jₖ⁰), so with the adjoint
+[H Aᵀ; A 0][p; ·] = [∇ₓD; 0],  dD/dwₖ = −pᵀ∇fₖ.  H is the exact Hessian of the Lagrangian
+∇²f + ν∇²h (the range rows are linear), by forward differences of the analytic gradients
+(step 1e-6 per parameter, relative error ~1e-7; symmetrised).  f is homogeneous of degree 1
+in w, so x* depends only on the direction of w and Σₖ wₖ dD/dwₖ = 0 (a check).
+
+Units
+-----
+x rad (the controller's parameters); fₖ dimensionless; e_f m; multipliers in f's unit per
+constraint unit.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.linalg import qr
+from scipy.optimize import nnls
+from threadpoolctl import threadpool_limits
+
+from reachlab.body.targets import target_position
+from reachlab.errors import ParameterError
+from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
+from reachlab.simulation.constraints import RangeProjector
+from reachlab.simulation.controller import PolynomialController
+from reachlab.simulation.evaluate import Evaluation
+from reachlab.simulation.kkt import LinearRows
+from reachlab.simulation.outcome import SolverOutcome, final_trajectory
+from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.problem import Problem, constrained_callables, hand_error, range_rows, term_rows
+from reachlab.simulation.quadrature import gauss_legendre, uniform
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.weighted import ZERO_WEIGHT, check_weights, term_normalisers
+
+#: range rows within this of their bound (rad) are candidates for the active set
+ACTIVE_TOL_RAD = 1e-7
+#: largest range violation a polished point may have (rad): the reporting threshold of a converged run
+POLISH_FEAS_TOL_RAD = 1e-9
+#: forward-difference step of the Hessian, per unit of max(1, |xᵢ|)
+HESSIAN_STEP = 1e-6
+
+
+@dataclass(frozen=True, eq=False)
+class InnerSolution:
+    """x*(w) with its active set and multipliers.
+
+    Attributes
+    ----------
+    weights : the weights solved for.
+    x : (n,) parameters (polished when ``polished``).
+    grads : (K, n) ∇fₖ at x, one row per term (order of the problem's terms).
+    values : (K,) fₖ at x.
+    active : (m, n) gradients of the active constraints (error bound first if active).
+    bounds : (m,) the range rows' bound b in ``active @ x ≤ b`` (0 for the error bound's row).
+    row_ids : (m,) which constraint each active row is: 0 the error bound, r + 1 the upper side of
+        range row r, −(r + 1) its lower side.
+    multipliers : (m,) λ ≥ 0 of those constraints.
+    error_active : the error bound is in the active set.
+    kkt_residual : ‖∇f + Aᵀλ‖ / max(‖∇f‖, 1) at x.
+    converged, iterations, n_evals, message : of the SLSQP solve.
+    polished : the KKT polish was accepted.
+    hessian : (n, n) Hessian of the Lagrangian used by the polish (None without it).
+
+    Units
+    -----
+    See the module docstring.
+    """
+
+    weights: dict
+    x: np.ndarray = field(repr=False)
+    grads: np.ndarray = field(repr=False)
+    values: np.ndarray = field(repr=False)
+    active: np.ndarray = field(repr=False)
+    bounds: np.ndarray = field(repr=False)
+    multipliers: np.ndarray = field(repr=False)
+    error_active: bool
+    kkt_residual: float
+    converged: bool
+    iterations: int
+    n_evals: int
+    message: str = field(repr=False)
+    polished: bool = False
+    hessian: np.ndarray | None = field(default=None, repr=False)
+    row_ids: np.ndarray | None = field(default=None, repr=False)
+
+
+class InnerProblem:
+    """The inner problem for one body, target, start posture and duration (see the module docstring).
+
+    Parameters
+    ----------
+    body : :class:`~reachlab.body.Body`.
+    target : a target name or a (3,) position (m).
+    terms : the cost-term names (≥ 1; each resolvable by :func:`~reachlab.simulation.plugins.resolve_cost`).
+    settings : :class:`~reachlab.simulation.settings.SimulationSettings` (the formulation is
+        forced to ``constrained``).
+    q0 : (36,) start posture (rad); duration_s : movement time (s).
+    normalisers : Jₖ⁰ per term (default: :func:`~reachlab.simulation.weighted.term_normalisers`).
+
+    Units
+    -----
+    rad, s, m.
+    """
+
+    def __init__(self, body, target, terms, /, *, settings: SimulationSettings | None = None, q0=None,
+                 duration_s: float, normalisers=None):
+        settings = settings or SimulationSettings()
+        self.body, self.target, self.settings = body, target, settings
+        self.terms = tuple(str(t) for t in terms)
+        self.q0 = np.zeros(body.n_dof) if q0 is None else np.asarray(q0, dtype=float)
+        self.normalisers = dict(normalisers) if normalisers is not None else term_normalisers(
+            body, target, self.terms, settings=settings, initial_posture=self.q0, duration_s=duration_s)
+        self.name = target if isinstance(target, str) else "custom"
+        self.position = (target_position(body, target, plane=settings.target_plane) if isinstance(target, str)
+                         else np.asarray(target, dtype=float))
+        self.ctrl = PolynomialController(float(duration_s), self.q0, settings.order)
+        self.objs = {t.name: t for t in self._objects()}
+        self.grid = gauss_legendre(self.ctrl.duration_s, settings.n_nodes)
+        self.base = self._problem({t: 1.0 for t in self.terms})
+        self.projector = RangeProjector(self.ctrl, body.lower, body.upper, uniform(self.ctrl.duration_s,
+                                                                                   settings.dt_s).t)
+        self.rows = LinearRows.create(range_rows(self.projector), self.ctrl.n_params)
+        self.options = ConstrainedOptions(error_tol_m=settings.error_tol_m, max_iter=settings.max_iter,
+                                          kkt_tol=settings.kkt_tol)
+
+    def _objects(self):
+        out = []
+        for t in self.terms:
+            objs = resolve_cost(t)[1]
+            if len(objs) != 1:
+                raise ParameterError(f"terms: expected single cost terms, got {t!r} ({len(objs)} terms)")
+            out.extend(objs)
+        return out
+
+    def _problem(self, weights: dict, grid=None):
+        kept = [t for t in self.terms if weights.get(t, 0.0) > ZERO_WEIGHT]
+        lam = [weights[t] / float(self.normalisers[t]) for t in kept]
+        return Problem.create(self.body, self.ctrl, self.position, [self.objs[t] for t in kept], lam,
+                              grid or self.grid)
+
+    # --- values and gradients ----------------------------------------------------------------
+    def term_gradients(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """(fₖ (K,), ∇fₖ (K, n)) at x, fₖ = Jₖ/Jₖ⁰ on the optimiser's Gauss nodes."""
+        p = self.base
+        ev, ev_f = Evaluation(p, x, p.grid), Evaluation(p, x, p.final_grid)
+        rows, jacs, _ = term_rows(p, ev, ev_f, jacobian=True)
+        values = np.array([float(r @ r) for r in rows])
+        grads = np.array([2.0 * (S.T @ r) for r, S in zip(rows, jacs)])
+        return values, grads
+
+    def _lagrangian_gradient(self, w, x, nu):
+        _, grads = self.term_gradients(x)
+        e, E = hand_error(self.base, x, jacobian=True)
+        return w @ grads + nu * 2.0 * (E.T @ e)
+
+    def hessian(self, w: np.ndarray, x, nu: float) -> np.ndarray:
+        """Exact Hessian of the Lagrangian f + ν h by forward differences of its analytic gradient (n, n)."""
+        g0 = self._lagrangian_gradient(w, x, nu)
+        H = np.empty((x.size, x.size))
+        for i in range(x.size):
+            step = HESSIAN_STEP * max(1.0, abs(x[i]))
+            xp = x.copy()
+            xp[i] += step
+            H[:, i] = (self._lagrangian_gradient(w, xp, nu) - g0) / step
+        return 0.5 * (H + H.T)
+
+    # --- the solve ----------------------------------------------------------------------------
+    def wvec(self, weights) -> np.ndarray:
+        w = check_weights(weights)
+        unknown = sorted(set(w) - set(self.terms))
+        if unknown:
+            raise ParameterError(f"weights: terms {unknown} are not among the fitted terms {list(self.terms)}")
+        return np.array([w.get(t, 0.0) for t in self.terms])
+
+    def solve(self, weights, *, x0=None, polish: bool = True) -> InnerSolution:
+        """x*(w) by SLSQP from ``x0`` (default the paper's start), then the KKT polish."""
+        w = self.wvec(weights)
+        problem = self._problem(dict(zip(self.terms, w)))
+        objective, error, _ = constrained_callables(problem, self.projector)
+        start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
+        with threadpool_limits(limits=1, user_api="blas"):
+            res = solve_constrained(objective, error, self.rows, start, options=self.options)
+            if not res.converged and x0 is not None:  # a warm start that went astray: the paper's start
+                cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(),
+                                         options=self.options)
+                res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
+            sol = self._kkt_point(w, res.x, res)
+            if polish:
+                sol = self._polish(w, sol)
+        return sol
+
+    def _active(self, w, x, grads):
+        """Active constraints with a positive multiplier, independent: (A (m, n), bounds b, multipliers λ, error bound in)."""
+        e, E = hand_error(self.base, x, jacobian=True)
+        tol = self.options.error_tol_m
+        cols, b, err = [], [], bool(np.linalg.norm(e) >= tol * (1.0 - 1e-6))
+        if err:
+            cols.append(2.0 * (E.T @ e))
+            b.append(0.0)
+        ids = [0] * len(cols)
+        s_lo, s_hi = self.rows.slacks(x)
+        hi, lo = np.flatnonzero(s_hi <= ACTIVE_TOL_RAD), np.flatnonzero(s_lo <= ACTIVE_TOL_RAD)
+        cols.extend(self.rows.G[hi])
+        cols.extend(-self.rows.G[lo])
+        b.extend(self.rows.upper[hi])
+        b.extend(-self.rows.lower[lo])
+        ids = np.array(ids + list(hi + 1) + list(-(lo + 1)), dtype=int)
+        g = w @ grads
+        A, b = np.array(cols).reshape(-1, x.size), np.array(b, dtype=float)
+        if not A.shape[0]:
+            return A, b, np.zeros(0), False, ids
+        norms = np.linalg.norm(A, axis=1)
+        mu = nnls((A / norms[:, None]).T, -g, maxiter=50 * A.shape[0])[0] / norms
+        keep = mu > 1e-12 * max(float(mu.max()), 1e-300)
+        if err and not keep[0]:
+            err = False
+        first = np.zeros(keep.size, dtype=bool)
+        first[0] = err
+        ranges = np.flatnonzero(keep & ~first)
+        if ranges.size:
+            # a joint held at its bound makes its rows at many samples active and linearly dependent
+            # (2 parameters per DoF): keep an independent subset spanning the same rows (pivoted QR)
+            _, R, piv = qr(A[ranges].T, mode="economic", pivoting=True)
+            d = np.abs(np.diag(R))
+            ranges = np.sort(ranges[piv[:int(np.count_nonzero(d > 1e-10 * d[0]))]])
+        idx = np.concatenate([[0] if err else [], ranges]).astype(int)
+        A, b = A[idx], b[idx]
+        lam = np.linalg.lstsq(A.T, -g, rcond=None)[0]
+        return A, b, lam, err, ids[idx]
+
+    def _kkt_point(self, w, x, res, polished: bool = False) -> InnerSolution:
+        values, grads = self.term_gradients(x)
+        A, b, lam, err, ids = self._active(w, x, grads)
+        g = w @ grads
+        resid = float(np.linalg.norm(g + A.T @ lam)) / max(float(np.linalg.norm(g)), 1.0)
+        return InnerSolution(dict(zip(self.terms, w.tolist())), x, grads, values, A, b, lam, err, resid,
+                             bool(res.converged), int(res.iterations), int(res.n_evals), str(res.message),
+                             polished, row_ids=ids)
+
+    def _polish(self, w, sol: InnerSolution, *, max_iter: int = 6, rounds: int = 10,
+                tol: float = 1e-12) -> InnerSolution:
+        """Newton iterations (exact Hessian, kept fixed) on the active-set KKT equations.
+
+        A step is taken only while it lowers the KKT residual.  Range rows the iterate violates
+        (beyond 1e-12 rad) join the active set and the iterations restart (``rounds`` times); the
+        result is rejected if it still violates a row or the error bound, or if its KKT residual
+        is not below the solver's.  The Hessian is kept in the solution for :meth:`hypergradient`.
+        """
+        nu = sol.multipliers[0] if sol.error_active else 0.0
+        H = self.hessian(w, sol.x, nu)
+        A, b, lam, x = sol.active.copy(), sol.bounds.copy(), sol.multipliers.copy(), sol.x.copy()
+        ids = list(sol.row_ids)
+        for _ in range(rounds):
+            x, lam = self._newton(w, H, A, b, lam, x, sol.error_active, max_iter=max_iter, tol=tol)
+            hi, lo = self._worst_violations(x)
+            if not (hi.size or lo.size):
+                break
+            A, b, lam = list(A), list(b), list(lam)
+            for sign, rows in ((1, hi), (-1, lo)):
+                for r in rows:  # the touching sample moved: replace that joint's row on that side, else add
+                    same = [k for k, i in enumerate(ids) if i * sign > 0 and (abs(i) - 1) % self.rows.n_series
+                            == r % self.rows.n_series]
+                    row, bound = sign * self.rows.G[r], (self.rows.upper[r] if sign > 0 else -self.rows.lower[r])
+                    if same:
+                        A[same[0]], b[same[0]], ids[same[0]] = row, bound, sign * (r + 1)
+                    else:
+                        A.append(row), b.append(bound), lam.append(0.0), ids.append(sign * (r + 1))
+            A, b, lam = np.array(A), np.array(b), np.array(lam)
+        ok = (self.rows.violation(x) <= POLISH_FEAS_TOL_RAD
+              and float(np.linalg.norm(hand_error(self.base, x)[0])) <= self.options.error_tol_m * (1 + 1e-9))
+        out = self._kkt_point(w, x, _Res(sol), polished=True) if ok else sol
+        out = out if out.kkt_residual < sol.kkt_residual else sol
+        return dataclasses.replace(out, hessian=H)
+
+    def _worst_violations(self, x):
+        """Per joint and side, the most violated range row (beyond 1e-12 rad): (upper rows, lower rows).
+
+        One row per joint: a joint touching its bound does so at one sample (a tangency), and its
+        neighbours, being nearly parallel, would over-determine the two parameters of the joint.
+        """
+        out = []
+        for slack in self.rows.slacks(x)[::-1]:
+            bad = np.flatnonzero(slack < -1e-12)
+            series = bad % self.rows.n_series
+            out.append(np.array([bad[series == j][np.argmin(slack[bad[series == j]])] for j in np.unique(series)],
+                                dtype=int))
+        return out[0], out[1]
+
+    def _newton(self, w, H, A, b, lam, x, error_active: bool, *, max_iter: int, tol: float):
+        """Chord-Newton steps on ∇f + Aᵀλ = 0, A x = b (row 0 the error bound h(x) = 0 if active)."""
+        A = A.copy()
+
+        def kkt(x, lam):
+            _, grads = self.term_gradients(x)
+            c = A @ x - b
+            if error_active:
+                e, E = hand_error(self.base, x, jacobian=True)
+                A[0] = 2.0 * (E.T @ e)
+                c[0] = float(e @ e) - self.options.error_tol_m ** 2
+            r = np.concatenate([w @ grads + A.T @ lam, c])
+            stationarity = float(np.linalg.norm(r[:x.size])) / max(float(np.linalg.norm(w @ grads)), 1.0)
+            scale = np.ones(c.size)  # rad for the range rows, the error bound relative to tol²
+            if error_active:
+                scale[0] = 1.0 / self.options.error_tol_m ** 2
+            return r, stationarity + (float(np.max(np.abs(c * scale))) if c.size else 0.0)
+
+        r, res = kkt(x, lam)
+        zero = np.zeros((A.shape[0], A.shape[0]))
+        for _ in range(max_iter):
+            if res <= tol:
+                break
+            step = np.linalg.lstsq(np.block([[H, A.T], [A, zero]]), -r, rcond=None)[0]
+            xn, ln = x + step[:x.size], lam + step[x.size:]
+            rn, resn = kkt(xn, ln)
+            if not resn < res:
+                break
+            x, lam, r, res = xn, ln, rn, resn
+        return x, lam
+
+    # --- derivatives ----------------------------------------------------------------------------
+    def hypergradient(self, sol: InnerSolution, grad_x: np.ndarray) -> np.ndarray:
+        """dD/dw (K,) of an outer objective with gradient ``grad_x`` = ∂D/∂x at ``sol.x`` (module docstring)."""
+        w = np.array([sol.weights[t] for t in self.terms])
+        nu = float(sol.multipliers[0]) if sol.error_active else 0.0
+        H = self.hessian(w, sol.x, nu) if sol.hessian is None else sol.hessian
+        m, n = sol.active.shape[0], sol.x.size
+        K = np.block([[H, sol.active.T], [sol.active, np.zeros((m, m))]])
+        p = np.linalg.solve(K, np.concatenate([grad_x, np.zeros(m)]))[:n]
+        return -(sol.grads @ p)
+
+    def result(self, sol: InnerSolution, *, t_cpu: float | None = None):
+        """The :class:`~reachlab.simulation.outcome.SimulationResult` of ``sol`` (1 ms trajectory and metrics)."""
+        t_cpu = time.process_time() if t_cpu is None else t_cpu
+        weights = {t: v for t, v in sol.weights.items() if v > ZERO_WEIGHT}
+        lam = {t: v / float(self.normalisers[t]) for t, v in weights.items()}
+        problem = self._problem(sol.weights)
+        settings = _constrained(self.settings, lam)
+        stop = "kkt_tolerance" if sol.converged else "stalled"
+        outcome = SolverOutcome(sol.x, sol.iterations, sol.n_evals, stop, sol.message,
+                                kkt_residual=sol.kkt_residual, error_bound_active=sol.error_active)
+        return final_trajectory(problem, self.projector, outcome, target=self.name, cost="+".join(weights),
+                                settings=settings, lambda0=lam, start=0, t_cpu=t_cpu)
+
+
+def _constrained(settings: SimulationSettings, lam: dict) -> SimulationSettings:
+    return dataclasses.replace(settings, formulation="constrained", lambda0=lam)
+
+
+@dataclass(frozen=True)
+class _Res:
+    """The solver summary of the SLSQP solve an :class:`InnerSolution` was polished from."""
+
+    sol: InnerSolution
+
+    @property
+    def converged(self):
+        return self.sol.converged
+
+    @property
+    def iterations(self):
+        return self.sol.iterations
+
+    @property
+    def n_evals(self):
+        return self.sol.n_evals
+
+    @property
+    def message(self):
+        return self.sol.message + "; KKT-polished"

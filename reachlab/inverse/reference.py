@@ -1,0 +1,175 @@
+"""The reference a fit matches: one subject's mean reach at one target, on normalised time.
+
+A :class:`Reference` holds the mean over trials of the time-normalised (onset → contact)
+joint angles, hand path and COM path, the mean onset posture (the simulation's start, as the
+paper started from measured standing posture) and the mean movement time.  It is read from a
+processed folder (:func:`reference_from_processed`, optionally a subset of trials for
+cross-validation and the bootstrap) or made from a simulation (:func:`reference_from_simulation`,
+ground truth with known weights).
+
+Units
+-----
+rad, m, s; the normalised time in % of the movement.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachlab.body.targets import check_target
+from reachlab.errors import ParameterError
+from reachlab.ingest.layout import TRIALS_FILE, load_trajectory, load_trials, reaches
+from reachlab.signals.resample import check_n_points, time_normalise
+from reachlab.trajectory.schema import columns, vector
+from reachlab.vocabulary import DOF_NAMES
+
+#: normalised-time nodes of a reference (1 % steps)
+N_POINTS = 101
+
+
+@dataclass(frozen=True, eq=False)
+class Reference:
+    """One subject's mean reach at one target, time-normalised onset → contact.
+
+    Attributes
+    ----------
+    subject, target : who and where (``target`` a target name, or ``"custom"``).
+    q_rad : (n, 36) mean joint angles, ``vocabulary.DOF_NAMES`` order.
+    hand_m, com_m : (n, 3) mean hand and whole-body COM paths.
+    q0_rad : (36,) mean onset posture (the simulations start from it).
+    duration_s : mean movement time onset → contact.
+    trial_ids : the trials averaged (empty for a reference made from a simulation).
+    target_m : (3,) target position, or None (then the body's target of that name is used).
+
+    Units
+    -----
+    rad, m, s.
+    """
+
+    subject: str
+    target: str
+    q_rad: np.ndarray = field(repr=False)
+    hand_m: np.ndarray = field(repr=False)
+    com_m: np.ndarray = field(repr=False)
+    q0_rad: np.ndarray = field(repr=False)
+    duration_s: float
+    trial_ids: tuple = ()
+    target_m: np.ndarray | None = field(default=None, repr=False)
+
+    def __post_init__(self):
+        n = np.asarray(self.q_rad).shape[0]
+        for name, shape in (("q_rad", (n, len(DOF_NAMES))), ("hand_m", (n, 3)), ("com_m", (n, 3)),
+                            ("q0_rad", (len(DOF_NAMES),))):
+            a = np.asarray(getattr(self, name), dtype=float)
+            if a.shape != shape or not np.all(np.isfinite(a)):
+                raise ParameterError(f"Reference.{name}: expected a finite array of shape {shape}, got shape "
+                                     f"{a.shape}" + ("" if a.shape != shape else " with non-finite values"))
+            object.__setattr__(self, name, a)
+        if n < 2:
+            raise ParameterError(f"Reference: expected at least 2 normalised-time nodes, got {n}")
+        if not (np.isfinite(self.duration_s) and self.duration_s > 0):
+            raise ParameterError(f"Reference.duration_s: expected a positive time in s, got {self.duration_s!r}")
+        object.__setattr__(self, "duration_s", float(self.duration_s))
+        object.__setattr__(self, "trial_ids", tuple(str(t) for t in self.trial_ids))
+
+    @property
+    def n_points(self) -> int:
+        return int(self.q_rad.shape[0])
+
+    @property
+    def pct(self) -> np.ndarray:
+        """Normalised time of the nodes, % of the movement."""
+        return np.linspace(0.0, 100.0, self.n_points)
+
+    def target_spec(self):
+        """What :func:`reachlab.simulation.simulate.simulate` takes as ``target``: the name or the position."""
+        return self.target if self.target_m is None else self.target_m
+
+
+def _normalised(df, n_points: int):
+    t = df["time_s"].to_numpy(dtype=float)
+    return [time_normalise(t, a, n_points=n_points)[1] for a in (columns(df, "q"), vector(df, "hand"),
+                                                                   vector(df, "com"))]
+
+
+def reference_from_simulation(sim, /, *, n_points: int = N_POINTS, subject: str = "", target_m=None) -> Reference:
+    """A :class:`Reference` made from one simulation (ground truth with known weights).
+
+    ``target_m``: the (3,) target position, required for a simulation to a custom target.
+
+    Raises
+    ------
+    ParameterError
+        A simulation without joint trajectories (min jerk has only a hand path), or a custom
+        target without ``target_m``.
+
+    Units
+    -----
+    As :class:`Reference`.
+    """
+    if getattr(sim, "controller", None) is None:
+        raise ParameterError(f"sim: expected a simulation with joint trajectories, got cost {sim.cost!r} "
+                             "(min jerk has only a hand path)")
+    if sim.target == "custom" and target_m is None:
+        raise ParameterError("target_m: required for a simulation to a custom target (the position, m)")
+    q, hand, com = _normalised(sim.trajectory, check_n_points(n_points))
+    return Reference(subject=str(subject), target=sim.target, q_rad=q, hand_m=hand, com_m=com,
+                     q0_rad=sim.controller.q0, duration_s=sim.controller.duration_s,
+                     target_m=None if target_m is None else np.asarray(target_m, dtype=float))
+
+
+def _rows(trials, processed_dir, subject: str, target: str):
+    ok = trials[reaches(trials)]
+    where = Path(processed_dir) / TRIALS_FILE
+    mine = ok[ok["subject"].astype(str) == subject]
+    if mine.empty:
+        known = sorted(set(ok["subject"].astype(str)))
+        raise ParameterError(f"{where}: subject {subject!r} has no ok reach trials; expected one of "
+                             f"{known[:20]}{' …' if len(known) > 20 else ''}")
+    sel = mine[mine["target"] == target]
+    if sel.empty:
+        have = sorted(set(mine["target"]))
+        raise ParameterError(f"{where}: subject {subject!r} has no processed data at target {target!r} "
+                             f"(ok reach trials at {have})")
+    return sel
+
+
+def reference_from_processed(processed_dir, subject, target: str, /, *, trial_ids=None,
+                             n_points: int = N_POINTS) -> Reference:
+    """The mean of ``subject``'s ok reach trials at ``target`` (or of ``trial_ids`` among them).
+
+    Each trial is cut onset → contact (``onset_idx``, ``contact_idx``), time-normalised onto
+    ``n_points`` nodes and averaged; q0 is the mean ``q0_*`` (onset posture) and the duration
+    the mean ``contact_s − onset_s``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown target, a subject without ok reach trials, no data at that target, or a
+        ``trial_ids`` entry that is not one of them (each naming it).
+
+    Units
+    -----
+    As :class:`Reference`.
+    """
+    target, subject, n_points = check_target(target), str(subject), check_n_points(n_points)
+    sel = _rows(load_trials(processed_dir), processed_dir, subject, target)
+    if trial_ids is not None:
+        wanted = [str(t) for t in trial_ids]
+        unknown = sorted(set(wanted) - set(sel["trial_id"].astype(str)))
+        if unknown or not wanted:
+            raise ParameterError(f"trial_ids: expected ok reach trials of subject {subject!r} at {target!r} "
+                                 f"({sorted(sel['trial_id'].astype(str))}), got {unknown or wanted}")
+        sel = sel.set_index(sel["trial_id"].astype(str)).loc[wanted].reset_index(drop=True)
+    curves = []
+    for row in sel.itertuples(index=False):
+        df = load_trajectory(processed_dir, str(row.trial_id))
+        cut = df.iloc[int(row.onset_idx): int(row.contact_idx) + 1].reset_index(drop=True)
+        curves.append(_normalised(cut, n_points))
+    q, hand, com = (np.mean([c[k] for c in curves], axis=0) for k in range(3))
+    q0 = sel[[f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)
+    duration = float((sel["contact_s"] - sel["onset_s"]).to_numpy(dtype=float).mean())
+    return Reference(subject=subject, target=target, q_rad=q, hand_m=hand, com_m=com, q0_rad=q0,
+                     duration_s=duration, trial_ids=tuple(sel["trial_id"].astype(str)))

@@ -1,0 +1,56 @@
+import dataclasses
+
+import numpy as np
+import pytest
+
+from reachlab.errors import ParameterError
+from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights, discrepancy, discrepancy_parts
+
+
+def test_a_simulation_against_itself_is_zero(truth, true_reference):
+    parts = discrepancy_parts(truth[1], true_reference)
+    assert parts.value == 0.0 and parts.components() == {"angles_rad": 0.0, "hand_m": 0.0, "com_m": 0.0}
+
+
+def test_model_agrees_with_the_resampled_trajectory(inner, truth, true_reference):
+    """D from x at the exact normalised times vs D from the 1 ms trajectory, for a shifted posture."""
+    sol, sim = truth
+    shifted = dataclass_shift(true_reference, dq=0.01)
+    model = DiscrepancyModel(inner.body, inner.ctrl, shifted)
+    d_model = model(sol.x, gradient=False)[0]
+    d_traj = discrepancy_parts(sim, shifted)
+    assert d_model.angles_rad == pytest.approx(0.01, rel=1e-3)
+    assert d_model.value == pytest.approx(d_traj.value, rel=1e-4)
+
+
+def dataclass_shift(ref, *, dq):
+    return dataclasses.replace(ref, q_rad=ref.q_rad + dq, hand_m=ref.hand_m + [0.01, 0.0, 0.0],
+                               com_m=ref.com_m + [0.0, 0.005, 0.0])
+
+
+def test_gradient_matches_central_differences(inner, truth, true_reference):
+    ref = dataclass_shift(true_reference, dq=0.02)
+    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
+    x = truth[0].x
+    _, g = model(x)
+    rng = np.random.default_rng(3)
+    for _ in range(3):
+        v = rng.normal(size=x.size)
+        h = 1e-6
+        fd = (model(x + h * v, gradient=False)[0].value - model(x - h * v, gradient=False)[0].value) / (2 * h)
+        assert g @ v == pytest.approx(fd, rel=1e-5)
+
+
+def test_weights_are_applied_linearly(truth, true_reference):
+    ref = dataclass_shift(true_reference, dq=0.01)
+    p = discrepancy_parts(truth[1], ref, weights=DiscrepancyWeights(1.0, 0.0, 0.0))
+    assert p.value == pytest.approx(p.angles_rad)
+    both = discrepancy(truth[1], ref, weights=DiscrepancyWeights(2.0, 3.0, 5.0))
+    assert both == pytest.approx(2 * p.angles_rad + 3 * p.hand_m + 5 * p.com_m)
+
+
+@pytest.mark.parametrize("kwargs", [{"angles_per_rad": -1.0}, {"hand_per_m": float("nan")},
+                                    {"angles_per_rad": 0.0, "hand_per_m": 0.0, "com_per_m": 0.0}])
+def test_bad_weights_name_the_field(kwargs):
+    with pytest.raises(ParameterError, match="DiscrepancyWeights"):
+        DiscrepancyWeights(**kwargs)

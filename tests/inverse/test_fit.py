@@ -1,0 +1,40 @@
+import numpy as np
+import pytest
+
+from reachlab.errors import ParameterError
+from reachlab.inverse.fit import check_terms, fit_weights, project_simplex, simplex_grid
+from tests.inverse.conftest import TRUE_WEIGHTS
+
+
+def test_weight_recovery_noise_free_simplex(body, true_reference):
+    """Ground truth power 0.7 / com 0.3 (middle target): L1 error on the simplex ≤ 0.05."""
+    fit = fit_weights(body, true_reference, ("power", "com"), method="simplex", max_inner_solves=14)
+    l1 = sum(abs(fit.weights[t] - TRUE_WEIGHTS[t]) for t in TRUE_WEIGHTS)
+    assert l1 <= 0.05, fit
+    assert fit.n_inner_solves <= 14 and fit.simulation.converged
+    assert fit.discrepancy < 0.01
+
+
+def test_simplex_helpers():
+    g = simplex_grid(3, 0.5)
+    assert len(g) == 6 and np.allclose(g.sum(axis=1), 1.0) and (g >= 0).all()
+    w = project_simplex([0.9, 0.4, -0.2])
+    assert w.sum() == pytest.approx(1.0) and w[2] == 0.0 and w[0] - w[1] == pytest.approx(0.5)
+    with pytest.raises(ParameterError, match="grid_step"):
+        simplex_grid(3, 0.3)
+
+
+@pytest.mark.parametrize("terms, match", [(["power", "nope"], "unknown term 'nope'"),
+                                          (["power"], "nothing to fit"), ("com", "nothing to fit"),
+                                          (["power", "power"], "distinct"), (["error", "power"], "constraint")])
+def test_bad_terms_are_one_line_errors(terms, match):
+    with pytest.raises(ParameterError, match=match) as exc:
+        check_terms(terms)
+    assert "\n" not in str(exc.value)
+
+
+def test_bad_method_and_reference(body, true_reference):
+    with pytest.raises(ParameterError, match="method"):
+        fit_weights(body, true_reference, "power,com", method="newton")
+    with pytest.raises(ParameterError, match="reference"):
+        fit_weights(body, [], "power,com")
