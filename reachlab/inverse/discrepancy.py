@@ -153,3 +153,23 @@ class DiscrepancyModel:
             if rmse > 0:
                 g += weight * np.einsum("ik,ikn->n", diff, jac) / (n * rmse)
         return parts, g
+
+    def residuals(self, x) -> list[tuple[float, np.ndarray, np.ndarray, int]]:
+        """The three blocks of D as ``(weight, r, ∂r/∂x, count)``: D = Σ weight·‖r‖/√count.
+
+        ``r`` is the flattened difference (angles (n·36,), hand and COM (n·3,)) and ``count`` the
+        number of means it is averaged over (n·36 for the angles, n nodes for the paths), so that
+        ‖r‖/√count is the block's RMSE.  The Gauss-Newton model of the outer fit linearises r.
+
+        Units
+        -----
+        r in rad (angles) and m (paths); ∂r/∂x per unit of x.
+        """
+        ev = Evaluation(self.problem, np.asarray(x, dtype=float), self.grid, jacobian=True)
+        dq, dh, dc = ev.q - self.ref.q_rad, ev.hand - self.ref.hand_m, ev.com - self.ref.com_m
+        n, nd = dq.shape
+        jq = np.einsum("ib,jk->ijbk", self.basis, np.eye(nd)).reshape(n * nd, -1)  # θ = basis·X: row (i, j)
+        w = self.weights
+        return [(w.angles_per_rad, dq.ravel(), jq, n * nd),
+                (w.hand_per_m, dh.ravel(), ev.d_hand.reshape(n * 3, -1), n),
+                (w.com_per_m, dc.ravel(), ev.d_com.reshape(n * 3, -1), n)]

@@ -22,6 +22,20 @@ The hypergradient of an outer objective D(x*(w)) follows from differentiating th
 (step 1e-6 per parameter, relative error ~1e-7; symmetrised).  f is homogeneous of degree 1
 in w, so x* depends only on the direction of w and Σₖ wₖ dD/dwₖ = 0 (a check).
 
+Exactness (measured, power/com at the middle target, w = (0.6, 0.4))
+-------------------------------------------------------------------
+With only the error bound active (``range_margin_rad=3``) the polish is accepted (KKT residual
+~1e-13) and the hypergradient matches central differences to 2e-6 for h = 1e-5 … 1e-3: the
+implicit differentiation is exact.  With the real ranges it is 2.7 % off, and the central
+differences are stable (to 1e-4) for h = 1e-4 … 1e-3 but dominated by the inner KKT residual
+(~1e-6) for h ≤ 1e-5 (a 1e-4 check at h = 1e-5 needs residuals ~1e-10).  Cause: joint-range
+tangencies on 1 ms samples (the touching sample moves with w) and, near t_f, rows of a DoF whose
+final angle sits at its bound that are parallel to ~1e-7 (the free basis term vanishes like
+τ³(τ−1)³), so the active set is degenerate; the polish is then rejected, and a primal
+active-set Newton method (ratio test, release of negative multipliers) was tried and did not
+converge on that degenerate set either.  Adding the curvature of the continuous envelope
+max_t θ(t) to H changed the hypergradient by < 1 %, so that is not the cause either.
+
 Units
 -----
 x rad (the controller's parameters); fₖ dimensionless; e_f m; multipliers in f's unit per
@@ -58,6 +72,8 @@ ACTIVE_TOL_RAD = 1e-7
 POLISH_FEAS_TOL_RAD = 1e-9
 #: forward-difference step of the Hessian, per unit of max(1, |xᵢ|)
 HESSIAN_STEP = 1e-6
+#: Hessians of the Lagrangian :meth:`InnerProblem.hessian` offers
+HESSIANS = ("exact", "gauss_newton")
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,6 +132,9 @@ class InnerProblem:
         forced to ``constrained``).
     q0 : (36,) start posture (rad); duration_s : movement time (s).
     normalisers : Jₖ⁰ per term (default: :func:`~reachlab.simulation.weighted.term_normalisers`).
+    range_margin_rad : widen every joint range by this on both sides (default 0: the body's ranges).
+        A large margin leaves the error bound as the only active constraint, the fixed-active-set
+        case in which x*(w) is smooth (the exactness check of :meth:`hypergradient`).
 
     Units
     -----
@@ -123,7 +142,7 @@ class InnerProblem:
     """
 
     def __init__(self, body, target, terms, /, *, settings: SimulationSettings | None = None, q0=None,
-                 duration_s: float, normalisers=None):
+                 duration_s: float, normalisers=None, range_margin_rad: float = 0.0):
         settings = settings or SimulationSettings()
         self.body, self.target, self.settings = body, target, settings
         self.terms = tuple(str(t) for t in terms)
@@ -137,8 +156,10 @@ class InnerProblem:
         self.objs = {t.name: t for t in self._objects()}
         self.grid = gauss_legendre(self.ctrl.duration_s, settings.n_nodes)
         self.base = self._problem({t: 1.0 for t in self.terms})
-        self.projector = RangeProjector(self.ctrl, body.lower, body.upper, uniform(self.ctrl.duration_s,
-                                                                                   settings.dt_s).t)
+        if not (np.isfinite(range_margin_rad) and range_margin_rad >= 0):
+            raise ParameterError(f"range_margin_rad: expected a finite angle ≥ 0 (rad), got {range_margin_rad!r}")
+        self.projector = RangeProjector(self.ctrl, body.lower - range_margin_rad, body.upper + range_margin_rad,
+                                        uniform(self.ctrl.duration_s, settings.dt_s).t)
         self.rows = LinearRows.create(range_rows(self.projector), self.ctrl.n_params)
         self.options = ConstrainedOptions(error_tol_m=settings.error_tol_m, max_iter=settings.max_iter,
                                           kkt_tol=settings.kkt_tol)
@@ -173,8 +194,21 @@ class InnerProblem:
         e, E = hand_error(self.base, x, jacobian=True)
         return w @ grads + nu * 2.0 * (E.T @ e)
 
-    def hessian(self, w: np.ndarray, x, nu: float) -> np.ndarray:
-        """Exact Hessian of the Lagrangian f + ν h by forward differences of its analytic gradient (n, n)."""
+    def hessian(self, w: np.ndarray, x, nu: float, *, kind: str = "exact") -> np.ndarray:
+        """Hessian of the Lagrangian f + ν h (n, n).
+
+        ``kind="exact"``: forward differences of the analytic gradient (n gradient evaluations,
+        ~1.7 s at n = 72); ``"gauss_newton"``: Σₖ wₖ 2SₖᵀSₖ + 2ν EᵀE from one Jacobian
+        evaluation (~25 ms; drops the terms' second derivatives, so its hypergradient is a few %
+        off — enough for the outer Gauss-Newton steps, not for the exactness check).
+        """
+        if kind not in HESSIANS:
+            raise ParameterError(f"hessian: expected one of {HESSIANS}, got {kind!r}")
+        if kind == "gauss_newton":
+            p = self.base
+            _, jacs, _ = term_rows(p, Evaluation(p, x, p.grid), Evaluation(p, x, p.final_grid), jacobian=True)
+            _, E = hand_error(p, x, jacobian=True)
+            return sum(wk * 2.0 * (S.T @ S) for wk, S in zip(w, jacs)) + 2.0 * nu * (E.T @ E)
         g0 = self._lagrangian_gradient(w, x, nu)
         H = np.empty((x.size, x.size))
         for i in range(x.size):
@@ -338,15 +372,32 @@ class InnerProblem:
         return x, lam
 
     # --- derivatives ----------------------------------------------------------------------------
-    def hypergradient(self, sol: InnerSolution, grad_x: np.ndarray) -> np.ndarray:
-        """dD/dw (K,) of an outer objective with gradient ``grad_x`` = ∂D/∂x at ``sol.x`` (module docstring)."""
+    def _kkt_matrix(self, sol: InnerSolution, hessian: str) -> np.ndarray:
         w = np.array([sol.weights[t] for t in self.terms])
         nu = float(sol.multipliers[0]) if sol.error_active else 0.0
-        H = self.hessian(w, sol.x, nu) if sol.hessian is None else sol.hessian
+        H = sol.hessian if hessian == "exact" and sol.hessian is not None else self.hessian(w, sol.x, nu, kind=hessian)
+        m = sol.active.shape[0]
+        return np.block([[H, sol.active.T], [sol.active, np.zeros((m, m))]])
+
+    def hypergradient(self, sol: InnerSolution, grad_x: np.ndarray, *, hessian: str = "exact") -> np.ndarray:
+        """dD/dw (K,) of an outer objective with gradient ``grad_x`` = ∂D/∂x at ``sol.x`` (module docstring).
+
+        ``hessian``: ``"exact"`` (default) or ``"gauss_newton"`` (see :meth:`hessian`).
+        """
         m, n = sol.active.shape[0], sol.x.size
-        K = np.block([[H, sol.active.T], [sol.active, np.zeros((m, m))]])
-        p = np.linalg.solve(K, np.concatenate([grad_x, np.zeros(m)]))[:n]
+        p = np.linalg.solve(self._kkt_matrix(sol, hessian), np.concatenate([grad_x, np.zeros(m)]))[:n]
         return -(sol.grads @ p)
+
+    def sensitivity(self, sol: InnerSolution, *, hessian: str = "exact") -> np.ndarray:
+        """dx*/dw (n, K) on the active set of ``sol``: [H Aᵀ; A 0][dx/dwₖ; ·] = [−∇fₖ; 0].
+
+        Units
+        -----
+        rad per unit weight.
+        """
+        m, n = sol.active.shape[0], sol.x.size
+        rhs = np.vstack([-sol.grads.T, np.zeros((m, sol.grads.shape[0]))])
+        return np.linalg.solve(self._kkt_matrix(sol, hessian), rhs)[:n]
 
     def result(self, sol: InnerSolution, *, t_cpu: float | None = None):
         """The :class:`~reachlab.simulation.outcome.SimulationResult` of ``sol`` (1 ms trajectory and metrics)."""

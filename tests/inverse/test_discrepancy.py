@@ -54,3 +54,18 @@ def test_weights_are_applied_linearly(truth, true_reference):
 def test_bad_weights_name_the_field(kwargs):
     with pytest.raises(ParameterError, match="DiscrepancyWeights"):
         DiscrepancyWeights(**kwargs)
+
+
+def test_residual_blocks_reproduce_d_and_their_jacobians(inner, truth, true_reference):
+    """D = Σ weight·‖r‖/√count from :meth:`DiscrepancyModel.residuals`; ∂r/∂x against central differences."""
+    ref = dataclass_shift(true_reference, dq=0.02)
+    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
+    x = truth[0].x
+    blocks = model.residuals(x)
+    total = sum(a * np.linalg.norm(r) / np.sqrt(n) for a, r, _, n in blocks)
+    assert total == pytest.approx(model(x, gradient=False)[0].value, rel=1e-12)
+    v = np.random.default_rng(5).normal(size=x.size)
+    h = 1e-6
+    plus, minus = model.residuals(x + h * v), model.residuals(x - h * v)
+    for (_, _, J, _), (_, rp, _, _), (_, rm, _, _) in zip(blocks, plus, minus):
+        np.testing.assert_allclose(J @ v, (rp - rm) / (2 * h), rtol=1e-5, atol=1e-9)

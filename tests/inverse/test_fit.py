@@ -1,8 +1,11 @@
 import numpy as np
 import pytest
 
+from reachlab.body.targets import movement_duration_s
 from reachlab.errors import ParameterError
 from reachlab.inverse.fit import check_terms, fit_weights, project_simplex, simplex_grid
+from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.reference import reference_from_simulation
 from tests.inverse.conftest import TRUE_WEIGHTS
 
 
@@ -13,6 +16,19 @@ def test_weight_recovery_noise_free_simplex(body, true_reference):
     assert l1 <= 0.05, fit
     assert fit.n_inner_solves <= 14 and fit.simulation.converged
     assert fit.discrepancy < 0.01
+
+
+def test_weight_recovery_three_terms_hypergradient(body):
+    """Issue 14 acceptance: 3 terms, noise-free truth power 0.5 / com 0.3 / torque_change 0.2 at the high
+    target, Gauss-Newton on the simplex through dx*/dw: L1 error ≤ 0.05 (measured < 1e-3, 7 inner solves)."""
+    terms, truth = ("power", "com", "torque_change"), {"power": 0.5, "com": 0.3, "torque_change": 0.2}
+    ip = InnerProblem(body, "high", terms, duration_s=movement_duration_s("high"))
+    ref = reference_from_simulation(ip.result(ip.solve(truth, polish=False)))
+    fit = fit_weights(body, ref, terms, method="hypergradient", max_inner_solves=20)
+    l1 = sum(abs(fit.weights[t] - truth[t]) for t in terms)
+    assert l1 <= 0.05, fit
+    assert fit.converged and fit.n_inner_solves <= 20 and fit.discrepancy < 1e-3
+    assert sum(fit.weights.values()) == pytest.approx(1.0) and min(fit.weights.values()) >= 0.0
 
 
 def test_simplex_helpers():
@@ -38,3 +54,5 @@ def test_bad_method_and_reference(body, true_reference):
         fit_weights(body, true_reference, "power,com", method="newton")
     with pytest.raises(ParameterError, match="reference"):
         fit_weights(body, [], "power,com")
+    with pytest.raises(ParameterError, match="hessian"):
+        fit_weights(body, true_reference, "power,com", hessian="bfgs")
