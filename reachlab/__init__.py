@@ -29,6 +29,8 @@ _LAZY = ("stats", "ingest", "figures", "report", "synth", "study")
 def __getattr__(name):  # rl.stats, rl.ingest … imported on first use (keeps `import reachlab` light)
     if name in _LAZY:
         return importlib.import_module(f".{name}", __name__)
+    if name == "fit":  # rl.fit(processed, subjects_csv, terms=…, out_dir=…) → FitResult, loaded on first use
+        return importlib.import_module(".study.fit", __name__).run_fit
     raise AttributeError(f"module 'reachlab' has no attribute {name!r}")
 
 __all__ = [

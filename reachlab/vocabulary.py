@@ -45,6 +45,11 @@ STRATEGY_LABELS = MappingProxyType({
     EXPERIMENT: "Experiment", "error": "min Error", "power": "min Power", "com": "min COM",
     "power+com": "min Power+COM", JERK: "min Jerk",
 })
+#: cost term (``reachlab.simulation.costs`` names, ``reachlab fit --terms``) → label in figures and tables
+TERM_LABELS = MappingProxyType({
+    "power": "Power", "torque": "Torque", "torque_change": "Torque change", "jerk": "Hand jerk",
+    "com": "Final COM", "com_integral": "COM (integral)",
+})
 #: one- or two-letter abbreviations (claims evidence)
 STRATEGY_ABBREVIATIONS = MappingProxyType({"error": "E", "power": "P", "com": "C", "power+com": "P+C"})
 

@@ -18,6 +18,7 @@ COMMANDS = {
     "simulate": "simulate_cmd",
     "compare": "compare_cmd",
     "sweep": "sweep_cmd",
+    "fit": "fit_cmd",
     "report": "report_cmd",
     "demo": "demo_cmd",
     "init": "init_cmd",

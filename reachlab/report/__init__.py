@@ -19,6 +19,9 @@ from reachlab.report.build import DEFAULT_PATH, ReportSource, build_report, repo
 from reachlab.report.cells import DisplayTable, column_label, display_table, format_number, parse_number
 from reachlab.report.inputs import (
     FIGURE_SECTIONS,
+    FIT_FIGURE_SECTIONS,
+    FIT_SECTION,
+    FIT_TABLE_SECTIONS,
     OPTIONAL_TABLE_SECTIONS,
     PAPER_REFERENCE_NOTICE,
     SECTIONS,
@@ -33,5 +36,6 @@ __all__ = [
     "ReportInputs", "build_report", "report_source", "ReportSource", "make_provenance", "package_versions",
     "file_sha256", "methods_blocks", "table1_frame", "display_table", "DisplayTable", "column_label",
     "format_number", "parse_number", "SECTIONS", "TABLE_SECTIONS", "OPTIONAL_TABLE_SECTIONS", "FIGURE_SECTIONS",
+    "FIT_SECTION", "FIT_TABLE_SECTIONS", "FIT_FIGURE_SECTIONS",
     "DEFAULT_PATH", "SYNTHETIC_NOTICE", "PAPER_REFERENCE_NOTICE",
 ]

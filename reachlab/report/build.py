@@ -1,5 +1,6 @@
 """Build the single-PDF report, typeset by Typst: a first page to stop at, provenance, methods,
-Tables 1–4, claims, ranking, diagnostics, Figures 2–6 (embedded vector PDF) and self-checks.
+Tables 1–4, claims, ranking, diagnostics, Figures 2–6 (embedded vector PDF), the section of a
+``reachlab fit`` when one is given (Figures 7–8, its tables) and self-checks.
 
 The report is a Typst source generated from :class:`ReportInputs` (:func:`report_source`) and
 compiled in-process by the ``typst`` package: proportional fonts, tables that flow over pages
@@ -18,6 +19,7 @@ from pathlib import Path
 from reachlab.errors import ParameterError
 from reachlab.io.atomic import atomic_path
 from reachlab.report.captions import Numbering
+from reachlab.report.fit import fit_section
 from reachlab.report.inputs import (
     OPTIONAL_TABLE_SECTIONS,
     PAPER_REFERENCE_NOTICE,
@@ -87,7 +89,8 @@ def report_source(inputs: ReportInputs, /) -> ReportSource:
     numbers = Numbering()
     parts = [preamble(title=inputs.title, footer=footer, alert=inputs.alert), first_page(inputs),
              provenance_section(inputs), methods_section(inputs), *_tables(inputs, numbers),
-             figure_sections(inputs, figures), "#pagebreak(weak: true)\n", self_check_section(inputs, numbers)]
+             figure_sections(inputs, figures), fit_section(inputs, figures, numbers), "#pagebreak(weak: true)\n",
+             self_check_section(inputs, numbers)]
     return ReportSource("".join(parts), {f.file: f.data for f in figures.values()})
 
 

@@ -31,7 +31,11 @@ OPTIONAL_TABLE_SECTIONS = {"lambda0": "Lambda0 in the open", "robustness": "Robu
                            "force_plates": "Force plates"}
 FIGURE_SECTIONS = {"figure2": "Figure 2", "figure3": "Figure 3", "figure4": "Figure 4", "figure5": "Figure 5",
                    "figure6": "Figure 6"}
-#: every section of the report, in order.
+#: the section of a ``reachlab fit`` (shown only when its outputs are given), its tables and figures.
+FIT_SECTION = "Which cost explains the data"
+FIT_TABLE_SECTIONS = {"fit_summary": "Fitted weights per target", "fit_heldout": "Held-out tests"}
+FIT_FIGURE_SECTIONS = {"fit_weights": "Figure 7", "fit_heldout": "Figure 8"}
+#: every section of the report, in order (the fit section, when present, comes after Figure 6).
 SECTIONS = ("Summary", "Provenance", "Methods", "Table 1", *TABLE_SECTIONS.values(), *FIGURE_SECTIONS.values(),
             "Self-checks")
 FIGURE_SUFFIXES = (".pdf", ".svg")
@@ -44,7 +48,7 @@ PAPER_REFERENCE_NOTICE = ("REFERENCE = PAPER SUMMARY: the experiment in Tables 3
 def _check_tables(tables) -> dict:
     if not isinstance(tables, dict):
         raise ParameterError(f"tables: expected a dict name -> DataFrame, got {type(tables).__name__}")
-    known = {**TABLE_SECTIONS, **OPTIONAL_TABLE_SECTIONS}
+    known = {**TABLE_SECTIONS, **OPTIONAL_TABLE_SECTIONS, **FIT_TABLE_SECTIONS}
     unknown = [k for k in tables if k not in known]
     if unknown:
         raise ParameterError(f"tables: expected keys among {list(known)}, got unknown {unknown}")
@@ -80,8 +84,9 @@ def _check_figures(figures) -> dict:
                              f"{type(figures).__name__}")
     out = {}
     for k, f in figures.items():
-        if k not in FIGURE_SECTIONS:
-            raise ParameterError(f"figures: expected keys among {list(FIGURE_SECTIONS)}, got {k!r}")
+        if k not in FIGURE_SECTIONS and k not in FIT_FIGURE_SECTIONS:
+            raise ParameterError(f"figures: expected keys among {[*FIGURE_SECTIONS, *FIT_FIGURE_SECTIONS]}, "
+                                 f"got {k!r}")
         if callable(f):
             out[k] = f
             continue
@@ -150,6 +155,12 @@ class ReportInputs:
         ``trials`` (counts), ``targets`` (names).
     title : str
         Title-page title.
+    fit : DataFrame, optional
+        The ``fit.parquet`` table of ``reachlab fit``: adds the section :data:`FIT_SECTION` (its
+        figures drawn from it unless given in ``figures``, its tables ``fit_summary`` and
+        ``fit_heldout`` from ``tables``) and a line on the first page.
+    fit_truth : DataFrame, optional
+        True weights of a synthetic cohort (``truth/weights.csv``), drawn in the weights figure.
 
     Notes
     -----
@@ -165,6 +176,8 @@ class ReportInputs:
     statistics: Mapping | None = None
     data: Mapping = field(default_factory=dict)
     title: str = "reachlab report: optimisation-based full-body reaching (Sha & Thomas)"
+    fit: pd.DataFrame | None = None
+    fit_truth: pd.DataFrame | None = None
 
     def __post_init__(self):
         prov = dict(self.provenance) if isinstance(self.provenance, Mapping) else self.provenance
@@ -177,6 +190,11 @@ class ReportInputs:
         if self.study is not None and not isinstance(self.study, StudyCurves):
             raise ParameterError(f"study: expected a reachlab.figures.StudyCurves or None, got "
                                  f"{type(self.study).__name__}")
+        for name in ("fit", "fit_truth"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, pd.DataFrame):
+                raise ParameterError(f"{name}: expected a DataFrame (fit.parquet / truth/weights.csv) or None, "
+                                     f"got {type(value).__name__}")
         if self.joint_table is not None and not isinstance(self.joint_table, pd.DataFrame):
             raise ParameterError(f"joint_table: expected a DataFrame like reachlab.body.joints.joint_table(), "
                                  f"got {type(self.joint_table).__name__}")
@@ -185,6 +203,24 @@ class ReportInputs:
     def config(self) -> dict:
         """The configuration used (``provenance['config']``)."""
         return self.provenance["config"]
+
+    @property
+    def has_fit(self) -> bool:
+        """Whether a ``reachlab fit`` is reported (its table or one of its summary tables given)."""
+        return self.fit is not None or any(k in self.tables for k in FIT_TABLE_SECTIONS)
+
+    @property
+    def fit_statistics(self) -> dict:
+        """``alpha`` and ``correction`` of the fit's held-out tests: the ``fit_heldout`` table's own
+        (columns or attrs), else the study's α and Holm."""
+        tests = self.tables.get("fit_heldout")
+        out = {"alpha": self.statistics.get("alpha") or 0.05, "correction": "holm"}
+        for key in out:
+            if tests is not None and key in tests.columns and tests[key].notna().any():
+                out[key] = tests[key].dropna().iloc[0]
+            elif tests is not None and key in tests.attrs:
+                out[key] = tests.attrs[key]
+        return {"alpha": float(out["alpha"]), "correction": str(out["correction"])}
 
     @property
     def synthetic_data(self) -> bool:

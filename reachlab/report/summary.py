@@ -12,7 +12,8 @@ import pandas as pd
 
 from reachlab.report.captions import statistics_text, table_caption
 from reachlab.report.cells import NO, YES, display_table, format_value
-from reachlab.report.inputs import TABLE_SECTIONS, ReportInputs
+from reachlab.report.fit import fit_summary_line
+from reachlab.report.inputs import FIT_SECTION, TABLE_SECTIONS, ReportInputs
 from reachlab.report.typeset import ALERT, heading, link, s, table_markup, text_block
 from reachlab.stats.claims import held_text
 from reachlab.vocabulary import STRATEGY_LABELS
@@ -131,5 +132,9 @@ def first_page(inputs: ReportInputs, /) -> str:
         out.append(_notice_box(notices))
     out.append(heading("Summary"))
     out.append(_lead("Data", "Provenance", "Provenance") + text_block(_data_text(inputs), size=8.5))
-    out += [_ranking(inputs), _claims(inputs), _runs(inputs), _self_checks(inputs)]
+    out += [_ranking(inputs), _claims(inputs)]
+    if inputs.has_fit:
+        out.append(_lead("Which cost explains the data", "fit", FIT_SECTION) + text_block(fit_summary_line(inputs),
+                                                                                         size=8.5))
+    out += [_runs(inputs), _self_checks(inputs)]
     return "".join(out) + "#pagebreak()\n"

@@ -14,9 +14,10 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from reachlab.errors import FileFormatError
+from reachlab.figures.fit import FIT_FIGURES
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import draw_figure
-from reachlab.report.inputs import FIGURE_SECTIONS, ReportInputs
+from reachlab.report.inputs import FIGURE_SECTIONS, FIT_FIGURE_SECTIONS, ReportInputs
 
 #: size of the figure a drawing callable gets (A4 text width), inches
 CALLABLE_FIGSIZE_IN = (7.0, 8.0)
@@ -55,10 +56,22 @@ def _aspect(data: bytes, suffix: str, where: str) -> float:
     return size[0] / size[1]
 
 
+def _draw_fit(name: str, inputs: ReportInputs):
+    """A fit figure drawn from ``inputs.fit`` (None when no fit table is given)."""
+    if inputs.fit is None:
+        return None
+    kwargs = {"truth": inputs.fit_truth} if name == "fit_weights" else {
+        "tests": inputs.tables.get("fit_heldout"), "alpha": inputs.fit_statistics["alpha"]}
+    synthetic = bool(inputs.fit.attrs.get("synthetic", False)) or inputs.synthetic_data or inputs.fit_truth is not None
+    with figure_rc():
+        return FIT_FIGURES[name][0](inputs.fit, synthetic=synthetic, **kwargs)
+
+
 def vector_figures(inputs: ReportInputs, /) -> dict[str, VectorFigure]:
-    """``figure2 … figure6 -> VectorFigure`` for each figure that can be shown (given, or drawn from ``study``)."""
+    """``figure2 … figure6`` (and ``fit_weights``, ``fit_heldout``) ``-> VectorFigure`` for each figure that
+    can be shown (given, or drawn from ``study`` / ``fit``)."""
     out = {}
-    for name in FIGURE_SECTIONS:
+    for name in (*FIGURE_SECTIONS, *(FIT_FIGURE_SECTIONS if inputs.has_fit else ())):
         given = inputs.figures.get(name)
         if isinstance(given, Path):
             data, suffix = given.read_bytes(), given.suffix.lower()
@@ -68,6 +81,10 @@ def vector_figures(inputs: ReportInputs, /) -> dict[str, VectorFigure]:
             fig = Figure(figsize=CALLABLE_FIGSIZE_IN, layout="constrained")
             with figure_rc():
                 given(fig)
+        elif name in FIT_FIGURE_SECTIONS:
+            fig = _draw_fit(name, inputs)
+            if fig is None:
+                continue
         elif inputs.study is not None:
             with figure_rc():
                 fig = draw_figure(name, inputs.study)

@@ -29,6 +29,7 @@ from reachlab.fields import doc_field
 from reachlab.fields import field_docs as _class_docs
 from reachlab.ingest.settings import IngestConfig
 from reachlab.simulation.settings import SimulationSettings, simulation_settings
+from reachlab.study.fit_settings import FitSettings
 
 _f = doc_field
 
@@ -83,7 +84,8 @@ class CompareConfig:
 
 #: section name → config dataclass.  Register new sections here and add a field of the same
 #: name to :class:`Config`.
-SECTIONS: dict[str, type] = {"ingest": IngestConfig, "simulate": SimulateConfig, "compare": CompareConfig}
+SECTIONS: dict[str, type] = {"ingest": IngestConfig, "simulate": SimulateConfig, "compare": CompareConfig,
+                             "fit": FitSettings}
 
 
 @dataclass(frozen=True)
@@ -93,6 +95,7 @@ class Config:
     ingest: IngestConfig = field(default_factory=IngestConfig)
     simulate: SimulateConfig = field(default_factory=SimulateConfig)
     compare: CompareConfig = field(default_factory=CompareConfig)
+    fit: FitSettings = field(default_factory=FitSettings)
 
     def to_dict(self) -> dict[str, dict[str, Any]]:
         """Plain ``{section: {key: value}}`` (JSON-serialisable; stored in the ingest manifest)."""

@@ -3,7 +3,10 @@
 ``reachlab report`` re-reads the settings ``reachlab compare`` saved (``reports/compare.json``),
 reuses its simulations (never recomputes them: a missing one is an error), recomputes the
 statistics against the ingested data and against the paper's published summary, draws Figures
-2–6 and builds ``reports/reachlab-report.pdf``.
+2–6 and builds ``reports/reachlab-report.pdf``.  When ``reachlab fit`` wrote its outputs to
+``reports/fit/`` (``fit.parquet``, ``tables/fit_summary.csv`` and ``tables/fit_heldout.csv``, and
+for a synthetic cohort ``truth/weights.csv``), the report adds the section "Which cost explains
+the data" with the two fit figures (written to ``reports/figures`` as well).
 
 Units
 -----
@@ -12,6 +15,7 @@ As in the tables and figures.
 from __future__ import annotations
 
 import json
+import re
 from dataclasses import replace
 from pathlib import Path
 
@@ -21,15 +25,19 @@ from reachlab import stats
 from reachlab.body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
 from reachlab.body.model import build_body
 from reachlab.body.targets import movement_duration_s, target_position
-from reachlab.errors import ParameterError
+from reachlab.errors import FileFormatError, ParameterError
 from reachlab.figures import DEFAULT_STYLES, StudyCurves, make_all_figures
+from reachlab.figures.fit import make_fit_figures
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
-from reachlab.report import ReportInputs, build_report, make_provenance
+from reachlab.report import FIT_TABLE_SECTIONS, ReportInputs, build_report, make_provenance
 from reachlab.simulation.runner import read_run_trajectory, succeeded
+from reachlab.stats.tables import read_table_csv
 from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.study.fit import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
-from reachlab.study.workspace import FIGURES_DIR, SIMULATIONS_DIR, TABLES_DIR
+from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
+from reachlab.synth.weights import WEIGHTS_FILE
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
 
@@ -143,6 +151,69 @@ def methods_config(settings, result, processed, body) -> dict:
     }
 
 
+def fit_outputs(reports_dir, /) -> dict | None:
+    """What ``reachlab fit`` left in ``reports_dir/fit``: ``{"fit", "tables", "truth"}``, or None without
+    ``fit.parquet``.
+
+    ``tables`` holds ``fit_summary`` / ``fit_heldout`` read from ``fit/tables/`` (or ``fit/``);
+    ``truth`` the true weights of a synthetic cohort (``fit/truth/weights.csv``) or None.
+    ``fit.attrs['synthetic']`` is set when a table or the truth file marks the data synthetic.
+    """
+    fit_dir = Path(reports_dir) / FIT_DIR
+    path = fit_dir / FIT_FILE
+    if not path.is_file():
+        return None
+    try:
+        fit = read_fit_table(path)
+    except (OSError, ValueError) as exc:
+        raise FileFormatError(f"{path}: expected the fit table written by 'reachlab fit', cannot read it "
+                              f"({exc})") from None
+    tables = {}
+    recorded = {k: fit.attrs[k] for k in ("alpha", "correction") if k in fit.attrs}  # fit.parquet metadata
+    for name in FIT_TABLE_SECTIONS:
+        csv = next((p for p in (fit_dir / TABLES_DIR / f"{name}.csv", fit_dir / f"{name}.csv") if p.is_file()), None)
+        if csv is not None:
+            tables[name] = read_table_csv(csv)
+            tables[name].attrs.update({**_caption_statistics(csv.with_suffix(".md")), **recorded})
+    truth_path = fit_dir / WEIGHTS_FILE
+    truth = pd.read_csv(truth_path, comment="#") if truth_path.is_file() else None
+    fit.attrs["synthetic"] = bool(fit.attrs.get("synthetic", False) or truth is not None
+                                  or any(t.attrs.get("synthetic", False) for t in tables.values()))
+    return {"fit": fit, "tables": tables, "truth": truth}
+
+
+def _caption_statistics(md: Path) -> dict:
+    """``caption`` (and the ``alpha``, ``correction`` it states) of a table's Markdown version."""
+    if not md.is_file():
+        return {}
+    lines = [ln.strip() for ln in md.read_text(encoding="utf-8").splitlines()]
+    caption = next((ln for ln in lines if ln and not ln.startswith(("*", "|"))), "")
+    out = {"caption": caption} if caption else {}
+    alpha = re.search(r"α = ([0-9.]+)", caption)
+    correction = re.search(r"\b(holm|fdr|none) correction", caption)
+    if alpha:
+        out["alpha"] = float(alpha.group(1).rstrip("."))
+    if correction:
+        out["correction"] = correction.group(1)
+    return out
+
+
+def _fit_parts(reports: Path, synthetic: bool, tables: dict, extra_tables: dict | None) -> tuple[dict, dict]:
+    """ReportInputs keywords and written figure PDFs of the fit in ``reports/fit`` (both empty without one)."""
+    found = fit_outputs(reports)
+    if found is None:
+        return {}, {}
+    for name, df in found["tables"].items():
+        if name not in (extra_tables or {}):
+            tables[name] = df
+    fit = found["fit"]
+    fit.attrs["synthetic"] = bool(fit.attrs["synthetic"] or synthetic)
+    tests = tables.get("fit_heldout")
+    alpha = float(tests.attrs.get("alpha", 0.05)) if tests is not None else 0.05
+    written = make_fit_figures(fit, reports / FIGURES_DIR, truth=found["truth"], tests=tests, alpha=alpha)
+    return {"fit": fit, "fit_truth": found["truth"]}, {name: paths["pdf"] for name, paths in written.items()}
+
+
 def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config: dict | None = None,
                         extra_tables: dict | None = None, sim_dir=None) -> ReportInputs:
     """Everything the PDF of the comparison saved in ``reports_dir`` shows (figures written to
@@ -172,10 +243,12 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=settings.reference == "paper")
     written = make_all_figures(study, reports / FIGURES_DIR, styles=flagged_styles(result.records))
+    fit_kwargs, fit_figures = _fit_parts(reports, synthetic, tables, extra_tables)
     trajectories = list(study.simulations.values())
     return ReportInputs(prov, tables=tables, study=study, self_checks=self_checks(body, trajectories),
-                        figures={name: paths["pdf"] for name, paths in written.items()},
-                        statistics={"alpha": settings.alpha, "correction": settings.correction}, data=data)
+                        figures={**{name: paths["pdf"] for name, paths in written.items()}, **fit_figures},
+                        statistics={"alpha": settings.alpha, "correction": settings.correction}, data=data,
+                        **fit_kwargs)
 
 
 def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,

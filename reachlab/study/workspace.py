@@ -14,6 +14,8 @@ REPORTS_DIR = Path("reports")
 LAYOUT = (RAW_DIR, PROCESSED_DIR, REPORTS_DIR)
 #: inside a reports folder: the simulation runs, the tables (CSV/Markdown/LaTeX) and the figures
 SIMULATIONS_DIR, TABLES_DIR, FIGURES_DIR = "simulations", "tables", "figures"
+#: inside a reports folder: the outputs of ``reachlab fit`` (``fit.parquet``, its tables in ``tables/``)
+FIT_DIR = "fit"
 
 
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:

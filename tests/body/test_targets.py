@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.body.targets import target_posture
 from reachlab.body.forward_kinematics import landmark_positions
+from reachlab.body.targets import target_posture
 
 
 def test_targets_are_hand_in_protocol_posture(body):

@@ -15,8 +15,8 @@ import reachlab.study.compare
 import reachlab.study.sweep
 from reachlab.cli.main import app
 from reachlab.errors import ReachlabError
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation import runner as sim_runner
+from reachlab.simulation.settings import SimulationSettings
 from tests.conftest import CHANGES
 
 runner = CliRunner()

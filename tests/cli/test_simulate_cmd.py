@@ -66,6 +66,7 @@ def test_simulate_from_ingested_initial_posture(small_study, tmp_path):
     import numpy as np
     import pandas as pd
 
+    from reachlab.body.joints import limits_rad
     from reachlab.ingest import mean_initial_posture
     from reachlab.trajectory.schema import columns
 
@@ -74,4 +75,6 @@ def test_simulate_from_ingested_initial_posture(small_study, tmp_path):
                             "--out", str(tmp_path)])
     assert r.exit_code == 0, r.output
     traj = pd.read_parquet(next((tmp_path / "runs").glob("*.parquet")))
-    np.testing.assert_allclose(columns(traj, "q")[0], mean_initial_posture(processed, target="middle"), atol=1e-12)
+    lower, upper = limits_rad()   # the measured mean, moved inside Table 1 where a locked DoF's noise left it
+    np.testing.assert_allclose(columns(traj, "q")[0], np.clip(mean_initial_posture(processed, target="middle"),
+                                                              lower, upper), atol=1e-12)

@@ -15,12 +15,7 @@ import pytest
 
 from reachlab.io import REQUIRED_SENSORS, FileFormatWarning, read_sensor_trial, read_subjects, write_sensor_trial
 from reachlab.io._sensor_checks import check_physical, check_rates
-from reachlab.io.sensor_format import (
-    MAX_ABS_ANGLE_RAD,
-    MAX_ABS_POSITION_M,
-    MAX_ANGULAR_RATE_RAD_S,
-    MAX_LINEAR_RATE_M_S,
-)
+from reachlab.io.sensor_format import MAX_ABS_ANGLE_RAD, MAX_ABS_POSITION_M, MAX_ANGULAR_RATE_RAD_S, MAX_LINEAR_RATE_M_S
 from reachlab.rotations import decompose_euler_zyx, rot_x, rot_y, rot_z
 from reachlab.synth import synth_cohort
 

@@ -12,8 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reachlab.errors import FileFormatError
-from reachlab.io import REQUIRED_SENSORS, read_sensor_trial
-from reachlab.io import _text
+from reachlab.io import REQUIRED_SENSORS, _text, read_sensor_trial
 from reachlab.io._text import parse_table, parse_table_bulk, parse_table_rowwise
 
 from .test_sensor_trial import header_index, lines_of, save, set_cell, write_valid

@@ -23,7 +23,6 @@ from reachlab.io import (
 from reachlab.io.sensor_format import REQUIRED_KEYS, TRANSMITTER_CONVENTIONS, sensor_columns
 from tests.io.helpers import raises_at
 
-
 # ----------------------------------------------------------------------------- helpers
 
 

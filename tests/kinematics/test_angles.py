@@ -5,12 +5,18 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from reachlab.vocabulary import DOF_NAMES
 from reachlab.errors import InputShapeError, ParameterError
-from reachlab.kinematics import (Calibration, calibrate, joint_angles, joint_angles_from_segments,
-                                 mean_rotation, static_window)
+from reachlab.kinematics import (
+    Calibration,
+    calibrate,
+    joint_angles,
+    joint_angles_from_segments,
+    mean_rotation,
+    static_window,
+)
 from reachlab.rotations import rot_z
 from reachlab.signals.smoothing import savgol
+from reachlab.vocabulary import DOF_NAMES
 
 from .helpers import ALL_SENSORS, RATE, known_motion, make_trial
 

@@ -5,16 +5,15 @@ constraints, an independent solver).
 """
 import numpy as np
 import pytest
-from scipy.optimize import Bounds, LinearConstraint, NonlinearConstraint, minimize
+from scipy.optimize import Bounds, minimize
 
-import reachlab as rl
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import ParameterError
 from reachlab.simulation.constrained import STOP_REASONS, ConstrainedOptions, solve_constrained
-from reachlab.simulation.kkt import LinearRows, kkt_residual
 from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.costs import PAPER_LAMBDA0
+from reachlab.simulation.kkt import LinearRows, kkt_residual
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import Problem, constrained_callables, evaluate_terms, range_rows
 from reachlab.simulation.quadrature import gauss_legendre, uniform

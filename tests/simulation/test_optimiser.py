@@ -110,7 +110,8 @@ def test_linear_least_squares_gain_ratio_and_solution(damping):
     assert len(res.rhos) >= 1 and len(res.rhos) == len(res.history) - 1
     assert res.rhos[0] == pytest.approx(1.0, abs=1e-10)
     assert len(res.rhos) <= 3
-    np.testing.assert_allclose(res.x, x_ls, rtol=1e-10)
+    # to round-off of the solution's norm (a small component's relative error can exceed 1e-10)
+    np.testing.assert_allclose(res.x, x_ls, rtol=1e-10, atol=1e-12 * np.linalg.norm(x_ls))
     assert res.stop_reason in ("parameter_tolerance", "cost_tolerance")
 
 

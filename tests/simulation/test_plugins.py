@@ -5,8 +5,8 @@ import pytest
 
 import reachlab as rl
 from reachlab.simulation import plugins
-from reachlab.simulation.problem import Problem, residual
 from reachlab.simulation.controller import PolynomialController
+from reachlab.simulation.problem import Problem, residual
 from reachlab.simulation.quadrature import gauss_legendre
 from reachlab.simulation.simulate import simulate
 

@@ -7,9 +7,9 @@ from scipy import stats as sps
 
 import reachlab as rl
 import reachlab.study.compare
-from reachlab.study.compare import CompareSettings, load_settings, run_comparison, save_settings
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.ingest import load_subject_means
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.study.compare import CompareSettings, load_settings, run_comparison, save_settings
 from tests.conftest import CHANGES, PLUGIN
 
 

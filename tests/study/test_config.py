@@ -6,9 +6,10 @@ import tomllib
 
 import pytest
 
-from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, default_toml, load_config
-from reachlab.ingest.settings import IngestConfig
 from reachlab.errors import ParameterError, ReachlabError
+from reachlab.ingest.settings import IngestConfig
+from reachlab.study.config import FIELD_DOCS, SECTIONS, Config, default_toml, load_config
+from reachlab.study.fit_settings import FitSettings
 
 
 def test_load(tmp_path):
@@ -57,3 +58,19 @@ def test_every_field_documented_and_default_toml_round_trips(tmp_path):
     p.write_text(text)
     assert load_config(p) == Config()
     assert Config().to_dict()["ingest"]["window"] == 61
+
+
+def test_fit_section(tmp_path):
+    p = tmp_path / "reachlab.toml"
+    p.write_text('[fit]\nterms = ["power", "com"]\nmethod = "simplex"\nbootstrap = 20\ncross_validation = false\n')
+    c = load_config(p)
+    assert c.fit == FitSettings(terms=("power", "com"), method="simplex", bootstrap=20, cross_validation=False)
+    assert c.fit.discrepancy_weights.hand_per_m == 2.0 and Config().fit.terms == ("power", "torque_change", "jerk", "com")
+    assert "[fit]" in default_toml() and all(f"# {d}" in default_toml() for d in FIELD_DOCS["fit"].values())
+    for text, match in [("[fit]\nmethod = \"newton\"\n", r"reachlab\.toml: fit\.method: expected one of"),
+                        ("[fit]\nbootstrap = -2\n", r"reachlab\.toml: fit\.bootstrap: expected an integer ≥ 0, got -2"),
+                        ("[fit]\nterms = \"power\"\n", r"reachlab\.toml: fit\.terms: expected a list"),
+                        ("[fit]\nbootsrap = 2\n", r"unknown key 'bootsrap' in \[fit\]")]:
+        p.write_text(text)
+        with pytest.raises(ReachlabError, match=match):
+            load_config(p)

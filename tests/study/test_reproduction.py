@@ -3,11 +3,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from reachlab.study.compare import CLAIM_VARIANTS, CompareSettings, run_comparison
-from reachlab.stats.claims import claims_matrix
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation.costs import PAPER_LAMBDA0
-from reachlab.stats.claims import CLAIM_IDS
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.stats.claims import CLAIM_IDS, claims_matrix
+from reachlab.study.compare import CLAIM_VARIANTS, CompareSettings, run_comparison
 
 
 @pytest.fixture(scope="module")

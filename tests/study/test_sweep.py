@@ -8,13 +8,19 @@ import pytest
 from typer.testing import CliRunner
 
 from reachlab.cli.main import app
-from tests.ingest.faults import (assert_nothing_survives, expected_code, kill_when_busy, needs_proc, run_to_end,
-                                 start, tree)
-
 from reachlab.errors import ReachlabError
-from reachlab.simulation.settings import SimulationSettings
 from reachlab.simulation import runner
+from reachlab.simulation.settings import SimulationSettings
 from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, sweep_specs
+from tests.ingest.faults import (
+    assert_nothing_survives,
+    expected_code,
+    kill_when_busy,
+    needs_proc,
+    run_to_end,
+    start,
+    tree,
+)
 
 SUBJECTS = pd.DataFrame({"subject": ["s1", "s2"], "sex": ["male", "female"], "age_yr": [22.0, 23.0],
                          "mass_kg": [70.0, 60.0], "height_m": [1.75, 1.62]})

@@ -5,7 +5,12 @@ import numpy as np
 import pytest
 
 import reachlab as rl
-from reachlab.dynamics.ground import ankle_position_m, bottom_up_ankle_moment, feet_mass_properties, top_down_ankle_moment
+from reachlab.dynamics.ground import (
+    ankle_position_m,
+    bottom_up_ankle_moment,
+    feet_mass_properties,
+    top_down_ankle_moment,
+)
 from reachlab.io import lookup_subject, read_grf_mot, read_subjects
 from reachlab.synth import synth_cohort
 from reachlab.synth.plates import COP_NOISE_M, GRF_NOISE_N, PLATE_PATTERN, synth_plates

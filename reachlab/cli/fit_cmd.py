@@ -1,0 +1,99 @@
+"""``reachlab fit``: which mix of cost terms explains each subject's reaches (inverse optimal control)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
+
+from reachlab.cli.common import (
+    console,
+    emit_table,
+    err_console,
+    interruptible,
+    jobs_option,
+    progress_bar,
+    split_values,
+    user_errors,
+)
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and v != v):
+        return ""
+    if isinstance(v, bool):
+        return "yes" if v else "NO"
+    return f"{v:.3f}" if isinstance(v, float) else str(v)
+
+
+def _print(result) -> None:
+    from reachlab.study.fit import FIT_FILE, weight_column
+
+    ok = result.table[result.table["error"] == ""]
+    cols = ["subject", "target", *(weight_column(t) for t in result.terms), "discrepancy", "heldout_fitted",
+            "lotrial_fitted", "converged"]
+    if len(ok):
+        rows = [[_fmt(v.item() if hasattr(v, "item") else v) for v in (r[c] for c in cols)] for _, r in ok.iterrows()]
+        emit_table(f"reachlab fit — weights of {', '.join(result.terms)}", cols, rows,
+                   justify={k: "right" for k in range(2, len(cols))})
+    console.print(f"{len(ok)} subject × target fitted ({result.computed} units computed, {result.cached} reused), "
+                  f"{len(result.failed)} failed → {escape(str(result.out_dir / FIT_FILE))}")
+    for r in result.failed.itertuples(index=False):
+        err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {escape(str(r.target))}: {escape(str(r.error))}")
+
+
+def command(
+    processed: Path = typer.Option(..., "--processed", help="Ingest output directory (trials.parquet, trajectories/)."),
+    subjects: Path = typer.Option(..., "--subjects", help="subjects.csv (subject, sex, age_yr, mass_kg, height_m): "
+                                  "each subject's own body."),
+    terms: list[str] = typer.Option([], "--terms", help="Cost terms to weight (≥ 2), repeatable or comma-separated: "
+                                    "power, torque_change, jerk, com, … or a plug-in file.py:Name / module:Name. "
+                                    "\\[default: \\[fit] terms]"),
+    target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (those with data); "
+                                     "repeatable or comma-separated."),
+    out: Path = typer.Option(..., "--out", help="Output directory (fit.parquet, tables/, units/)."),
+    config: Path = typer.Option(None, "--config", help="reachlab.toml: its \\[fit] and \\[simulate] settings "
+                                "(options override)."),
+    jobs: int = jobs_option(None, "Local worker processes. \\[default: 1]"),
+    scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
+                                  "(needs reachlab\\[cluster])."),
+    method: str = typer.Option(None, "--method", help="hypergradient (exact gradient through the inner KKT "
+                               "conditions) or simplex (derivative-free). \\[default: hypergradient]"),
+    bootstrap: int = typer.Option(None, "--bootstrap", min=0, help="Bootstrap resamples of the trials per subject × "
+                                  "target for weight CIs (0: none). \\[default: 0]"),
+    seed: int = typer.Option(None, "--seed", min=0, help="Seed of the bootstrap. \\[default: 0]"),
+    cross_validation: bool = typer.Option(None, "--cross-validation/--no-cross-validation", metavar="",
+                                          help="Leave-one-target-out and leave-one-trial-out held-out discrepancies "
+                                               "against every single term and the paper's strategies. "
+                                               "\\[default: on]"),
+):
+    """Fit each subject's cost weights per target; cross-validate; tables; resumable (finished units are kept).
+
+    Exit 0 when every subject × target was fitted, 1 when some failed (listed), 2 on bad input.
+    Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
+    """
+    import dataclasses
+
+    from reachlab.study.config import load_config
+    from reachlab.study.fit import check_fit_terms, run_fit
+
+    if jobs is not None and scheduler is not None:
+        raise typer.BadParameter("give --jobs or --scheduler, not both")
+    with user_errors():
+        cfg = load_config(config)
+        given = {"method": method, "bootstrap": bootstrap, "seed": seed, "cross_validation": cross_validation}
+        settings = dataclasses.replace(cfg.fit, **{k: v for k, v in given.items() if v is not None})
+        chosen = check_fit_terms(split_values(terms) or list(settings.terms), where="--terms" if terms else
+                                 "fit.terms")
+        columns = (TextColumn("fit"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+        with interruptible(f"fit into {out}", "run it again to resume (finished units are kept)"), \
+                progress_bar(*columns, transient=True) as bar:
+            task = bar.add_task("", total=None)
+            result = run_fit(processed, subjects, terms=chosen, targets=split_values(target) or "all", out_dir=out,
+                             settings=settings, simulation=cfg.simulate.settings, jobs=jobs or 1, scheduler=scheduler,
+                             progress=lambda rec: bar.advance(task),
+                             on_plan=lambda n: bar.update(task, total=n))
+    _print(result)
+    if len(result.failed):
+        raise typer.Exit(1)

@@ -1,0 +1,336 @@
+"""The units of work of ``reachlab fit`` and their cache: one content-hashed record per unit.
+
+A :class:`FitUnit` is one subject × target × fold: the trials it fits on (``train``, one
+``(target, trial ids)`` pair per reference), those it predicts (``heldout``), the subject's
+body, the terms and every setting that changes the answer.  Its :meth:`~FitUnit.key` is a
+SHA-256 of all of that plus the processed trials' content digests (:func:`trial_digests`) and
+the reachlab version, so a finished unit is found again under ``units/`` and an interrupted run
+resumes with only what is missing (as :mod:`reachlab.simulation.runner` does for sweeps).
+
+Kinds (:data:`KINDS`)
+---------------------
+``fit``         the weights fitted to the mean of all the subject's trials at the target;
+``comparators`` each single term (the simplex vertex, constrained) and each of the paper's
+                strategies simulated from that mean's start, D against the mean and every trial;
+``trial``       leave-one-trial-out: fitted on the other trials, D against the trial left out;
+``bootstrap``   fitted to a resample (with replacement) of the trials;
+``loto``        leave-one-target-out: fitted jointly on the other targets, simulated from the
+                held-out target's mean start, D against its mean.
+
+Workers only compute (:func:`compute_unit` never raises for a bad unit: the record carries the
+one-line reason in ``error``); the caller stores each record as it arrives (:func:`run_units`).
+
+Units
+-----
+Weights dimensionless; D as :mod:`reachlab.inverse.discrepancy`; seconds s.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import re
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachlab._version import __version__
+from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
+from reachlab.errors import ParameterError
+from reachlab.ingest.layout import trajectory_path
+from reachlab.inverse import validate
+from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights, discrepancy
+from reachlab.inverse.fit import fit_weights, simplex_grid
+from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.reference import reference_from_processed
+from reachlab.io.atomic import remove_stale_temporaries, write_text
+from reachlab.simulation.runner import local_map
+from reachlab.simulation.settings import SimulationSettings
+from reachlab.simulation.simulate import simulate
+from reachlab.vocabulary import DOF_NAMES
+
+UNITS_DIR = "units"
+KINDS = ("fit", "comparators", "trial", "bootstrap", "loto")
+#: comparator names: ``term_<slug>`` per fitted term, ``paper_<slug>`` per paper strategy
+TERM_PREFIX, PAPER_PREFIX = "term_", "paper_"
+#: a start posture is kept this far inside the joint ranges (rad): see :func:`_reference`
+START_MARGIN_RAD = 1e-6
+
+
+def slug(name: str) -> str:
+    """A column- and file-safe form of a term or strategy name (``power+com`` → ``power_com``)."""
+    shown = name.rpartition(":")[2] if ":" in name else name
+    return re.sub(r"[^A-Za-z0-9]+", "_", shown).strip("_").lower() or "term"
+
+
+def comparators(terms) -> dict[str, dict | None]:
+    """``{comparator column name: weights}`` (None = min Error), as :func:`reachlab.inverse.validate.comparators`.
+
+    Each single term (``term_<slug>``, weight 1) then each paper strategy (``paper_<slug>``: the
+    constrained formulation with equal weights of its terms, ``paper_error`` min Error itself).
+    """
+    out = {}
+    for name, w in validate.comparators(list(terms)).items():
+        kind, _, what = name.partition(":")
+        out[f"{TERM_PREFIX if kind == 'single' else PAPER_PREFIX}{slug(what)}"] = w
+    return out
+
+
+def trial_digests(processed_dir, trials) -> dict[str, str]:
+    """``{trial_id: sha256}`` of each trial's processed trajectory file and the trials-row values a fit reads.
+
+    ``trials``: rows of the processed ``trials`` table (``trial_id``, ``onset_idx``, ``contact_idx``,
+    ``onset_s``, ``contact_s``, ``q0_*``).
+    """
+    cols = ["onset_idx", "contact_idx", "onset_s", "contact_s", *(f"q0_{n}" for n in DOF_NAMES)]
+    out = {}
+    for row in trials.to_dict("records"):
+        h = hashlib.sha256(trajectory_path(processed_dir, str(row["trial_id"])).read_bytes())
+        h.update(json.dumps([float(row[c]) for c in cols]).encode())
+        out[str(row["trial_id"])] = h.hexdigest()
+    return out
+
+
+@dataclass(frozen=True)
+class FitUnit:
+    """Every input of one unit of work (picklable); see the module docstring.
+
+    Attributes
+    ----------
+    kind : one of :data:`KINDS`.
+    subject, target : the row of ``fit.parquet`` it belongs to (the held-out target for ``loto``).
+    fold : ``""``, the trial left out (``trial``) or the resample number (``bootstrap``).
+    train, heldout : ``((target, (trial_id, …)), …)`` references fitted on and predicted.
+    body : ``(mass_kg, height_m, sex)``.
+    terms : the cost terms.
+    method : the outer search; ``weights`` the discrepancy's (angles, hand, com); ``search``
+        ``(max_inner_solves, grid_step, start_grid_step)`` (:class:`~reachlab.study.fit_settings.FitSettings`).
+    simulation : the inner problems' settings.
+    digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
+    processed_dir : where the trials are read (not part of the key: moving the folder keeps the cache).
+    """
+
+    kind: str
+    subject: str
+    target: str
+    fold: str
+    train: tuple
+    heldout: tuple
+    body: tuple
+    terms: tuple
+    method: str
+    weights: tuple
+    search: tuple = (60, 0.25, 0.5)
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    digests: tuple = ()
+    processed_dir: str = field(default="", compare=False)
+
+    def key(self) -> str:
+        """Content hash of everything that determines the unit's record."""
+        d = {"kind": self.kind, "subject": self.subject, "target": self.target, "fold": self.fold,
+             "train": self.train, "heldout": self.heldout, "body": self.body, "terms": self.terms,
+             "method": self.method if self.kind != "comparators" else "", "weights": self.weights,
+             "search": self.search if self.kind != "comparators" else (),
+             "simulation": self.simulation.run_fields(0), "digests": self.digests, "version": __version__}
+        return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
+
+    def stem(self) -> str:
+        """File name (no suffix) of the unit's record under ``units/``."""
+        fold = f"__{slug(self.fold)}" if self.fold else ""
+        return f"{slug(self.subject)}__{self.target}__{self.kind}{fold}__{self.key()[:12]}"
+
+
+_BODIES: dict = {}
+
+
+def _body(unit: FitUnit):
+    if unit.body not in _BODIES:
+        _BODIES[unit.body] = build_body(Subject(*unit.body))
+    return _BODIES[unit.body]
+
+
+def _reference(unit: FitUnit, target: str, ids):
+    """The reference of ``ids``, its start posture moved inside the body's joint ranges.
+
+    A measured onset posture can sit on or a hair beyond a Table 1 bound (ingested trials: up to
+    ~1e-3 rad); the simulation cannot start outside the ranges (its t = 0 range rows would be
+    violated whatever the parameters), so the start is clipped to START_MARGIN_RAD inside them.
+    """
+    ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids))
+    body = _body(unit)
+    lo, hi = body.lower + START_MARGIN_RAD, body.upper - START_MARGIN_RAD
+    q0 = np.where(hi > lo, np.clip(ref.q0_rad, lo, hi), ref.q0_rad)
+    return dataclasses.replace(ref, q0_rad=q0)
+
+
+def _start_point(unit: FitUnit, refs, step: float):
+    """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
+
+    A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
+    another local solution), and a coarse derivative-free pass keeps the local search out of
+    the poorer ones.
+    """
+    dw = DiscrepancyWeights(*unit.weights)
+    inner = [InnerProblem(_body(unit), r.target_spec(), unit.terms, settings=unit.simulation, q0=r.q0_rad,
+                          duration_s=r.duration_s) for r in refs]
+    models = [DiscrepancyModel(_body(unit), ip.ctrl, r, weights=dw) for ip, r in zip(inner, refs)]
+    warm = [None] * len(refs)
+    best, w0 = np.inf, None
+    grid = simplex_grid(len(unit.terms), step)
+    for w in grid:
+        total = 0.0
+        for i, (ip, model) in enumerate(zip(inner, models)):
+            sol = ip.solve(dict(zip(unit.terms, w)), x0=warm[i], polish=False)
+            warm[i] = sol.x
+            total += model(sol.x, gradient=False)[0].value
+        if total < best:
+            best, w0 = total, w
+    return w0, len(grid) * len(refs)
+
+
+def _fit(unit: FitUnit, refs):
+    """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point."""
+    max_solves, grid_step, start_step = unit.search
+    kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method)
+    ref = refs if len(refs) > 1 else refs[0]
+    if unit.method != "hypergradient" or not start_step:
+        return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
+                           **kw), 0
+    w0, used = _start_point(unit, refs, float(start_step))
+    fit = fit_weights(_body(unit), ref, unit.terms, max_inner_solves=max(int(max_solves) - used, len(refs)), w0=w0,
+                      **kw)
+    return fit, used
+
+
+def _fit_record(fit, start_solves: int = 0) -> dict:
+    start = f"started from the best of {start_solves} grid solves; " if start_solves else ""
+    return {"weights": dict(fit.weights), "discrepancy": float(fit.discrepancy), "converged": bool(fit.converged),
+            "n_inner": int(fit.n_inner_solves) + start_solves, "method": fit.method, "message": start + fit.message}
+
+
+def _predict(unit: FitUnit, weights: dict, ref) -> float:
+    """D against ``ref`` of the constrained simulation with ``weights`` from ``ref``'s start."""
+    inner = InnerProblem(_body(unit), ref.target_spec(), unit.terms, settings=unit.simulation, q0=ref.q0_rad,
+                         duration_s=ref.duration_s)
+    sim = inner.result(inner.solve(weights, polish=False))
+    return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights))
+
+
+def _comparator_simulation(unit: FitUnit, weights: dict | None, ref, cache: dict):
+    if weights is None:
+        return simulate(_body(unit), ref.target_spec(), "error", settings=unit.simulation, initial_posture=ref.q0_rad,
+                        duration_s=ref.duration_s)
+    key = tuple(sorted(weights))
+    if key not in cache:
+        cache[key] = InnerProblem(_body(unit), ref.target_spec(), key, settings=unit.simulation, q0=ref.q0_rad,
+                                  duration_s=ref.duration_s)
+    return cache[key].result(cache[key].solve(weights, polish=False))
+
+
+def _comparators(unit: FitUnit) -> dict:
+    """Each comparator simulated once from the start of all the trials; D against their mean and each trial."""
+    (target, ids), = unit.train
+    full = _reference(unit, target, ids)
+    singles = {tid: _reference(unit, target, (tid,)) for tid in ids}
+    dw = DiscrepancyWeights(*unit.weights)
+    heldout, per_trial, converged, cache = {}, {}, {}, {}
+    for name, w in comparators(unit.terms).items():
+        sim = _comparator_simulation(unit, w, full, cache)
+        heldout[name] = discrepancy(sim, full, weights=dw)
+        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw) for tid, ref in singles.items()}
+        converged[name] = bool(sim.converged)
+    return {"heldout": heldout, "per_trial": per_trial, "comparator_converged": converged}
+
+
+def _compute(unit: FitUnit) -> dict:
+    if unit.kind == "comparators":
+        return _comparators(unit)
+    refs = [_reference(unit, t, ids) for t, ids in unit.train]
+    fit, start_solves = _fit(unit, refs)
+    rec = _fit_record(fit, start_solves)
+    if unit.kind == "trial":
+        (target, ids), = unit.heldout
+        rec["heldout"] = discrepancy(fit.simulation, _reference(unit, target, ids),
+                                     weights=DiscrepancyWeights(*unit.weights))
+    elif unit.kind == "loto":
+        (target, ids), = unit.heldout
+        rec["heldout"] = _predict(unit, fit.weights, _reference(unit, target, ids))
+    return rec
+
+
+def compute_unit(unit: FitUnit) -> dict:
+    """The record of one unit (pure: writes nothing). Never raises for a bad unit: ``error`` says why."""
+    t0 = time.perf_counter()
+    head = {"key": unit.key(), "kind": unit.kind, "subject": unit.subject, "target": unit.target, "fold": unit.fold}
+    try:
+        rec = _compute(unit)
+    except Exception as exc:  # recorded with its reason; the other units go on
+        reason = " ".join(str(exc).split()) or type(exc).__name__
+        return {**head, "error": f"{type(exc).__name__}: {reason}" if not isinstance(exc, ParameterError)
+                else reason, "seconds": time.perf_counter() - t0}
+    return {**head, **_jsonable(rec), "error": "", "seconds": time.perf_counter() - t0}
+
+
+def _jsonable(obj):
+    if isinstance(obj, dict):
+        return {str(k): _jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(v) for v in obj]
+    if isinstance(obj, (np.floating, np.integer, np.bool_)):
+        obj = obj.item()
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None  # JSON has no NaN: read back as null
+    return obj
+
+
+def load_unit(unit: FitUnit, out_dir) -> dict | None:
+    """The stored record of ``unit`` (None when missing, unreadable, failed or from other inputs)."""
+    path = Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json"
+    try:
+        rec = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != unit.key():
+        return None
+    return rec
+
+
+def store_unit(unit: FitUnit, rec: dict, out_dir) -> Path:
+    """Write a finished unit's record atomically (NaN as null)."""
+    text = json.dumps(_jsonable(rec), indent=1, sort_keys=True)
+    return write_text(Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json", text)
+
+
+def run_units(units, out_dir, /, *, jobs: int = 1, mapper=None, progress=None) -> dict[str, dict]:
+    """Run every unit not already finished under ``out_dir``; ``{key: record}`` (``cached`` True when reused).
+
+    Units with equal keys run once.  Successful records are stored as they arrive (so an
+    interrupted run resumes); failed ones are kept in memory only and retried next time.
+    ``progress(record)`` is called once per unit.
+    """
+    unique = {u.key(): u for u in units}
+    remove_stale_temporaries(Path(out_dir) / UNITS_DIR)
+    out: dict[str, dict] = {}
+    todo = []
+    for key, unit in unique.items():
+        rec = load_unit(unit, out_dir)
+        if rec is None:
+            todo.append(unit)
+        else:
+            out[key] = {**rec, "cached": True}
+            if progress is not None:
+                progress(out[key])
+    results = iter((mapper or local_map(jobs))(compute_unit, todo))
+    try:
+        for rec in results:
+            if not rec.get("error"):
+                store_unit(unique[rec["key"]], rec, out_dir)
+            out[rec["key"]] = {**rec, "cached": False}
+            if progress is not None:
+                progress(out[rec["key"]])
+    finally:
+        getattr(results, "close", lambda: None)()
+    return out
