@@ -58,8 +58,9 @@ def trials_table(rows: list[dict], /) -> pd.DataFrame:
     for c in _TEXT_COLUMNS:
         col = df[c].astype(object)
         df[c] = col.where(col.notna(), "").astype(str)
-    df["ok"] = df["ok"].fillna(False).astype(bool)
-    df["synthetic"] = df["synthetic"].fillna(False).astype(bool)
+    for c in ("ok", "synthetic"):   # missing (NaN/None) → False, whatever dtype the rows gave the column
+        col = df[c].astype(object)
+        df[c] = col.where(col.notna(), False).astype(bool)
     float_cols = [c for c in df.columns if c not in _INT_COLUMNS + _TEXT_COLUMNS + ("ok", "synthetic")]
     df[float_cols] = df[float_cols].astype(float)
     order = {t: k for k, t in enumerate(TARGETS)}

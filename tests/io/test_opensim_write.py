@@ -194,4 +194,4 @@ def test_row_formatting_equals_format_number(values, decimals):
     """The fast row formatter writes every cell exactly as format_number does."""
     from reachlab.io.opensim_write import _format_rows, format_number
     data = np.array(values, dtype=float).reshape(1, -1)
-    assert _format_rows(data, decimals) == [[format_number(v, decimals=decimals) for v in values]]
+    assert _format_rows(data, decimals) == ["\t".join(format_number(v, decimals=decimals) for v in values)]
