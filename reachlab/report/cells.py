@@ -78,8 +78,8 @@ def format_number(x: float, /, *, digits: int = SIGNIFICANT_DIGITS) -> str:
         mantissa = mantissa.rstrip("0").rstrip(".")
         return f"{mantissa}×10{str(int(exponent)).translate(_SUPERSCRIPT)}"
     text = f"{x:.{digits}g}"
-    if "e" in text:  # e.g. 1e+05 from .4g: spell it out
-        text = f"{x:.0f}"
+    if "e" in text:  # e.g. 1.235e+04 from .4g: spell it out, rounded to the same digits (12350)
+        text = f"{float(text):.0f}"
     return text
 
 

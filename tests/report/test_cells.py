@@ -23,7 +23,10 @@ def test_labels_and_numbers():
 def test_format_then_parse_keeps_four_significant_digits(x):
     back = parse_number(format_number(x))
     assert math.isclose(back, x, rel_tol=5e-4, abs_tol=1e-300)
-    assert len(format_number(x).replace("-", "").replace(".", "").split("×")[0].lstrip("0")) <= 4
+    text = format_number(x).replace("-", "").split("×")[0]
+    # significant digits: leading zeros never count, trailing zeros of a whole number (12350) neither
+    digits = text.replace(".", "").lstrip("0") if "." in text else text.lstrip("0").rstrip("0")
+    assert len(digits) <= 4, text
 
 
 def test_display_table_marks_bools_and_folds_constants():
