@@ -1,13 +1,14 @@
 """Benchmark: ``reachlab fit`` on the 15-subject ground-truth cohort with 2 local workers.
 
 Writes ``synth --from-weights power=0.6,com=0.4 --weight-sd 0.1`` (terms power, com, jerk; one
-trial per target by default; head and hand sensors strapped, so every DoF the fit compares is
-measured), ingests it, fits every subject × target (``--jobs 2``, each run into
+trial per target by default; the paper's 11 sensors, so cervical and wrist angles are unmeasured
+and left out of the discrepancy; ``--optional-sensors`` straps head and hands too), ingests it
+(synth and ingest on the same 2 workers), fits every subject × target (``--jobs 2``, each run into
 a fresh directory so nothing is reused) and prints the wall time (aim ≤ 10 min) and the recovery
 error: L1 distance on the simplex between fitted and true weights, mean and max per subject.
 
     python benchmarks/bench_fit_cohort.py [--subjects 15] [--trials 1] [--targets high,middle,low]
-        [--method hypergradient] [--max-inner 24] [--noise] [--cross-validation]
+        [--method hypergradient] [--max-inner 24] [--noise] [--cross-validation] [--optional-sensors]
 """
 from __future__ import annotations
 
@@ -34,8 +35,9 @@ def main():
     ap.add_argument("--noise", action="store_true")
     ap.add_argument("--cross-validation", action="store_true")
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--no-optional-sensors", action="store_true",
-                    help="record without head and hand sensors (cervical and wrist angles then unmeasured)")
+    ap.add_argument("--optional-sensors", action="store_true",
+                    help="record with head and hand sensors too (default: the paper's 11 sensors, cervical and "
+                         "wrist angles unmeasured and left out of the discrepancy)")
     a = ap.parse_args()
     targets = tuple(a.targets.split(","))
     settings = FitSettings(terms=TERMS, method=a.method, max_inner_solves=a.max_inner,
@@ -45,7 +47,7 @@ def main():
         t0 = time.perf_counter()
         synth_cohort(root / "raw", subjects=a.subjects, seed=0, trials=a.trials, targets=targets,
                      weights={"power": 0.6, "com": 0.4}, weight_sd=0.1, terms=TERMS, noise=a.noise,
-                     optional_sensors=not a.no_optional_sensors)
+                     optional_sensors=a.optional_sensors, jobs=a.jobs)
         ingest(root / "raw", root / "processed", jobs=a.jobs)
         t1 = time.perf_counter()
         result = run_fit(root / "processed", root / "raw" / "subjects.csv", terms=TERMS, targets=list(targets),

@@ -14,6 +14,8 @@
   platform a watcher thread that notices a changed parent), ignore SIGINT (the parent stops
   them), die on SIGTERM (a forked worker does not keep the parent's :func:`sigterm_raises`
   handler) and are terminated at once when the ``with`` block ends with an exception.
+* :func:`map_ordered` — a function over items on ``jobs`` such workers, results in the items' order;
+  :func:`check_jobs` checks a ``jobs`` argument.
 * :func:`sigterm_raises` — SIGTERM raises :class:`Terminated` in the main thread, as SIGINT raises
   :class:`KeyboardInterrupt`, so ``finally`` clauses run (temporaries removed, pools stopped);
   :func:`interrupt_exit_code` gives the shell convention 128 + signal (130, 143).
@@ -33,7 +35,7 @@ import sys
 import threading
 import time
 import warnings
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 from reachlab.errors import ParameterError
@@ -268,3 +270,34 @@ def worker_pool(max_workers: int, *, preload=()):
         stop_pool(pool)
         raise
     pool.shutdown(wait=True)
+
+
+def check_jobs(jobs, /, *, name: str = "jobs") -> int:
+    """``jobs`` if it is a positive integer, else a :class:`~reachlab.errors.ParameterError` naming it."""
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ParameterError(f"{name}: expected a positive integer, got {jobs!r}")
+    return jobs
+
+
+def map_ordered(fn, items, /, *args, jobs: int = 1, on_result=None, preload=(), **kwargs) -> list:
+    """``[fn(item, *args, **kwargs) for item in items]`` on ``jobs`` worker processes (1: in this one).
+
+    Results come back in the order of ``items`` whatever the workers' order; ``on_result(result)``
+    is called as each one arrives.  ``fn`` and its arguments must be picklable for ``jobs > 1``.
+    """
+    items = list(items)
+    if check_jobs(jobs) == 1 or len(items) <= 1:
+        out = []
+        for item in items:
+            out.append(fn(item, *args, **kwargs))
+            if on_result is not None:
+                on_result(out[-1])
+        return out
+    results: dict[int, object] = {}
+    with worker_pool(min(jobs, len(items)), preload=preload) as pool:
+        futures = {pool.submit(fn, item, *args, **kwargs): i for i, item in enumerate(items)}
+        for fut in as_completed(futures):
+            results[futures[fut]] = fut.result()
+            if on_result is not None:
+                on_result(results[futures[fut]])
+    return [results[i] for i in range(len(items))]

@@ -152,3 +152,27 @@ def test_a_pool_that_ends_normally_returns_its_results():
     with pr.worker_pool(2) as pool:
         pids = {pool.submit(_sleep, 0.01).result() for _ in range(3)}
     assert os.getpid() not in pids
+
+
+def _square_after(x, delay):
+    time.sleep(delay * (3 - x))   # later items finish first
+    return x * x
+
+
+def test_map_ordered_keeps_the_items_order_whatever_the_workers_order():
+    from reachlab.processes import map_ordered
+
+    seen = []
+    assert map_ordered(_square_after, [0, 1, 2, 3], 0.05, jobs=2, on_result=seen.append) == [0, 1, 4, 9]
+    assert sorted(seen) == [0, 1, 4, 9]
+    assert map_ordered(_square_after, [2, 3], 0.0) == [4, 9]
+    assert map_ordered(_square_after, [], 0.0, jobs=2) == []
+
+
+@pytest.mark.parametrize("jobs", [0, -1, 1.5, True, "2"])
+def test_check_jobs_names_the_parameter(jobs):
+    from reachlab.errors import ParameterError
+    from reachlab.processes import check_jobs
+
+    with pytest.raises(ParameterError, match=r"workers: expected a positive integer, got"):
+        check_jobs(jobs, name="workers")

@@ -169,21 +169,32 @@ def root_wrench(model, data, q, v, a, *, n_axes: int = 3):
     After RNEA, ``data.f[1]`` is the spatial force transmitted by joint 1 (local frame, about its
     origin; gravity included as Pinocchio's fictitious base acceleration).  Returns, in the world
     frame, force ``(T, 3)``, moment about joint 1's origin ``(T, 3)`` and the unit axes of the first
-    ``n_axes`` coordinates ``(T, n_axes, 3)`` (all on joints placed at that origin).
+    ``n_axes`` coordinates ``(T, n_axes, 3)`` (revolute joints about x, y or z, all placed at that
+    origin).  Only RNEA runs per sample; the joints' orientations are composed for all samples at once.
     """
     n = q.shape[0]
-    force, moment, axes = np.empty((n, 3)), np.empty((n, 3)), np.empty((n, n_axes, 3))
-    col = [("X", "Y", "Z").index(model.joints[j].shortname()[-1]) for j in range(1, n_axes + 1)]
+    wrench = np.empty((n, 6))
     for t in range(n):
         pin.rnea(model, data, q[t], v[t], a[t])
-        placement = data.liMi[1]
-        rot = placement.rotation
-        force[t], moment[t] = rot @ data.f[1].linear, rot @ data.f[1].angular
-        for k in range(n_axes):
-            axes[t, k] = placement.rotation[:, col[k]]
-            if k + 2 <= n_axes:
-                placement = placement * data.liMi[k + 2]
-    return force, moment, axes
+        wrench[t] = data.f[1].vector
+    rot, axes, first = np.broadcast_to(np.eye(3), (n, 3, 3)), np.empty((n, n_axes, 3)), None
+    for j in range(1, n_axes + 1):
+        joint = model.joints[j]
+        col = ("X", "Y", "Z").index(joint.shortname()[-1])
+        rot = rot @ model.jointPlacements[j].rotation @ _axis_rotations(col, q[:, joint.idx_q])
+        first = rot if first is None else first
+        axes[:, j - 1] = rot[:, :, col]
+    return np.einsum("tij,tj->ti", first, wrench[:, :3]), np.einsum("tij,tj->ti", first, wrench[:, 3:]), axes
+
+
+def _axis_rotations(axis: int, angle_rad) -> np.ndarray:
+    """Rotation matrices ``(T, 3, 3)`` about coordinate axis ``axis`` (0 x, 1 y, 2 z) by ``angle_rad``."""
+    c, s = np.cos(angle_rad), np.sin(angle_rad)
+    i, j = ((1, 2), (2, 0), (0, 1))[axis]
+    rot = np.zeros((np.size(angle_rad), 3, 3))
+    rot[:, axis, axis] = 1.0
+    rot[:, i, i], rot[:, j, j], rot[:, i, j], rot[:, j, i] = c, c, -s, s
+    return rot
 
 
 def centroidal_momentum(model, data, q, v, a=None):

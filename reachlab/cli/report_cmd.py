@@ -6,7 +6,7 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 
-from reachlab.cli.common import console, status, user_errors
+from reachlab.cli.common import console, jobs_option, status, user_errors
 
 
 def command(
@@ -16,12 +16,13 @@ def command(
     out: Path = typer.Option(None, "--out", help="PDF path (default REPORTS/reachlab-report.pdf)."),
     sim_dir: Path = typer.Option(None, "--sim-dir", help="Simulation folder (default: the one 'reachlab compare' "
                                  "recorded, else REPORTS/simulations)."),
+    jobs: int = jobs_option(1, "Worker processes drawing the figures."),
 ):
     """Build the figures (REPORTS/figures, PDF + PNG) and the PDF report of the last comparison."""
     from reachlab.study.publish import build_study_report
 
     with user_errors():
         with status("building figures and report …"):
-            path = build_study_report(reports, processed_dir=processed, out=out, sim_dir=sim_dir)
+            path = build_study_report(reports, processed_dir=processed, out=out, sim_dir=sim_dir, jobs=jobs)
     console.print(f"report: {escape(str(path))}")
     console.print(f"figures: {escape(str(reports / 'figures'))}  tables: {escape(str(reports / 'tables'))}")

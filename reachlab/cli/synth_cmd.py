@@ -7,7 +7,7 @@ import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsedColumn
 
-from reachlab.cli.common import console, flag_option, progress_bar, split_values, user_errors
+from reachlab.cli.common import console, flag_option, jobs_option, progress_bar, split_values, user_errors
 
 
 def command(
@@ -28,6 +28,7 @@ def command(
                                     "(Dirichlet around the mix; 0 = every subject the mix). With --from-weights."),
     terms: list[str] = typer.Option([], "--terms", help="Terms of truth/weights.csv (repeatable or comma-separated; "
                                     "default those of --from-weights, others get weight 0)."),
+    jobs: int = jobs_option(1, "Worker processes, one subject each at a time (the files do not depend on it)."),
 ):
     """Write a synthetic cohort: sensor trials, subjects.csv and ground truth (all marked synthetic).
 
@@ -49,7 +50,7 @@ def command(
             task = bar.add_task("", total=subjects * trials * 3)
             written = synth_cohort(out, subjects=subjects, seed=seed, trials=trials,
                                    optional_sensors=optional_sensors, noise=noise, weights=weights,
-                                   weight_sd=weight_sd, terms=term_list,
+                                   weight_sd=weight_sd, terms=term_list, jobs=jobs,
                                    progress=lambda n: bar.update(task, advance=n))
     truth = "truth/*.parquet" if weights is None else "truth/*.parquet, truth/weights.csv"
     console.print(f"synth: {len(written)} synthetic trial(s) of {subjects} subject(s) (seed {seed}) → "

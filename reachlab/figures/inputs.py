@@ -76,6 +76,10 @@ def _check_synthetic(synthetic, experiment) -> bool:
     return bool(synthetic)
 
 
+#: the fields held as read-only mappings
+_READ_ONLY = ("experiment", "simulations", "observed_posture", "target_positions")
+
+
 @dataclass(frozen=True, eq=False)
 class StudyCurves:
     """Everything Figures 2–6 draw.
@@ -133,6 +137,14 @@ class StudyCurves:
         # Memo of derived data (experimental summaries, observed postures), filled on first use:
         # the figure files and the report re-draw the same figures from the same study.
         object.__setattr__(self, "_memo", {})
+
+    def __getstate__(self) -> dict:
+        """Plain dicts instead of the read-only views, so a study can go to a worker process (memo included)."""
+        return {k: dict(v) if isinstance(v, MappingProxyType) else v for k, v in self.__dict__.items()}
+
+    def __setstate__(self, state: dict) -> None:
+        for k, v in state.items():
+            object.__setattr__(self, k, MappingProxyType(v) if k in _READ_ONLY else v)
 
     @property
     def targets(self) -> list[str]:

@@ -21,9 +21,12 @@ from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import figure5
 from reachlab.figures.timeseries import figure2, figure6
 from reachlab.io.atomic import atomic_path
+from reachlab.processes import map_ordered
 from reachlab.stats.textfmt import SYNTHETIC_LABEL, SYNTHETIC_NOTE
 
 DEFAULT_DIR = Path("reports") / "figures"
+#: the figures that take longest to draw (given to workers first)
+HEAVY_FIGURES = ("figure2", "figure5")
 FORMATS = ("pdf", "png")
 
 #: name -> (function, title, caption) of the paper's Figures 2–6.
@@ -120,7 +123,7 @@ def draw_figure(name: str, study: StudyCurves, /, **kwargs):
 
 
 def make_all_figures(study: StudyCurves, out_dir=DEFAULT_DIR, /, *, styles=None, formats=FORMATS,
-                     dpi: int = 200) -> dict[str, dict[str, Path]]:
+                     dpi: int = 200, jobs: int = 1) -> dict[str, dict[str, Path]]:
     """Draw and write Figures 2–6 of ``study``.
 
     Parameters
@@ -132,6 +135,8 @@ def make_all_figures(study: StudyCurves, out_dir=DEFAULT_DIR, /, *, styles=None,
     formats : sequence of {'pdf', 'png', 'svg'}
     dpi : int
         PNG resolution.
+    jobs : int
+        Worker processes drawing figures side by side (the files do not depend on ``jobs``).
 
     Returns
     -------
@@ -144,8 +149,10 @@ def make_all_figures(study: StudyCurves, out_dir=DEFAULT_DIR, /, *, styles=None,
     """
     if not isinstance(study, StudyCurves):
         raise ParameterError(f"study: expected a reachlab.figures.StudyCurves, got {type(study).__name__}")
-    out = {}
-    for name in FIGURES:
-        fig = draw_figure(name, study, styles=styles)
-        out[name] = save_figure(fig, out_dir, name, formats=formats, dpi=dpi)
-    return out
+    names = sorted(FIGURES, key=lambda n: n not in HEAVY_FIGURES)  # the slowest start first
+    written = map_ordered(_draw_and_save, names, study, out_dir, jobs=jobs, styles=styles, formats=formats, dpi=dpi)
+    return {name: written[names.index(name)] for name in FIGURES}
+
+
+def _draw_and_save(name: str, study: StudyCurves, out_dir, /, *, styles, formats, dpi) -> dict[str, Path]:
+    return save_figure(draw_figure(name, study, styles=styles), out_dir, name, formats=formats, dpi=dpi)

@@ -58,7 +58,7 @@ from reachlab.ingest.sources import Source, chunks_by_subject, find_sources, sha
 from reachlab.io import lookup_subject, read_subjects
 from reachlab.io.atomic import write_parquet
 from reachlab.kinematics import calibrate
-from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, worker_pool
+from reachlab.processes import LOCK_TIMEOUT_S, check_jobs, folder_lock, worker_pool
 from reachlab.signals.smoothing import LAZY_MODULES
 
 DEFAULT_OUT = Path("data/processed")
@@ -279,8 +279,7 @@ def ingest(raw_dir, out_dir=None, /, *, config=None, jobs: int = 1, force: bool 
         are reported in the result instead.
     """
     cfg = _ingest_config(config)
-    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
-        raise ParameterError(f"jobs: expected a positive integer, got {jobs!r}")
+    check_jobs(jobs)
     raw, out = Path(raw_dir), Path(DEFAULT_OUT if out_dir is None else out_dir)
     if out.exists() and not out.is_dir():
         raise ParameterError(f"--out: expected an output directory, got the existing file {out}")

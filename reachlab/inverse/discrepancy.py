@@ -3,8 +3,13 @@
 D = a·RMSE(θ) + h·RMSE(hand) + c·RMSE(COM), each RMSE over the reference's normalised-time
 nodes (onset → contact; the simulation's onset is t = 0 and its contact t_f):
 
-- RMSE(θ) = √(mean over nodes and the 36 DoF of (θ_sim − θ_ref)²), rad;
+- RMSE(θ) = √(mean over nodes and the measured DoF of (θ_sim − θ_ref)²), rad;
 - RMSE(hand) = √(mean over nodes of ‖hand_sim − hand_ref‖²), m; RMSE(COM) likewise.
+
+The simulation is seen through the data's sensors: DoFs the reference does not measure
+(:attr:`~reachlab.inverse.reference.Reference.measured`: joints ingest held at 0 for want of a
+sensor, e.g. cervical and wrists with the paper's 11 sensors) are left out of RMSE(θ) and held
+at 0 for the simulated hand and COM paths too, as ingest computed the measured ones.
 
 :func:`discrepancy` reads the simulation's 1 ms trajectory, resampled by
 :func:`reachlab.signals.resample.time_normalise` like the trials.  :class:`DiscrepancyModel`
@@ -19,6 +24,7 @@ D dimensionless (each RMSE times its weight per unit); RMSEs in rad and m.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +85,8 @@ class Discrepancy:
         return {"angles_rad": self.angles_rad, "hand_m": self.hand_m, "com_m": self.com_m}
 
 
-def _combine(dq, dh, dc, weights: DiscrepancyWeights) -> Discrepancy:
+def _combine(dq, dh, dc, weights: DiscrepancyWeights, measured=None) -> Discrepancy:
+    dq = dq if measured is None else dq[:, measured]
     a = float(np.sqrt(np.mean(dq * dq)))
     h = float(np.sqrt(np.mean(np.sum(dh * dh, axis=1))))
     c = float(np.sqrt(np.mean(np.sum(dc * dc, axis=1))))
@@ -87,13 +94,19 @@ def _combine(dq, dh, dc, weights: DiscrepancyWeights) -> Discrepancy:
     return Discrepancy(value, a, h, c)
 
 
-def discrepancy_parts(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights()) -> Discrepancy:
+def discrepancy_parts(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(),
+                      body=None) -> Discrepancy:
     """D of simulation ``sim`` against reference ``ref``, with its components.
+
+    With every DoF measured, from the simulation's 1 ms trajectory; otherwise (unmeasured DoFs
+    held at 0, module docstring) from its parameters through :class:`DiscrepancyModel`, which
+    needs the simulated ``body``.
 
     Raises
     ------
     ParameterError
-        A simulation without joint trajectories (min jerk) or with non-finite paths.
+        A simulation without joint trajectories (min jerk) or with non-finite paths; no ``body``
+        for a reference with unmeasured DoFs.
 
     Units
     -----
@@ -103,14 +116,19 @@ def discrepancy_parts(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyW
     q = columns(df, "q")
     if getattr(sim, "controller", None) is None or not np.all(np.isfinite(q)):
         raise ParameterError(f"sim: expected a simulation with joint trajectories, got cost {sim.cost!r}")
+    if not ref.measured.all():
+        if body is None:
+            raise ParameterError(f"body: required for a reference with unmeasured DoFs ({', '.join(ref.unmeasured)}): "
+                                 "the simulated paths are recomputed with them held at 0")
+        return DiscrepancyModel(body, sim.controller, ref, weights=weights)(sim.x, gradient=False)[0]
     t = df["time_s"].to_numpy(dtype=float)
     qn, hn, cn = (time_normalise(t, a, n_points=ref.n_points)[1] for a in (q, vector(df, "hand"), vector(df, "com")))
     return _combine(qn - ref.q_rad, hn - ref.hand_m, cn - ref.com_m, weights)
 
 
-def discrepancy(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights()) -> float:
+def discrepancy(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(), body=None) -> float:
     """D of ``sim`` against ``ref`` (see :func:`discrepancy_parts`); 0 for a reference made from ``sim``."""
-    return discrepancy_parts(sim, ref, weights=weights).value
+    return discrepancy_parts(sim, ref, weights=weights, body=body).value
 
 
 class DiscrepancyModel:
@@ -124,6 +142,9 @@ class DiscrepancyModel:
     ref : :class:`~reachlab.inverse.reference.Reference`.
     weights : :class:`DiscrepancyWeights`.
 
+    The reference's unmeasured DoFs are held at 0 (their parameters and start angle zeroed, so
+    θ = 0 there at every node) before the paths are computed, and their columns of ∂D/∂x are 0.
+
     Units
     -----
     x as the controller's (rad); gradient per unit of x.
@@ -132,27 +153,35 @@ class DiscrepancyModel:
     def __init__(self, body, controller, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights()):
         t = ref.pct / 100.0 * controller.duration_s
         self.grid = Grid(t, np.ones_like(t), "normalised")
-        self.problem = Problem.create(body, controller, np.zeros(3), [], [], self.grid)
+        self.seen = ref.measured                                            # (36,) DoFs compared
+        self.x_mask = np.tile(self.seen, controller.n_basis).astype(float)  # x laid out (n_basis, 36)
+        seen_ctrl = dataclasses.replace(controller, q0=np.where(self.seen, controller.q0, 0.0))
+        self.problem = Problem.create(body, seen_ctrl, np.zeros(3), [], [], self.grid)
         self.ref, self.weights = ref, weights
         self.basis = self.problem.basis(self.grid, 0)
 
+    def _evaluate(self, x, jacobian: bool):
+        ev = Evaluation(self.problem, np.where(self.x_mask > 0, np.asarray(x, dtype=float), 0.0), self.grid,
+                        jacobian=jacobian)
+        return ev, ev.q - self.ref.q_rad, ev.hand - self.ref.hand_m, ev.com - self.ref.com_m
+
     def __call__(self, x, *, gradient: bool = True):
         """``(Discrepancy, ∂D/∂x or None)`` at parameters ``x``."""
-        ev = Evaluation(self.problem, np.asarray(x, dtype=float), self.grid, jacobian=gradient)
-        dq, dh, dc = ev.q - self.ref.q_rad, ev.hand - self.ref.hand_m, ev.com - self.ref.com_m
-        parts = _combine(dq, dh, dc, self.weights)
+        ev, dq, dh, dc = self._evaluate(x, gradient)
+        parts = _combine(dq, dh, dc, self.weights, self.seen)
         if not gradient:
             return parts, None
         n = dq.shape[0]
         w = self.weights
         g = np.zeros(np.asarray(x).size)
         if parts.angles_rad > 0:
-            g += w.angles_per_rad * (self.basis.T @ dq).ravel() / (dq.size * parts.angles_rad)
+            dq_seen = dq * self.seen
+            g += w.angles_per_rad * (self.basis.T @ dq_seen).ravel() / (n * self.seen.sum() * parts.angles_rad)
         for weight, rmse, diff, jac in ((w.hand_per_m, parts.hand_m, dh, ev.d_hand),
                                         (w.com_per_m, parts.com_m, dc, ev.d_com)):
             if rmse > 0:
                 g += weight * np.einsum("ik,ikn->n", diff, jac) / (n * rmse)
-        return parts, g
+        return parts, g * self.x_mask
 
     def residuals(self, x) -> list[tuple[float, np.ndarray, np.ndarray, int]]:
         """The three blocks of D as ``(weight, r, ∂r/∂x, count)``: D = Σ weight·‖r‖/√count.
@@ -163,13 +192,14 @@ class DiscrepancyModel:
 
         Units
         -----
-        r in rad (angles) and m (paths); ∂r/∂x per unit of x.
+        r in rad (angles) and m (paths); ∂r/∂x per unit of x.  The angle block holds the measured
+        DoFs only (count n·measured).
         """
-        ev = Evaluation(self.problem, np.asarray(x, dtype=float), self.grid, jacobian=True)
-        dq, dh, dc = ev.q - self.ref.q_rad, ev.hand - self.ref.hand_m, ev.com - self.ref.com_m
+        ev, dq, dh, dc = self._evaluate(x, True)
         n, nd = dq.shape
-        jq = np.einsum("ib,jk->ijbk", self.basis, np.eye(nd)).reshape(n * nd, -1)  # θ = basis·X: row (i, j)
-        w = self.weights
-        return [(w.angles_per_rad, dq.ravel(), jq, n * nd),
-                (w.hand_per_m, dh.ravel(), ev.d_hand.reshape(n * 3, -1), n),
-                (w.com_per_m, dc.ravel(), ev.d_com.reshape(n * 3, -1), n)]
+        seen = np.flatnonzero(self.seen)
+        jq = np.einsum("ib,jk->ijbk", self.basis, np.eye(nd)[seen]).reshape(n * seen.size, -1)  # θ = basis·X
+        w, m = self.weights, self.x_mask
+        return [(w.angles_per_rad, dq[:, seen].ravel(), jq, n * seen.size),
+                (w.hand_per_m, dh.ravel(), ev.d_hand.reshape(n * 3, -1) * m, n),
+                (w.com_per_m, dc.ravel(), ev.d_com.reshape(n * 3, -1) * m, n)]

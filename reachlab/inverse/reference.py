@@ -42,6 +42,10 @@ class Reference:
     duration_s : mean movement time onset → contact.
     trial_ids : the trials averaged (empty for a reference made from a simulation).
     target_m : (3,) target position, or None (then the body's target of that name is used).
+    measured : (36,) bool, the DoFs the data measure; default all.  A joint without a sensor
+        (``zero_joints`` of the trials: cervical without a head sensor, wrists without hand
+        sensors, as in the paper) is held at 0 by ingest; the discrepancy then sees a simulation
+        through the same sensors (:mod:`reachlab.inverse.discrepancy`).
 
     Units
     -----
@@ -57,6 +61,7 @@ class Reference:
     duration_s: float
     trial_ids: tuple = ()
     target_m: np.ndarray | None = field(default=None, repr=False)
+    measured: np.ndarray | None = field(default=None, repr=False)
 
     def __post_init__(self):
         n = np.asarray(self.q_rad).shape[0]
@@ -73,6 +78,12 @@ class Reference:
             raise ParameterError(f"Reference.duration_s: expected a positive time in s, got {self.duration_s!r}")
         object.__setattr__(self, "duration_s", float(self.duration_s))
         object.__setattr__(self, "trial_ids", tuple(str(t) for t in self.trial_ids))
+        object.__setattr__(self, "measured", _measured(self.measured))
+
+    @property
+    def unmeasured(self) -> tuple[str, ...]:
+        """Names of the DoFs the data do not measure (``vocabulary.DOF_NAMES`` order)."""
+        return tuple(n for n, m in zip(DOF_NAMES, self.measured) if not m)
 
     @property
     def n_points(self) -> int:
@@ -88,16 +99,38 @@ class Reference:
         return self.target if self.target_m is None else self.target_m
 
 
+def _measured(measured) -> np.ndarray:
+    if measured is None:
+        return np.ones(len(DOF_NAMES), dtype=bool)
+    m = np.asarray(measured)
+    if m.shape != (len(DOF_NAMES),) or m.dtype != bool or not m.any():
+        raise ParameterError(f"Reference.measured: expected a ({len(DOF_NAMES)},) boolean mask with at least one "
+                             f"measured DoF, got shape {m.shape} of {m.dtype}")
+    return m.copy()
+
+
+def measured_mask(zero_joints, /) -> np.ndarray:
+    """(36,) bool: False for the DoFs of the joints in ``zero_joints`` (names, or comma-separated text)."""
+    names = zero_joints.split(",") if isinstance(zero_joints, str) else list(zero_joints)
+    joints = {str(n).strip() for n in names if str(n).strip()}
+    unknown = sorted(j for j in joints if not any(d.startswith(j + "_") for d in DOF_NAMES))
+    if unknown:
+        raise ParameterError(f"zero_joints: expected joint names of the model, got {unknown}")
+    return np.array([d.rsplit("_", 1)[0] not in joints for d in DOF_NAMES])
+
+
 def _normalised(df, n_points: int):
     t = df["time_s"].to_numpy(dtype=float)
     return [time_normalise(t, a, n_points=n_points)[1] for a in (columns(df, "q"), vector(df, "hand"),
                                                                    vector(df, "com"))]
 
 
-def reference_from_simulation(sim, /, *, n_points: int = N_POINTS, subject: str = "", target_m=None) -> Reference:
+def reference_from_simulation(sim, /, *, n_points: int = N_POINTS, subject: str = "", target_m=None,
+                              measured=None) -> Reference:
     """A :class:`Reference` made from one simulation (ground truth with known weights).
 
     ``target_m``: the (3,) target position, required for a simulation to a custom target.
+    ``measured``: the DoFs to compare (default all; see :class:`Reference`).
 
     Raises
     ------
@@ -117,7 +150,7 @@ def reference_from_simulation(sim, /, *, n_points: int = N_POINTS, subject: str 
     q, hand, com = _normalised(sim.trajectory, check_n_points(n_points))
     return Reference(subject=str(subject), target=sim.target, q_rad=q, hand_m=hand, com_m=com,
                      q0_rad=sim.controller.q0, duration_s=sim.controller.duration_s,
-                     target_m=None if target_m is None else np.asarray(target_m, dtype=float))
+                     target_m=None if target_m is None else np.asarray(target_m, dtype=float), measured=measured)
 
 
 def _rows(trials, processed_dir, subject: str, target: str):
@@ -142,7 +175,8 @@ def reference_from_processed(processed_dir, subject, target: str, /, *, trial_id
 
     Each trial is cut onset → contact (``onset_idx``, ``contact_idx``), time-normalised onto
     ``n_points`` nodes and averaged; q0 is the mean ``q0_*`` (onset posture) and the duration
-    the mean ``contact_s − onset_s``.
+    the mean ``contact_s − onset_s``.  The joints any of the trials held at 0 for want of a sensor
+    (``zero_joints``) are unmeasured (:attr:`Reference.measured`).
 
     Raises
     ------
@@ -171,5 +205,6 @@ def reference_from_processed(processed_dir, subject, target: str, /, *, trial_id
     q, hand, com = (np.mean([c[k] for c in curves], axis=0) for k in range(3))
     q0 = sel[[f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)
     duration = float((sel["contact_s"] - sel["onset_s"]).to_numpy(dtype=float).mean())
+    zero = ",".join(str(z) for z in sel["zero_joints"].fillna("")) if "zero_joints" in sel else ""
     return Reference(subject=subject, target=target, q_rad=q, hand_m=hand, com_m=com, q0_rad=q0,
-                     duration_s=duration, trial_ids=tuple(sel["trial_id"].astype(str)))
+                     duration_s=duration, trial_ids=tuple(sel["trial_id"].astype(str)), measured=measured_mask(zero))

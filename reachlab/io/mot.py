@@ -16,7 +16,15 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.io._text import detect_delimiter, emit, parse_number, read_lines, split_fields, table_rows
+from reachlab.io._text import (
+    detect_delimiter,
+    emit,
+    parse_number,
+    parse_table_bulk,
+    read_lines,
+    split_fields,
+    table_rows,
+)
 from reachlab.units import deg_to_rad
 from reachlab.vocabulary import DOF_NAMES
 
@@ -352,6 +360,11 @@ def _read_names(path: Path, line: str, row: int) -> tuple[str | None, list[str]]
 
 def _read_table(path: Path, lines: list[str], name_idx: int, delim: str | None,
                 names: list[str]) -> tuple[list[int], np.ndarray]:
+    """File rows and values of the table; a plainly well-formed one in bulk (Arrow, ~20x faster, the
+    same numbers), anything else cell by cell (which defines the errors and the ``nan`` cells)."""
+    bulk = parse_table_bulk(lines, name_idx, delim, len(names)) if delim is not None else None
+    if bulk is not None:
+        return bulk
     rows, values = [], []
     for row_no, fields in table_rows(path, lines, name_idx, delim, len(names), header="column row"):
         row = []

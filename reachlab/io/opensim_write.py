@@ -20,7 +20,6 @@ same values, to the printed precision.
 from __future__ import annotations
 
 import re
-
 from collections.abc import Collection, Mapping
 from pathlib import Path
 

@@ -62,9 +62,10 @@ def run_demo(workspace="reachlab-demo", /, *, subjects: int = 15, seed: int = 0,
             on_stage(name, times[name])
         return out
 
-    stage(STAGES[0], lambda: synth_plates(raw, synth_cohort(raw, subjects=subjects, seed=seed), seed=seed))
+    stage(STAGES[0], lambda: synth_plates(raw, synth_cohort(raw, subjects=subjects, seed=seed, jobs=jobs), seed=seed,
+                                          jobs=jobs))
     report = stage(STAGES[1], lambda: ingest(raw, processed, jobs=jobs, config=IngestConfig(force_plates=PLATE_PATTERN)))
     settings = CompareSettings(reference=str(processed), simulation=SimulationSettings(starts=DEMO_STARTS))
-    stage(STAGES[2], lambda: run_comparison(settings, out_dir=reports, jobs=jobs))
-    pdf = stage(STAGES[3], lambda: build_study_report(reports, processed_dir=processed))
+    result = stage(STAGES[2], lambda: run_comparison(settings, out_dir=reports, jobs=jobs))
+    pdf = stage(STAGES[3], lambda: build_study_report(reports, processed_dir=processed, comparison=result, jobs=jobs))
     return DemoResult(ws, pdf, reports / TABLES_DIR, reports / FIGURES_DIR, times, tuple(report.failed))

@@ -216,7 +216,7 @@ def _predict(unit: FitUnit, weights: dict, ref) -> float:
     inner = InnerProblem(_body(unit), ref.target_spec(), unit.terms, settings=unit.simulation, q0=ref.q0_rad,
                          duration_s=ref.duration_s)
     sim = inner.result(inner.solve(weights, polish=False))
-    return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights))
+    return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
 
 
 def _comparator_simulation(unit: FitUnit, weights: dict | None, ref, cache: dict):
@@ -239,8 +239,8 @@ def _comparators(unit: FitUnit) -> dict:
     heldout, per_trial, converged, cache = {}, {}, {}, {}
     for name, w in comparators(unit.terms).items():
         sim = _comparator_simulation(unit, w, full, cache)
-        heldout[name] = discrepancy(sim, full, weights=dw)
-        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw) for tid, ref in singles.items()}
+        heldout[name] = discrepancy(sim, full, weights=dw, body=_body(unit))
+        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=_body(unit)) for tid, ref in singles.items()}
         converged[name] = bool(sim.converged)
     return {"heldout": heldout, "per_trial": per_trial, "comparator_converged": converged}
 
@@ -254,7 +254,7 @@ def _compute(unit: FitUnit) -> dict:
     if unit.kind == "trial":
         (target, ids), = unit.heldout
         rec["heldout"] = discrepancy(fit.simulation, _reference(unit, target, ids),
-                                     weights=DiscrepancyWeights(*unit.weights))
+                                     weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
     elif unit.kind == "loto":
         (target, ids), = unit.heldout
         rec["heldout"] = _predict(unit, fit.weights, _reference(unit, target, ids))

@@ -33,7 +33,14 @@ from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import FIT_TABLE_SECTIONS, ReportInputs, build_report, make_provenance
 from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.stats.tables import read_table_csv
-from reachlab.study.compare import SETTINGS_FILE, experimental_trials, load_settings, recorded_sim_dir, run_comparison
+from reachlab.study.compare import (
+    SETTINGS_FILE,
+    ComparisonResult,
+    experimental_trials,
+    load_settings,
+    recorded_sim_dir,
+    run_comparison,
+)
 from reachlab.study.fit import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
@@ -215,7 +222,8 @@ def _fit_parts(reports: Path, synthetic: bool, tables: dict, extra_tables: dict 
 
 
 def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config: dict | None = None,
-                        extra_tables: dict | None = None, sim_dir=None) -> ReportInputs:
+                        extra_tables: dict | None = None, sim_dir=None, comparison: ComparisonResult | None = None,
+                        jobs: int = 1) -> ReportInputs:
     """Everything the PDF of the comparison saved in ``reports_dir`` shows (figures written to
     ``reports_dir/figures`` on the way and embedded from there); see :func:`build_study_report`."""
     reports = Path(reports_dir)
@@ -226,7 +234,8 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
         raise ParameterError(f"no processed data in {processed}: expected trials.parquet (run 'reachlab ingest')")
     sim_dir = Path(sim_dir) if sim_dir is not None else (
         recorded_sim_dir(reports / SETTINGS_FILE) or reports / SIMULATIONS_DIR)
-    result = run_comparison(settings, out_dir=reports, sim_dir=sim_dir, require_cached=True)
+    result = comparison if comparison is not None else run_comparison(settings, out_dir=reports, sim_dir=sim_dir,
+                                                                      require_cached=True)
     tables = {k: v for k, v in result.tables.items() if k != "starts"}  # the raw per-start table stays a CSV
     if settings.reference != "paper":
         tables.update(paper_tables(result, settings))
@@ -242,7 +251,7 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
     cfg = {**methods_config(settings, result, processed, body), **(config or {})}
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=settings.reference == "paper")
-    written = make_all_figures(study, reports / FIGURES_DIR, styles=flagged_styles(result.records))
+    written = make_all_figures(study, reports / FIGURES_DIR, styles=flagged_styles(result.records), jobs=jobs)
     fit_kwargs, fit_figures = _fit_parts(reports, synthetic, tables, extra_tables)
     trajectories = list(study.simulations.values())
     return ReportInputs(prov, tables=tables, study=study, self_checks=self_checks(body, trajectories),
@@ -252,12 +261,16 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
 
 
 def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,
-                       extra_tables: dict | None = None, sim_dir=None) -> Path:
+                       extra_tables: dict | None = None, sim_dir=None, comparison: ComparisonResult | None = None,
+                       jobs: int = 1) -> Path:
     """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring).
 
     ``sim_dir``: the simulation folder; default the one ``compare`` recorded in ``compare.json``
-    (``--sim-dir``), else ``reports_dir/simulations``.
+    (``--sim-dir``), else ``reports_dir/simulations``.  ``comparison``: the result that
+    :func:`~reachlab.study.compare.run_comparison` just returned for ``reports_dir`` (in the same
+    process, as ``reachlab demo`` does), instead of recomputing it from the cached simulations.
+    ``jobs``: worker processes drawing the figures.
     """
     inputs = study_report_inputs(reports_dir, processed_dir=processed_dir, config=config, extra_tables=extra_tables,
-                                 sim_dir=sim_dir)
+                                 sim_dir=sim_dir, comparison=comparison, jobs=jobs)
     return build_report(inputs, Path(out) if out is not None else Path(reports_dir) / "reachlab-report.pdf")

@@ -30,6 +30,7 @@ from reachlab.body.targets import movement_duration_s
 from reachlab.errors import ParameterError
 from reachlab.io import atomic, write_sensor_trial, write_subjects
 from reachlab.io.sensor_format import OPTIONAL_SENSORS, REQUIRED_SENSORS
+from reachlab.processes import check_jobs, map_ordered
 from reachlab.synth.motion import Timing, draw_timing, embed_reach, trial_motion
 from reachlab.synth.posture import reach_posture
 from reachlab.synth.sensors import draw_mounting, sensor_fields
@@ -215,45 +216,90 @@ def _check_cohort_args(subjects, trials, targets, weights, weight_sd, terms):
     return targets, mix
 
 
-def cohort_trials(*, subjects: int = 15, seed: int = 0, trials: int = 3, rate_hz: float = 120.0,
-                  duration_s: float = 5.0, sensors=REQUIRED_SENSORS, targets=TARGETS, weights=None,
-                  weight_sd: float = 0.1, terms=None):
-    """The cohort's ``subjects.csv`` table and a generator of its trials (:class:`CohortTrial`), in order.
+@dataclass(frozen=True, eq=False)
+class SubjectPlan:
+    """What one subject's trials are drawn from: its row, style and seed (picklable, for a worker)."""
 
-    Streams: seed → child 0 (demographics, then the subjects' styles), child k (subject k) →
-    (motion, noise, weights).  With ``weights`` each subject × target is simulated once (its own
-    duration drawn like a trial's reach) and the subject's trials differ in onset, pause and return.
+    index: int
+    record: dict
+    style: SubjectStyle
+    seed_seq: np.random.SeedSequence
+    sensors: tuple
+    targets: tuple
+    trials: int
+    rate_hz: float
+    duration_s: float
+    mix: dict | None
+    weight_sd: float
+
+
+def cohort_plans(*, subjects: int = 15, seed: int = 0, trials: int = 3, rate_hz: float = 120.0,
+                 duration_s: float = 5.0, sensors=REQUIRED_SENSORS, targets=TARGETS, weights=None,
+                 weight_sd: float = 0.1, terms=None) -> tuple[pd.DataFrame, list[SubjectPlan]]:
+    """The cohort's ``subjects.csv`` table and one :class:`SubjectPlan` per subject, in order.
+
+    Streams: seed → child 0 (demographics, then the subjects' styles), child k (subject k).
     """
     targets, mix = _check_cohort_args(subjects, trials, targets, weights, weight_sd, terms)
     children = np.random.SeedSequence(int(seed)).spawn(int(subjects) + 1)
     demo_rng = np.random.default_rng(children[0])
     table = draw_subjects(subjects, demo_rng)
     styles = draw_styles(subjects, demo_rng)
+    plans = [SubjectPlan(k, rec, styles[k], children[k + 1], tuple(sensors), targets, int(trials), float(rate_hz),
+                         float(duration_s), mix, float(weight_sd))
+             for k, rec in enumerate(table.to_dict("records"))]
+    return table, plans
 
-    def generate():
-        for k, rec in enumerate(table.itertuples(index=False)):
-            motion_seq, noise_seq, weight_seq = children[k + 1].spawn(3)  # separate streams: a noise-free twin
-            rng, noise_rng = np.random.default_rng(motion_seq), np.random.default_rng(noise_seq)
-            body = build_body(Subject(rec.mass_kg, rec.height_m, rec.sex))
-            mounting = draw_mounting(body, sensors, rng)
-            w = None if mix is None else draw_weights(mix, np.random.default_rng(weight_seq), sd=weight_sd)
-            for target in targets:
-                reach = None
-                if w is not None:
-                    dur = movement_duration_s(target) / 0.88 * float(np.clip(1 + rng.normal(0, 0.05), 0.85, 1.15))
-                    reach = simulate_reach(body, target, w, duration_s=dur)
-                for trial in range(1, trials + 1):
-                    motion = draw_trial_motion(body, target, rng, style=styles[k], reach=reach, rate_hz=rate_hz,
-                                               duration_s=duration_s)
-                    yield CohortTrial(rec.subject, target, trial, body, mounting, noise_rng, motion)
 
-    return table, generate()
+def subject_trials(plan: SubjectPlan, /):
+    """A generator of one subject's trials (:class:`CohortTrial`), targets in order, then trials.
+
+    The subject's stream → (motion, noise, weights).  With weights each target is simulated once
+    (its own duration drawn like a trial's reach) and the subject's trials differ in onset, pause
+    and return.
+    """
+    rec = plan.record
+    motion_seq, noise_seq, weight_seq = plan.seed_seq.spawn(3)  # separate streams: a noise-free twin
+    rng, noise_rng = np.random.default_rng(motion_seq), np.random.default_rng(noise_seq)
+    body = build_body(Subject(rec["mass_kg"], rec["height_m"], rec["sex"]))
+    mounting = draw_mounting(body, plan.sensors, rng)
+    w = None if plan.mix is None else draw_weights(plan.mix, np.random.default_rng(weight_seq), sd=plan.weight_sd)
+    for target in plan.targets:
+        reach = None
+        if w is not None:
+            dur = movement_duration_s(target) / 0.88 * float(np.clip(1 + rng.normal(0, 0.05), 0.85, 1.15))
+            reach = simulate_reach(body, target, w, duration_s=dur)
+        for trial in range(1, plan.trials + 1):
+            motion = draw_trial_motion(body, target, rng, style=plan.style, reach=reach, rate_hz=plan.rate_hz,
+                                       duration_s=plan.duration_s)
+            yield CohortTrial(rec["subject"], target, trial, body, mounting, noise_rng, motion)
+
+
+def cohort_trials(**kwargs):
+    """The cohort's ``subjects.csv`` table and a generator of all its trials (:class:`CohortTrial`), in
+    order; keywords as :func:`cohort_plans`."""
+    table, plans = cohort_plans(**kwargs)
+    return table, (t for plan in plans for t in subject_trials(plan))
+
+
+def write_subject(plan: SubjectPlan, out: Path, /, *, noise: bool = True, seed=None, progress=None):
+    """Write one subject's trials to ``out``: ``(list of SynthTrial, rows of truth/weights.csv)``."""
+    written, weight_rows = [], []
+    for t in subject_trials(plan):
+        written.append(write_trial(t.body, t.subject, t.target, t.trial, t.motion, t.mounting, out,
+                                   noise_rng=t.noise_rng, noise=noise, seed=seed))
+        if t.motion.reach is not None and t.trial == 1:
+            weight_rows.append({"subject": t.subject, "target": t.target,
+                                **{f"w_{k}": v for k, v in t.motion.reach.weights.items()}})
+        if progress is not None:
+            progress(1)
+    return written, weight_rows
 
 
 def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, rate_hz: float = 120.0,
                  duration_s: float = 5.0, optional_sensors: bool = False, noise: bool = True,
                  targets=TARGETS, weights=None, weight_sd: float = 0.1, terms=None,
-                 progress=None) -> list[SynthTrial]:
+                 jobs: int = 1, progress=None) -> list[SynthTrial]:
     """Write a synthetic cohort to ``out`` (see module docstring); returns the trials written.
 
     Parameters
@@ -269,7 +315,8 @@ def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, 
         the true weights go to ``truth/weights.csv``.  ``None``: min-jerk reaches to drawn postures.
     weight_sd : between-subject SD of the largest weight (Dirichlet; 0 = every subject the mix).
     terms : the terms of ``truth/weights.csv`` (default: those of ``weights``; others get w = 0).
-    progress : optional callable ``progress(n)`` called after each trial with ``n = 1``.
+    jobs : worker processes, one subject at a time each (the files do not depend on ``jobs``).
+    progress : optional callable ``progress(n)``, called with the number of trials just written.
 
     Units
     -----
@@ -279,22 +326,21 @@ def synth_cohort(out, /, *, subjects: int = 15, seed: int = 0, trials: int = 3, 
     if out.exists() and not out.is_dir():
         raise ParameterError(f"out: expected a directory for the synthetic cohort, got the existing file {out}")
     sensors = REQUIRED_SENSORS + (OPTIONAL_SENSORS if optional_sensors else ())
-    table, trials_iter = cohort_trials(subjects=subjects, seed=seed, trials=trials, rate_hz=rate_hz,
-                                       duration_s=duration_s, sensors=sensors, targets=targets, weights=weights,
-                                       weight_sd=weight_sd, terms=terms)
+    table, plans = cohort_plans(subjects=subjects, seed=seed, trials=trials, rate_hz=rate_hz,
+                                duration_s=duration_s, sensors=sensors, targets=targets, weights=weights,
+                                weight_sd=weight_sd, terms=terms)
+    check_jobs(jobs)
     write_subjects(table, out / "subjects.csv")
     how = "" if weights is None else f" --from-weights {','.join(f'{t}={v:g}' for t, v in weights.items())}"
     atomic.write_text(out / "README.md", README.format(n=subjects, seed=seed, how=how) + (
         "" if weights is None else WEIGHTS_README))
-    written, weight_rows = [], []
-    for t in trials_iter:
-        written.append(write_trial(t.body, t.subject, t.target, t.trial, t.motion, t.mounting, out,
-                                   noise_rng=t.noise_rng, noise=noise, seed=seed))
-        if t.motion.reach is not None and t.trial == 1:
-            weight_rows.append({"subject": t.subject, "target": t.target,
-                                **{f"w_{k}": v for k, v in t.motion.reach.weights.items()}})
-        if progress is not None:
-            progress(1)
+    if jobs == 1:
+        per_subject = [write_subject(plan, out, noise=noise, seed=seed, progress=progress) for plan in plans]
+    else:
+        done = None if progress is None else (lambda result: progress(len(result[0])))
+        per_subject = map_ordered(write_subject, plans, out, jobs=jobs, on_result=done, noise=noise, seed=seed)
+    written = [t for trials_written, _ in per_subject for t in trials_written]
+    weight_rows = [r for _, rows in per_subject for r in rows]
     if weight_rows:
         write_weights(weight_rows, out / WEIGHTS_FILE)
     return written

@@ -24,6 +24,7 @@ from reachlab.body.model import build_body
 from reachlab.dynamics.ground import model_ground_reactions
 from reachlab.io import lookup_subject, read_subjects
 from reachlab.io.force_plates import ForcePlate, write_grf_mot
+from reachlab.processes import check_jobs, map_ordered
 from reachlab.synth.truth import read_truth
 
 #: where the plate files go, relative to the cohort folder, and the matching ingest.force_plates pattern
@@ -37,7 +38,7 @@ FREE_MOMENT_NOISE_NM = 0.1
 LEFT_SHARE = 0.52
 
 
-def synth_plates(out, trials, /, *, seed: int = 0, noise: bool = True) -> list[Path]:
+def synth_plates(out, trials, /, *, seed: int = 0, noise: bool = True, jobs: int = 1) -> list[Path]:
     """Write ``plates/<stem>_grf.mot`` for every trial of a synthetic cohort in ``out`` (see module docstring).
 
     Parameters
@@ -46,6 +47,7 @@ def synth_plates(out, trials, /, *, seed: int = 0, noise: bool = True) -> list[P
     trials : the :class:`~reachlab.synth.cohort.SynthTrial` s written by ``synth_cohort``.
     seed : the noise stream's seed (trial ``k`` uses ``(seed, k)``); the same seed gives identical files.
     noise : add plate noise (``GRF_NOISE_N``, ``COP_NOISE_M``, ``FREE_MOMENT_NOISE_NM``).
+    jobs : worker processes, one subject's trials at a time each (the files do not depend on ``jobs``).
 
     Units
     -----
@@ -53,20 +55,28 @@ def synth_plates(out, trials, /, *, seed: int = 0, noise: bool = True) -> list[P
     """
     out = Path(out)
     subjects = read_subjects(out / "subjects.csv")
-    bodies: dict[str, object] = {}
-    written = []
+    check_jobs(jobs)
+    groups: dict[str, list] = {}
     for k, trial in enumerate(trials):
+        groups.setdefault(Path(trial.sensor_file).stem.rsplit("_", 2)[0], []).append((k, trial))
+    chunks = [(lookup_subject(subjects, sid), chunk) for sid, chunk in groups.items()]
+    (out / PLATES_DIR).mkdir(exist_ok=True)
+    written = map_ordered(_subject_plates, chunks, out, jobs=jobs, seed=seed, noise=noise)
+    return [path for _, path in sorted(p for chunk in written for p in chunk)]
+
+
+def _subject_plates(chunk, out: Path, /, *, seed: int, noise: bool) -> list[tuple[int, Path]]:
+    """One subject's plate files: ``[(trial index, path)]``."""
+    rec, trials = chunk
+    body = build_body(Subject(rec["mass_kg"], rec["height_m"], rec["sex"]))
+    written = []
+    for k, trial in trials:
         truth = read_truth(trial.truth_file)
-        sid = str(truth.meta["subject"])
-        if sid not in bodies:
-            rec = lookup_subject(subjects, sid)
-            bodies[sid] = build_body(Subject(rec["mass_kg"], rec["height_m"], rec["sex"]))
-        signals = model_ground_reactions(bodies[sid], truth.q, truth.qd, truth.qdd, split=LEFT_SHARE)
+        signals = model_ground_reactions(body, truth.q, truth.qd, truth.qdd, split=LEFT_SHARE)
         rng = np.random.default_rng([int(seed), k]) if noise else None
         plates = [_plate(s, truth.time_s, rng) for s in signals]
         path = out / PLATE_PATTERN.format(stem=Path(trial.sensor_file).stem)
-        path.parent.mkdir(exist_ok=True)
-        written.append(write_grf_mot(path, plates))
+        written.append((k, write_grf_mot(path, plates)))
     return written
 
 

@@ -28,9 +28,10 @@ def test_compare_and_report_errors(small_study, tmp_path):
     moved = shutil.move(str(reports / "simulations"), str(tmp_path / "elsewhere"))
     r = runner.invoke(app, ["report", "--reports", str(reports)])
     assert r.exit_code == 2 and "no simulations" in r.output
-    r = runner.invoke(app, ["report", "--reports", str(reports), "--sim-dir", moved])
+    r = runner.invoke(app, ["report", "--reports", str(reports), "--sim-dir", moved, "--jobs", "2"])
     assert r.exit_code == 0, r.output
     assert (reports / "reachlab-report.pdf").stat().st_size > 10_000
+    assert sorted(p.name for p in (reports / "figures").glob("figure*.png")) == [f"figure{k}.png" for k in range(2, 7)]
     shutil.move(moved, str(reports / "simulations"))
     # no simulations: the cache was removed
     for p in (reports / "simulations" / "runs").glob("*"):

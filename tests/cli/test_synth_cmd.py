@@ -56,3 +56,16 @@ def test_synth_bad_weights_one_line_errors(tmp_path):
         lines = [line for line in r.output.splitlines() if line.strip()]
         assert len(lines) == 1 and lines[0].startswith("error: --") and match in lines[0], r.output
     assert not (tmp_path / "x").exists()
+
+
+def test_synth_jobs_gives_the_same_files(tmp_path):
+    for jobs in ("1", "2"):
+        r = runner.invoke(app, ["synth", "--subjects", "2", "--seed", "4", "--trials", "1", "--out",
+                                str(tmp_path / jobs), "-j", jobs])
+        assert r.exit_code == 0, r.output
+        assert "6 synthetic trial(s) of 2 subject(s) (seed 4)" in r.output
+    one, two = ({p.relative_to(tmp_path / j): p.read_bytes() for p in (tmp_path / j).rglob("*") if p.is_file()}
+                for j in ("1", "2"))
+    assert one == two and len(one) == 14   # 6 trials + 6 truth files, subjects.csv, README.md
+    r = runner.invoke(app, ["synth", "--out", str(tmp_path / "x"), "--jobs", "0"])
+    assert r.exit_code == 2 and "--jobs" in r.output

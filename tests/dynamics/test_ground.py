@@ -236,3 +236,26 @@ def test_real_two_plate_file():
     kw = {"foot_mass_kg": 2.0, "foot_com_m": ankle + [0.05, 0, -0.04]}
     m = ground.bottom_up_ankle_moment(plates, ankle, **kw)
     assert np.isfinite(m).all() and np.abs(m).max() > 50.0
+
+
+def test_root_wrench_equals_pinocchio_joint_placements_sample_by_sample(body, motion):
+    """The batched orientations of the root coordinates equal Pinocchio's own ``liMi`` products, and the
+    wrench equals ``data.f[1]`` rotated by ``liMi[1]``, sample by sample."""
+    import pinocchio as pin
+
+    _, q, qd, qdd = motion
+    model = body.model
+    data = model.createData()
+    Q, V, A = ground._motion(body, q[::50], qd[::50], qdd[::50])
+    force, moment, axes = backend.root_wrench(model, data, Q, V, A, n_axes=3)
+    for t in range(Q.shape[0]):
+        pin.rnea(model, data, Q[t], V[t], A[t])
+        placement = data.liMi[1]
+        rot = placement.rotation.copy()
+        np.testing.assert_allclose(force[t], rot @ data.f[1].linear, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(moment[t], rot @ data.f[1].angular, rtol=0, atol=1e-9)
+        for k in range(3):
+            col = ("X", "Y", "Z").index(model.joints[k + 1].shortname()[-1])
+            np.testing.assert_allclose(axes[t, k], placement.rotation[:, col], rtol=0, atol=1e-12)
+            if k < 2:
+                placement = placement * data.liMi[k + 2]

@@ -101,3 +101,18 @@ def test_save_figure_synthetic_override_and_make_all(tmp_path, study):
         save_figure(fig, tmp_path, "bad", formats=("png",), synthetic="yes")
     paths = make_all_figures(dataclasses.replace(study, synthetic=True), tmp_path / "all", formats=("png",), dpi=30)
     assert all(Image.open(p["png"]).text.get("Description") == SYNTHETIC_NOTE for p in paths.values())
+
+
+def test_a_study_survives_pickling_and_workers_draw_the_same_figures(tmp_path, study):
+    import pickle
+
+    copy = pickle.loads(pickle.dumps(study))
+    assert copy.targets == study.targets and copy.synthetic == study.synthetic
+    assert set(copy.simulations) == set(study.simulations)
+    with pytest.raises(TypeError):
+        copy.experiment["high"] = []   # still read-only after the round trip
+    one = make_all_figures(study, tmp_path / "one", dpi=40, formats=("png",))
+    two = make_all_figures(copy, tmp_path / "two", dpi=40, formats=("png",), jobs=2)
+    assert list(two) == list(one) == list(FIGURES)
+    for name in FIGURES:
+        assert two[name]["png"].read_bytes() == one[name]["png"].read_bytes(), name

@@ -69,3 +69,51 @@ def test_residual_blocks_reproduce_d_and_their_jacobians(inner, truth, true_refe
     plus, minus = model.residuals(x + h * v), model.residuals(x - h * v)
     for (_, _, J, _), (_, rp, _, _), (_, rm, _, _) in zip(blocks, plus, minus):
         np.testing.assert_allclose(J @ v, (rp - rm) / (2 * h), rtol=1e-5, atol=1e-9)
+
+
+def _unmeasured(ref, joints=("cervical", "r_wrist", "l_wrist")):
+    """``ref`` as the paper's 11 sensors see it: those joints held at 0 in the data and unmeasured."""
+    from reachlab.inverse.reference import measured_mask
+
+    seen = measured_mask(joints)
+    return dataclasses.replace(ref, q_rad=ref.q_rad * seen, q0_rad=ref.q0_rad * seen, measured=seen)
+
+
+def test_unmeasured_dofs_are_ignored_and_held_at_zero(inner, truth, true_reference):
+    """D does not see the parameters of unmeasured DoFs; the paths are those of the posture with them at 0."""
+    sol, sim = truth
+    ref = _unmeasured(dataclass_shift(true_reference, dq=0.01))
+    assert ref.unmeasured == tuple(f"{j}_{a}" for j in ("cervical", "r_wrist", "l_wrist")
+                                   for a in ("flex", "abd", "rot"))
+    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
+    d, g = model(sol.x)
+    wrist = np.zeros((inner.ctrl.n_basis, 36))
+    wrist[:, [i for i, n in enumerate(model.problem.body.dof_names) if n.startswith("r_wrist")]] = 0.3
+    assert model(sol.x + wrist.ravel(), gradient=False)[0].value == pytest.approx(d.value, rel=1e-14, abs=0)
+    assert np.all(g.reshape(inner.ctrl.n_basis, 36)[:, ~ref.measured] == 0.0)
+    # the angle RMSE counts the 27 measured DoFs only: each is off by 0.01 rad (where the truth moved them)
+    assert d.angles_rad == pytest.approx(0.01, rel=2e-2)
+    # the hand path with the wrist at 0: differs from the true (moving-wrist) path by the wrist's lever
+    seen_hand = model._evaluate(sol.x, False)[0].hand
+    assert 0 < np.max(np.linalg.norm(seen_hand - true_reference.hand_m, axis=1))
+    # from a simulation: needs the body; then it is the model's D
+    with pytest.raises(ParameterError, match=r"body: required .*cervical_flex"):
+        discrepancy_parts(sim, ref)
+    assert discrepancy(sim, ref, body=inner.body) == pytest.approx(d.value, rel=1e-12)
+
+
+def test_gradient_with_unmeasured_dofs_matches_central_differences(inner, truth, true_reference):
+    ref = _unmeasured(dataclass_shift(true_reference, dq=0.02))
+    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
+    x = truth[0].x
+    _, g = model(x)
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        v = rng.normal(size=x.size)
+        h = 1e-6
+        fd = (model(x + h * v, gradient=False)[0].value - model(x - h * v, gradient=False)[0].value) / (2 * h)
+        assert g @ v == pytest.approx(fd, rel=1e-5)
+    d = model(x, gradient=False)[0]
+    blocks = model.residuals(x)
+    assert blocks[0][1].size == 101 * 27 and blocks[0][3] == 101 * 27
+    assert sum(w * np.linalg.norm(r) / np.sqrt(c) for w, r, _, c in blocks) == pytest.approx(d.value, rel=1e-12)

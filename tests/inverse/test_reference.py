@@ -22,7 +22,8 @@ def processed(tmp_path_factory, truth):
         write_trajectory(df, trajectory_path(root, tid), subject="S01", synthetic=True)
         row = {"subject": "S01", "target": "middle", "trial": k, "source": f"{tid}.txt", "ok": True,
                "movement": "reach", "onset_idx": pad, "contact_idx": pad + len(sim) - 1, "trial_id": tid,
-               "onset_s": pad * 1e-3, "contact_s": (pad + len(sim) - 1) * 1e-3}
+               "onset_s": pad * 1e-3, "contact_s": (pad + len(sim) - 1) * 1e-3,
+               "zero_joints": "" if k == 1 else "cervical"}
         row.update({f"q0_{n}": float(sim[f"q_{n}"].iloc[0]) for n in DOF_NAMES})
         rows.append(row)
     trials_table(rows).to_parquet(root / TRIALS_FILE)
@@ -39,6 +40,28 @@ def test_reference_from_processed_is_the_simulation(processed, true_reference):
     assert ref.duration_s == pytest.approx(true_reference.duration_s, abs=1e-9)
     one = reference_from_processed(processed, "S01", "middle", trial_ids=["S01_middle_2"])
     assert one.trial_ids == ("S01_middle_2",)
+    # a joint held at 0 in any of the trials is unmeasured in their mean
+    cervical = ("cervical_flex", "cervical_abd", "cervical_rot")
+    assert ref.unmeasured == one.unmeasured == cervical and ref.measured.sum() == 33
+    assert reference_from_processed(processed, "S01", "middle", trial_ids=["S01_middle_1"]).unmeasured == ()
+
+
+def test_measured_mask_from_joint_names():
+    from reachlab.inverse.reference import measured_mask
+
+    m = measured_mask("cervical,r_wrist, l_wrist")
+    assert m.sum() == 27 and not m[DOF_NAMES.index("l_wrist_rot")] and m[DOF_NAMES.index("l_elbow_flex")]
+    assert measured_mask(["r_wrist"]).sum() == 33 and measured_mask("").all() and measured_mask(()).all()
+    with pytest.raises(ParameterError, match=r"zero_joints: expected joint names of the model, got \['neck'\]"):
+        measured_mask("neck,r_wrist")
+
+
+def test_reference_measured_mask_checked(truth):
+    ref = reference_from_simulation(truth[1], n_points=11)
+    assert ref.measured.all() and ref.unmeasured == ()
+    for bad in (np.zeros(36, dtype=bool), np.ones(35, dtype=bool), np.ones(36)):
+        with pytest.raises(ParameterError, match="Reference.measured: expected a \\(36,\\) boolean mask"):
+            reference_from_simulation(truth[1], n_points=11, measured=bad)
 
 
 def test_reference_from_simulation_shapes(truth):

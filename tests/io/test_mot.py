@@ -521,3 +521,27 @@ def test_joint_angles_rejects_a_force_column(tmp_path):
     m = read_quiet(sto(tmp_path, "time ground_force_vy knee_angle_r\n0 700 0.1\n0.1 750 0.2"))
     with pytest.raises(ParameterError, match="'ground_force_vy'.*not an angle.*angles=\\['ground_force_vy'\\]"):
         m.joint_angles({"ground_force_vy": "knee_flex"})
+
+
+@pytest.mark.parametrize("path", [GRF, IK, REAL], ids=lambda p: p.name)
+def test_bulk_and_cell_by_cell_tables_are_identical(path, monkeypatch):
+    """A well-formed table goes through Arrow in one go; the cell-by-cell parser gives the same numbers."""
+    from reachlab.io import mot
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FileFormatWarning)
+        bulk = read_mot(path)
+        monkeypatch.setattr(mot, "parse_table_bulk", lambda *a, **k: None)
+        cells = read_mot(path)
+    np.testing.assert_array_equal(bulk.time_s, cells.time_s)
+    assert bulk.columns.equals(cells.columns)
+
+
+def test_cells_the_bulk_path_refuses_are_still_read(tmp_path):
+    """nan cells, padded cells and a trailing tab leave the bulk path; the row parser reads them."""
+    text = ("motion\nversion=1\nnRows=3\nnColumns=3\ninDegrees=no\nendheader\ntime\ta\tb\n"
+            "0.0\t1.5\tnan\n0.1\t 2.5 \t3\t\n0.2\t3.5\t4\n")
+    (tmp_path / "m.mot").write_text(text)
+    m = read_mot(tmp_path / "m.mot")
+    np.testing.assert_array_equal(m.time_s, [0.0, 0.1, 0.2])
+    assert m.columns["a"].tolist() == [1.5, 2.5, 3.5] and np.isnan(m.columns["b"].iloc[0])

@@ -13,8 +13,21 @@ from reachlab.errors import ReachlabError
 from reachlab.report.cells import DisplayTable
 from reachlab.report.typeset import compile_pdf, label, preamble, s, table_markup
 
-PRINTABLE = st.text(st.characters(whitelist_categories=("Lu", "Ll", "Nd", "Po", "Ps", "Pe", "Sm", "Sc", "Pd")),
-                    min_size=1, max_size=30).filter(lambda t: t.strip())
+def _covered() -> frozenset:
+    """Code points the report's fonts have real glyphs for.  Others print with LastResort's one glyph per
+    Unicode block, which a PDF text extractor cannot tell apart (found by hypothesis: U+10C80 read back
+    as U+10CC1) — a limit of the fonts and the extraction, not of the escaping this test checks."""
+    from fontTools.ttLib import TTFont
+
+    from reachlab.report.typeset import FONT_DIR
+
+    fonts = [f for f in FONT_DIR.glob("*.ttf") if not f.name.startswith("LastResort")]
+    return frozenset().union(*(TTFont(f, lazy=True).getBestCmap() for f in fonts))
+
+
+COVERED = _covered()
+PRINTABLE = st.text(st.characters(whitelist_categories=("Lu", "Ll", "Nd", "Po", "Ps", "Pe", "Sm", "Sc", "Pd"))
+                    .filter(lambda c: ord(c) in COVERED), min_size=1, max_size=30).filter(lambda t: t.strip())
 
 
 def _text(pdf: bytes) -> str:

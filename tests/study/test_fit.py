@@ -41,10 +41,10 @@ MIX = {"power": 0.6, "com": 0.4}
 FAST = FitSettings(terms=TERMS, method="hypergradient", max_inner_solves=24)
 #: the issue's acceptance bounds on the mean L1 error on the simplex
 L1_NOISE_FREE, L1_NOISY = 0.05, 0.15
-#: ground truth is recorded with the head and hand sensors too (``optional_sensors``): without them the
-#: processed cervical and wrist angles are zero while the simulations move them, D counts those DoFs
-#: and recovery is biased (measured L1 0.08-0.13 noise-free without them)
-OPTIONAL_SENSORS = True
+#: ground truth is recorded with the paper's 11 sensors (no head or hand sensors): the processed cervical and
+#: wrist angles are held at 0, and the discrepancy leaves those DoFs out and holds them at 0 in the simulated
+#: paths (Reference.measured).  Before it did, D counted them and recovery was biased (L1 0.08-0.13 noise-free)
+OPTIONAL_SENSORS = False
 
 
 def _cohort(root, noise: bool, *, optional_sensors: bool = OPTIONAL_SENSORS):
@@ -108,7 +108,7 @@ def test_failing_subject_recorded_others_fitted(clean):
 
 
 def test_weight_recovery_noise_free(clean):
-    """The issue's bound: mean L1 error on the simplex <= 0.05 noise-free, 3 terms (measured 0.006, 0.015)."""
+    """The issue's bound: mean L1 error on the simplex <= 0.05 noise-free, 3 terms (measured 0.0035, 0.014)."""
     raw, _, _, _, result = clean
     l1 = _l1(result.table, read_weights(raw / WEIGHTS_FILE))
     print(f"noise-free L1 per subject: {l1.round(4).tolist()}")

@@ -40,3 +40,21 @@ def test_fit_outputs_found_in_the_reports_fit_folder(tmp_path):
     assert set(study_tables) == {"fit_summary", "fit_heldout"}
     assert figures == {name: tmp_path / FIGURES_DIR / f"{name}.pdf" for name in ("fit_weights", "fit_heldout")}
     assert all(p.is_file() and p.with_suffix(".png").is_file() for p in figures.values())
+
+
+def test_a_comparison_handed_over_gives_the_report_it_would_recompute(small_study, tmp_path):
+    """``reachlab demo`` passes run_comparison's result to the report: the same tables and figures as the
+    report recomputing it from the cached simulations (and the figures drawn on two workers)."""
+    from reachlab.study.compare import CompareSettings, run_comparison
+    from reachlab.study.publish import study_report_inputs
+
+    _, processed = small_study
+    reports = tmp_path / "reports"
+    result = run_comparison(CompareSettings(reference=str(processed)), out_dir=reports)
+    handed = study_report_inputs(reports, comparison=result, jobs=2)
+    again = study_report_inputs(reports)
+    assert list(handed.tables) == list(again.tables)
+    for name in handed.tables:
+        pd.testing.assert_frame_equal(handed.tables[name], again.tables[name], obj=name)
+    assert handed.figures == again.figures and len(handed.figures) >= 5
+    assert dict(handed.statistics) == dict(again.statistics)

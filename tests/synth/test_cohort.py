@@ -132,3 +132,17 @@ def test_noise_free_twin_of_a_noisy_cohort(tmp_path):
             assert 0 < np.abs(d_ang).max() < 6 * ORIENTATION_NOISE_RAD + 1e-6
             assert 0 < np.abs(d_pos).max() < 6 * POSITION_NOISE_M + 1e-6
             assert np.std(d_pos) == pytest.approx(POSITION_NOISE_M, rel=0.25)
+
+
+def test_workers_write_the_same_files_as_one_process(tmp_path):
+    kw = dict(subjects=3, seed=6, trials=1, targets=("low",))
+    one = synth_cohort(tmp_path / "one", jobs=1, **kw)
+    two = synth_cohort(tmp_path / "two", jobs=2, **kw)
+    assert [t.sensor_file.name for t in two] == [t.sensor_file.name for t in one] == [
+        "S01_low_1.txt", "S02_low_1.txt", "S03_low_1.txt"]
+    assert files(tmp_path / "one") == files(tmp_path / "two")
+    seen = []
+    synth_cohort(tmp_path / "three", jobs=2, progress=seen.append, **kw)
+    assert sum(seen) == 3
+    with pytest.raises(ParameterError, match="jobs: expected a positive integer, got 0"):
+        synth_cohort(tmp_path / "x", jobs=0, **kw)

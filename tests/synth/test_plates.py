@@ -57,3 +57,11 @@ def test_plate_noise_is_seeded_and_of_the_stated_size(cohort, tmp_path):
     d_cop = np.concatenate([n.cop_m[:, :2] - c.cop_m[:, :2] for n, c in zip(noisy, clean)])
     assert np.std(d_force) == pytest.approx(GRF_NOISE_N, rel=0.1)
     assert np.nanstd(d_cop) == pytest.approx(COP_NOISE_M, rel=0.1)
+
+
+def test_workers_write_the_same_plates_as_one_process(tmp_path):
+    trials = synth_cohort(tmp_path / "c", subjects=2, seed=3, trials=1, targets=("high",))
+    one = [p.read_bytes() for p in synth_plates(tmp_path / "c", trials, seed=1, jobs=1)]
+    paths = synth_plates(tmp_path / "c", trials, seed=1, jobs=2)
+    assert [p.name for p in paths] == ["S01_high_1_grf.mot", "S02_high_1_grf.mot"]
+    assert [p.read_bytes() for p in paths] == one
