@@ -68,6 +68,23 @@ def limits_rad() -> tuple[np.ndarray, np.ndarray]:
     return t["lower_rad"].to_numpy(), t["upper_rad"].to_numpy()
 
 
+def inside_limits(q_rad, /, *, margin_rad: float = 0.0) -> np.ndarray:
+    """Posture ``q_rad`` (36,) moved to the nearest one within the Table 1 ranges, ``margin_rad`` inside them.
+
+    A measured start posture can lie a hair outside Table 1 (sensor noise on the locked DoFs, e.g.
+    elbow ab/adduction ±0.01°); a simulation cannot start there.  DoFs whose range is narrower than
+    twice the margin are only clipped to the range.
+
+    Units
+    -----
+    rad.
+    """
+    lower, upper = limits_rad()
+    q = np.asarray(q_rad, dtype=float)
+    lo, hi = lower + margin_rad, upper - margin_rad
+    return np.where(hi > lo, np.clip(q, lo, hi), np.clip(q, lower, upper))
+
+
 def viscoelastic() -> tuple[np.ndarray, np.ndarray]:
     """(K, B): stiffness N·m/rad and damping N·m·s/rad, shape (36,) each."""
     t = joint_table()

@@ -26,15 +26,28 @@ Exactness (measured, power/com at the middle target, w = (0.6, 0.4))
 -------------------------------------------------------------------
 With only the error bound active (``range_margin_rad=3``) the polish is accepted (KKT residual
 ~1e-13) and the hypergradient matches central differences to 2e-6 for h = 1e-5 … 1e-3: the
-implicit differentiation is exact.  With the real ranges it is 2.7 % off, and the central
-differences are stable (to 1e-4) for h = 1e-4 … 1e-3 but dominated by the inner KKT residual
-(~1e-6) for h ≤ 1e-5 (a 1e-4 check at h = 1e-5 needs residuals ~1e-10).  Cause: joint-range
-tangencies on 1 ms samples (the touching sample moves with w) and, near t_f, rows of a DoF whose
-final angle sits at its bound that are parallel to ~1e-7 (the free basis term vanishes like
-τ³(τ−1)³), so the active set is degenerate; the polish is then rejected, and a primal
-active-set Newton method (ratio test, release of negative multipliers) was tried and did not
-converge on that degenerate set either.  Adding the curvature of the continuous envelope
-max_t θ(t) to H changed the hypergradient by < 1 %, so that is not the cause either.
+implicit differentiation is exact.  With the real ranges (23 active rows: the error bound, and
+range rows of the seven ±0.01° "locked" DoFs touching their bounds at interior samples and at t_f)
+the hypergradient is −1.847 along power − com and finite differences of D(x*(w)) give −1.897
+(2.7 %), for central steps h = 1e-6 … 1e-4 and for a one-sided step h = 1e-5 that keeps exactly
+the same active rows, with inner solves tightened to KKT residuals ~3e-9.  What was measured:
+
+* the implicit dx*/dw satisfies the linearised KKT equations on that active set to 1.5e-13; the
+  finite-difference dx (h = 1e-5) leaves a reduced-stationarity residual of 0.8 % of
+  ‖Zᵀ∇f·v‖ — the inner solves' KKT residual (~3e-9 × ‖∇f‖) divided by h;
+* the reduced Hessian is flat (smallest eigenvalues 1.6e-3 … 3.4e-3 against 1.4e3), and the
+  difference between the two dx lies in those directions (a few % to 20 % per component);
+* the exact Hessian by central instead of forward differences moves the hypergradient by 0.1 %;
+  the active rows on orthonormal rows (:func:`orthonormal_rows`, no change in exact arithmetic)
+  by < 1e-5; so neither the Hessian nor the conditioning of nearly parallel rows is the cause;
+* at h = 1e-4 the active set changes (22 rows on one side), so larger steps cross kinks of the
+  piecewise-smooth x*(w) of the sampled ranges.
+
+So on the real problem D(x*(w)) cannot be differenced to 1e-4 with SLSQP's accuracy, and the
+1e-4 acceptance is checked where a finite difference is meaningful (fixed active set, polished
+solves).  The KKT polish (Newton on the equality system) is rejected there: from the SLSQP point
+its full step moves x by 1.6e-2 along the flat directions and a multiplier turns negative, i.e.
+the equality-constrained point on that active set is not the inequality-constrained optimum.
 
 Units
 -----
@@ -48,7 +61,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from scipy.linalg import qr
+from scipy.linalg import qr, solve_triangular
 from scipy.optimize import nnls
 from threadpoolctl import threadpool_limits
 
@@ -363,8 +376,13 @@ class InnerProblem:
         for _ in range(max_iter):
             if res <= tol:
                 break
-            step = np.linalg.lstsq(np.block([[H, A.T], [A, zero]]), -r, rcond=None)[0]
-            xn, ln = x + step[:x.size], lam + step[x.size:]
+            # on orthonormal rows Q (A = Rᵀ Q): the same step, without the ill-conditioning of nearly
+            # parallel active rows (a joint at its bound at t_f and a few samples before)
+            Q, R = orthonormal_rows(A)
+            c = solve_triangular(R, r[x.size:], trans="T") if A.shape[0] else r[x.size:]
+            step = np.linalg.lstsq(np.block([[H, Q.T], [Q, zero]]), -np.concatenate([r[:x.size], c]), rcond=None)[0]
+            d_lam = solve_triangular(R, step[x.size:]) if A.shape[0] else step[x.size:]
+            xn, ln = x + step[:x.size], lam + d_lam
             rn, resn = kkt(xn, ln)
             if not resn < res:
                 break
@@ -377,7 +395,8 @@ class InnerProblem:
         nu = float(sol.multipliers[0]) if sol.error_active else 0.0
         H = sol.hessian if hessian == "exact" and sol.hessian is not None else self.hessian(w, sol.x, nu, kind=hessian)
         m = sol.active.shape[0]
-        return np.block([[H, sol.active.T], [sol.active, np.zeros((m, m))]])
+        Q = orthonormal_rows(sol.active)[0]  # the same null space as the active rows, well conditioned
+        return np.block([[H, Q.T], [Q, np.zeros((m, m))]])
 
     def hypergradient(self, sol: InnerSolution, grad_x: np.ndarray, *, hessian: str = "exact") -> np.ndarray:
         """dD/dw (K,) of an outer objective with gradient ``grad_x`` = ∂D/∂x at ``sol.x`` (module docstring).
@@ -411,6 +430,18 @@ class InnerProblem:
                                 kkt_residual=sol.kkt_residual, error_bound_active=sol.error_active)
         return final_trajectory(problem, self.projector, outcome, target=self.name, cost="+".join(weights),
                                 settings=settings, lambda0=lam, start=0, t_cpu=t_cpu)
+
+
+def orthonormal_rows(A: np.ndarray, /) -> tuple[np.ndarray, np.ndarray]:
+    """``(Q, R)`` with orthonormal rows Q (m, n) spanning A's rows and upper-triangular R: A = Rᵀ Q.
+
+    The KKT systems are solved on Q instead of A: they have the same solution in x (it depends on
+    A's row space only) but nearly parallel rows no longer make the matrix ill-conditioned.
+    """
+    if not A.shape[0]:
+        return A.copy(), np.zeros((0, 0))
+    q, r = np.linalg.qr(A.T)
+    return q.T, r
 
 
 def _constrained(settings: SimulationSettings, lam: dict) -> SimulationSettings:

@@ -16,12 +16,11 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from reachlab import stats
 from reachlab.body.anthropometry import Subject
-from reachlab.body.joints import limits_rad
+from reachlab.body.joints import inside_limits
 from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
@@ -158,11 +157,7 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
     if spec == "zero":
         return dict.fromkeys(targets)
 
-    lower, upper = limits_rad()
-    # a measured mean can lie a hair outside Table 1 (sensor noise on the locked DoFs, e.g. elbow
-    # ab/adduction ±0.01°): the simulation starts at the nearest posture inside the ranges
-    return {t: tuple(float(v) for v in np.clip(mean_initial_posture(Path(spec), target=t, subject=subject),
-                                               lower, upper))
+    return {t: tuple(float(v) for v in inside_limits(mean_initial_posture(Path(spec), target=t, subject=subject)))
             for t in targets}
 
 

@@ -38,6 +38,7 @@ import numpy as np
 
 from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
+from reachlab.body.joints import inside_limits
 from reachlab.body.model import build_body
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import trajectory_path
@@ -160,10 +161,7 @@ def _reference(unit: FitUnit, target: str, ids):
     violated whatever the parameters), so the start is clipped to START_MARGIN_RAD inside them.
     """
     ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids))
-    body = _body(unit)
-    lo, hi = body.lower + START_MARGIN_RAD, body.upper - START_MARGIN_RAD
-    q0 = np.where(hi > lo, np.clip(ref.q0_rad, lo, hi), ref.q0_rad)
-    return dataclasses.replace(ref, q0_rad=q0)
+    return dataclasses.replace(ref, q0_rad=inside_limits(ref.q0_rad, margin_rad=START_MARGIN_RAD))
 
 
 def _start_point(unit: FitUnit, refs, step: float):

@@ -46,3 +46,19 @@ def test_left_right_mirror_consistent():
 def test_unknown_dof_name():
     with pytest.raises(ValueError, match="DoF name"):
         joints.dof_index("tail_wag")
+
+
+def test_inside_limits_moves_a_posture_to_the_nearest_one_in_range():
+    import numpy as np
+
+    from reachlab.body.joints import inside_limits, limits_rad
+
+    lower, upper = limits_rad()
+    q = np.where(np.arange(36) % 2, upper + 1e-3, lower - 1e-3)
+    np.testing.assert_array_equal(inside_limits(q), np.where(np.arange(36) % 2, upper, lower))
+    inner = inside_limits(q, margin_rad=1e-6)
+    wide = upper - lower > 2e-6
+    assert np.all(inner[wide] >= lower[wide] + 1e-6 - 1e-15) and np.all(inner[wide] <= upper[wide] - 1e-6 + 1e-15)
+    assert np.all((inner[~wide] >= lower[~wide]) & (inner[~wide] <= upper[~wide]))
+    mid = 0.5 * (lower + upper)
+    np.testing.assert_array_equal(inside_limits(mid, margin_rad=1e-6), mid)

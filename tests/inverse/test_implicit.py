@@ -79,12 +79,12 @@ def test_gauss_newton_sensitivity_is_close_to_the_exact_one(interior):
 
 
 def test_hypergradient_with_range_tangencies_is_approximate(inner, at_w0):
-    """With joint-range tangencies active (the real problem) the hypergradient is NOT exact: measured
-    2.7 % from central differences, stable for h = 1e-4 … 1e-3 (FD at h ≤ 1e-5 is dominated by the inner
-    solves' KKT residual ~1e-6).  The tangencies sit on 1 ms samples (the touching sample moves with w) and
-    near t_f the rows of a DoF whose final angle is at its bound are parallel to ~1e-7 (the free basis term
-    vanishes like τ³(τ−1)³), so the active set is degenerate and the KKT polish is rejected.  This bounds
-    the error, it is no acceptance check (that one is the fixed-active-set test above)."""
+    """With joint-range tangencies active (the real problem) hypergradient and finite differences differ by
+    2.7 % (measured; FD stable for h = 1e-6 … 1e-3 with inner solves tightened to KKT ~3e-9).  The implicit
+    dx*/dw satisfies the linearised KKT equations on the active set to 1e-13 while the FD one misses them
+    by the inner KKT residual over h, along directions where the reduced Hessian is ~1e-6 of its largest
+    eigenvalue; larger steps cross active-set changes (see reachlab.inverse.implicit).  This bounds the
+    difference; the 1e-4 acceptance is the fixed-active-set test above."""
     sol, model, (_, g) = at_w0
     v = np.array([1.0, -1.0])
     fd = _central_difference(inner, model, sol, v, 3e-4)
@@ -96,3 +96,27 @@ def test_weights_must_be_on_the_simplex_and_known(inner):
         inner.solve({"power": 0.5, "com": 0.6})
     with pytest.raises(ParameterError, match="jerk"):
         inner.solve({"power": 0.5, "jerk": 0.5})
+
+
+def test_orthonormal_rows_span_the_rows_and_refactor_them():
+    from reachlab.inverse.implicit import orthonormal_rows
+
+    rng = np.random.default_rng(0)
+    A = rng.normal(size=(4, 9))
+    A[1] = A[0] + 1e-7 * rng.normal(size=9)   # nearly parallel, as rows at t_f and just before
+    Q, R = orthonormal_rows(A)
+    np.testing.assert_allclose(Q @ Q.T, np.eye(4), atol=1e-12)
+    np.testing.assert_allclose(R.T @ Q, A, atol=1e-12)
+    assert orthonormal_rows(np.zeros((0, 9)))[0].shape == (0, 9)
+
+
+def test_implicit_sensitivity_solves_the_linearised_kkt_equations_on_the_real_active_set(inner, at_w0):
+    """On the real problem (23 active rows) dx*/dw keeps the active rows at their bounds (A dx = 0) and makes
+    the reduced stationarity Zᵀ(H dx + ∇f·v) vanish: the derivative of the active-set KKT point, exactly."""
+    sol = at_w0[0]
+    v = np.array([1.0, -1.0])
+    dx = inner.sensitivity(sol) @ v
+    A, H, g = sol.active, sol.hessian, sol.grads.T @ v
+    assert A.shape[0] > 5 and np.abs(A @ dx).max() <= 1e-10 * np.abs(dx).max()
+    Z = np.linalg.svd(A)[2][A.shape[0]:].T
+    assert np.linalg.norm(Z.T @ (H @ dx + g)) <= 1e-9 * np.linalg.norm(Z.T @ g)
