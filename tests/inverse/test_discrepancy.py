@@ -28,17 +28,19 @@ def dataclass_shift(ref, *, dq):
                                com_m=ref.com_m + [0.0, 0.005, 0.0])
 
 
-def test_gradient_matches_central_differences(inner, truth, true_reference):
-    ref = dataclass_shift(true_reference, dq=0.02)
-    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
-    x = truth[0].x
+def assert_gradient_matches_central_differences(model, x, *, seed: int, h: float = 1e-6):
+    """∂D/∂x along three random directions against central differences of D, to 1e-5 relative."""
     _, g = model(x)
-    rng = np.random.default_rng(3)
+    rng = np.random.default_rng(seed)
     for _ in range(3):
         v = rng.normal(size=x.size)
-        h = 1e-6
         fd = (model(x + h * v, gradient=False)[0].value - model(x - h * v, gradient=False)[0].value) / (2 * h)
         assert g @ v == pytest.approx(fd, rel=1e-5)
+
+
+def test_gradient_matches_central_differences(inner, truth, true_reference):
+    model = DiscrepancyModel(inner.body, inner.ctrl, dataclass_shift(true_reference, dq=0.02))
+    assert_gradient_matches_central_differences(model, truth[0].x, seed=3)
 
 
 def test_weights_are_applied_linearly(truth, true_reference):
@@ -103,16 +105,9 @@ def test_unmeasured_dofs_are_ignored_and_held_at_zero(inner, truth, true_referen
 
 
 def test_gradient_with_unmeasured_dofs_matches_central_differences(inner, truth, true_reference):
-    ref = _unmeasured(dataclass_shift(true_reference, dq=0.02))
-    model = DiscrepancyModel(inner.body, inner.ctrl, ref)
+    model = DiscrepancyModel(inner.body, inner.ctrl, _unmeasured(dataclass_shift(true_reference, dq=0.02)))
     x = truth[0].x
-    _, g = model(x)
-    rng = np.random.default_rng(4)
-    for _ in range(3):
-        v = rng.normal(size=x.size)
-        h = 1e-6
-        fd = (model(x + h * v, gradient=False)[0].value - model(x - h * v, gradient=False)[0].value) / (2 * h)
-        assert g @ v == pytest.approx(fd, rel=1e-5)
+    assert_gradient_matches_central_differences(model, x, seed=4)
     d = model(x, gradient=False)[0]
     blocks = model.residuals(x)
     assert blocks[0][1].size == 101 * 27 and blocks[0][3] == 101 * 27
