@@ -70,7 +70,8 @@ def held_out_table(body, fitted_weights: dict, refs, /, *, settings: SimulationS
                 ip = cache[key]
                 sim = ip.result(ip.solve(w, polish=False))
             rows.append({"subject": ref.subject, "target": ref.target, "model": name,
-                         "discrepancy": discrepancy(sim, ref, weights=weights, body=body), "converged": bool(sim.converged)})
+                         "discrepancy": discrepancy(sim, ref, weights=weights, body=body),
+                         "converged": bool(sim.converged)})
     return pd.DataFrame(rows, columns=["subject", "target", "model", "discrepancy", "converged"])
 
 

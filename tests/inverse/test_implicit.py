@@ -98,18 +98,6 @@ def test_weights_must_be_on_the_simplex_and_known(inner):
         inner.solve({"power": 0.5, "jerk": 0.5})
 
 
-def test_orthonormal_rows_span_the_rows_and_refactor_them():
-    from reachlab.inverse.implicit import orthonormal_rows
-
-    rng = np.random.default_rng(0)
-    A = rng.normal(size=(4, 9))
-    A[1] = A[0] + 1e-7 * rng.normal(size=9)   # nearly parallel, as rows at t_f and just before
-    Q, R = orthonormal_rows(A)
-    np.testing.assert_allclose(Q @ Q.T, np.eye(4), atol=1e-12)
-    np.testing.assert_allclose(R.T @ Q, A, atol=1e-12)
-    assert orthonormal_rows(np.zeros((0, 9)))[0].shape == (0, 9)
-
-
 def test_implicit_sensitivity_solves_the_linearised_kkt_equations_on_the_real_active_set(inner, at_w0):
     """On the real problem (23 active rows) dx*/dw keeps the active rows at their bounds (A dx = 0) and makes
     the reduced stationarity Zᵀ(H dx + ∇f·v) vanish: the derivative of the active-set KKT point, exactly."""

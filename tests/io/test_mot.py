@@ -542,6 +542,7 @@ def test_cells_the_bulk_path_refuses_are_still_read(tmp_path):
     text = ("motion\nversion=1\nnRows=3\nnColumns=3\ninDegrees=no\nendheader\ntime\ta\tb\n"
             "0.0\t1.5\tnan\n0.1\t 2.5 \t3\t\n0.2\t3.5\t4\n")
     (tmp_path / "m.mot").write_text(text)
-    m = read_mot(tmp_path / "m.mot")
+    with pytest.warns(FileFormatWarning, match=r"NaN values in column\(s\) b"):
+        m = read_mot(tmp_path / "m.mot")
     np.testing.assert_array_equal(m.time_s, [0.0, 0.1, 0.2])
     assert m.columns["a"].tolist() == [1.5, 2.5, 3.5] and np.isnan(m.columns["b"].iloc[0])
