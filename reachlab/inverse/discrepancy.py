@@ -154,14 +154,14 @@ class DiscrepancyModel:
         t = ref.pct / 100.0 * controller.duration_s
         self.grid = Grid(t, np.ones_like(t), "normalised")
         self.seen = ref.measured                                            # (36,) DoFs compared
-        self.x_mask = np.tile(self.seen, controller.n_basis).astype(float)  # x laid out (n_basis, 36)
+        self.x_mask = np.tile(self.seen, controller.n_basis)  # x laid out (n_basis, 36)
         seen_ctrl = dataclasses.replace(controller, q0=np.where(self.seen, controller.q0, 0.0))
         self.problem = Problem.create(body, seen_ctrl, np.zeros(3), [], [], self.grid)
         self.ref, self.weights = ref, weights
         self.basis = self.problem.basis(self.grid, 0)
 
     def _evaluate(self, x, jacobian: bool):
-        ev = Evaluation(self.problem, np.where(self.x_mask > 0, np.asarray(x, dtype=float), 0.0), self.grid,
+        ev = Evaluation(self.problem, np.where(self.x_mask, np.asarray(x, dtype=float), 0.0), self.grid,
                         jacobian=jacobian)
         return ev, ev.q - self.ref.q_rad, ev.hand - self.ref.hand_m, ev.com - self.ref.com_m
 
@@ -181,7 +181,7 @@ class DiscrepancyModel:
                                         (w.com_per_m, parts.com_m, dc, ev.d_com)):
             if rmse > 0:
                 g += weight * np.einsum("ik,ikn->n", diff, jac) / (n * rmse)
-        return parts, g * self.x_mask
+        return parts, np.where(self.x_mask, g, 0.0)
 
     def residuals(self, x) -> list[tuple[float, np.ndarray, np.ndarray, int]]:
         """The three blocks of D as ``(weight, r, ∂r/∂x, count)``: D = Σ weight·‖r‖/√count.
@@ -201,5 +201,5 @@ class DiscrepancyModel:
         jq = np.einsum("ib,jk->ijbk", self.basis, np.eye(nd)[seen]).reshape(n * seen.size, -1)  # θ = basis·X
         w, m = self.weights, self.x_mask
         return [(w.angles_per_rad, dq[:, seen].ravel(), jq, n * seen.size),
-                (w.hand_per_m, dh.ravel(), ev.d_hand.reshape(n * 3, -1) * m, n),
-                (w.com_per_m, dc.ravel(), ev.d_com.reshape(n * 3, -1) * m, n)]
+                (w.hand_per_m, dh.ravel(), np.where(m, ev.d_hand.reshape(n * 3, -1), 0.0), n),
+                (w.com_per_m, dc.ravel(), np.where(m, ev.d_com.reshape(n * 3, -1), 0.0), n)]

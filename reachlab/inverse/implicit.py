@@ -252,7 +252,10 @@ class InnerProblem:
         return sol
 
     def _active(self, w, x, grads):
-        """Active constraints with a positive multiplier, independent: (A (m, n), bounds b, multipliers λ, error bound in)."""
+        """Active constraints with a positive multiplier, independent.
+
+        Returns (A (m, n), bounds b, multipliers λ, error bound in the set, row ids).
+        """
         e, E = hand_error(self.base, x, jacobian=True)
         tol = self.options.error_tol_m
         cols, b, err = [], [], bool(np.linalg.norm(e) >= tol * (1.0 - 1e-6))

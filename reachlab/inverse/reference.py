@@ -23,7 +23,7 @@ from reachlab.errors import ParameterError
 from reachlab.ingest.layout import TRIALS_FILE, load_trajectory, load_trials, reaches
 from reachlab.signals.resample import check_n_points, time_normalise
 from reachlab.trajectory.schema import columns, vector
-from reachlab.vocabulary import DOF_NAMES
+from reachlab.vocabulary import AXES, DOF_NAMES, JOINTS
 
 #: normalised-time nodes of a reference (1 % steps)
 N_POINTS = 101
@@ -113,10 +113,10 @@ def measured_mask(zero_joints, /) -> np.ndarray:
     """(36,) bool: False for the DoFs of the joints in ``zero_joints`` (names, or comma-separated text)."""
     names = zero_joints.split(",") if isinstance(zero_joints, str) else list(zero_joints)
     joints = {str(n).strip() for n in names if str(n).strip()}
-    unknown = sorted(j for j in joints if not any(d.startswith(j + "_") for d in DOF_NAMES))
+    unknown = sorted(joints - set(JOINTS))
     if unknown:
         raise ParameterError(f"zero_joints: expected joint names of the model, got {unknown}")
-    return np.array([d.rsplit("_", 1)[0] not in joints for d in DOF_NAMES])
+    return np.repeat([j not in joints for j in JOINTS], len(AXES))  # DOF_NAMES: joint by joint, AXES each
 
 
 def _normalised(df, n_points: int):

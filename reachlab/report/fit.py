@@ -18,7 +18,7 @@ from reachlab.figures.fit import FIT_FIGURES, SCHEMES, comparator_label, term_la
 from reachlab.report.captions import Numbering
 from reachlab.report.cells import display_table
 from reachlab.report.inputs import FIT_FIGURE_SECTIONS, FIT_SECTION, FIT_TABLE_SECTIONS, ReportInputs
-from reachlab.report.typeset import figure_markup, heading, table_markup, text_block
+from reachlab.report.typeset import heading, section_figure, table_markup, text_block
 from reachlab.report.vector import VectorFigure
 from reachlab.vocabulary import TARGETS
 
@@ -154,13 +154,9 @@ def fit_section(inputs: ReportInputs, figures: dict[str, VectorFigure], numbers:
     for name, section in FIT_FIGURE_SECTIONS.items():
         _, title, caption = FIT_FIGURES[name]
         out.append(heading(f"{section}: {title}", level=2, key=section))
-        fig = figures.get(name)
-        if fig is None:
-            out.append(text_block("No fit.parquet table was provided; this figure was not drawn."))
-            continue
-        width = min(FIT_FIGURE_MAX_CM[0], FIT_FIGURE_MAX_CM[1] * fig.aspect)
-        out.append(figure_markup(fig.file, caption=f"{title}. {caption}", number=section.split()[-1], key=name,
-                                 width_cm=width))
+        out.append(section_figure(figures.get(name), section=section, title=title, caption=caption, key=name,
+                                  max_cm=FIT_FIGURE_MAX_CM,
+                                  missing="No fit.parquet table was provided; this figure was not drawn."))
     out += [_table(key, inputs, numbers) for key in FIT_TABLE_SECTIONS]
     return "".join(out)
 

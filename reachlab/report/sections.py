@@ -17,7 +17,7 @@ from reachlab.report.cells import NO, YES, display_table, format_number
 from reachlab.report.inputs import FIGURE_SECTIONS, ReportInputs
 from reachlab.report.methods import methods_blocks
 from reachlab.report.provenance import flatten
-from reachlab.report.typeset import ALERT, figure_markup, heading, s, table_markup, text_block
+from reachlab.report.typeset import ALERT, heading, s, section_figure, table_markup, text_block
 from reachlab.report.vector import VectorFigure
 from reachlab.stats.claims import claims_matrix, held_text
 from reachlab.units import RAD_PER_DEG
@@ -136,13 +136,9 @@ def figure_sections(inputs: ReportInputs, figures: dict[str, VectorFigure], /) -
     for name, section in FIGURE_SECTIONS.items():
         _, title, caption = FIGURES[name]
         out.append(f"#pagebreak(weak: true)\n{heading(f'{section}: {title}', key=section)}")
-        fig = figures.get(name)
-        if fig is None:
-            out.append(text_block("No study curves were provided; this figure was not drawn."))
-            continue
-        width = min(FIGURE_MAX_CM[0], FIGURE_MAX_CM[1] * fig.aspect)
-        out.append(figure_markup(fig.file, caption=f"{title}. {caption}", number=section.split()[-1], key=name,
-                                 width_cm=width))
+        out.append(section_figure(figures.get(name), section=section, title=title, caption=caption, key=name,
+                                  max_cm=FIGURE_MAX_CM,
+                                  missing="No study curves were provided; this figure was not drawn."))
     return "".join(out)
 
 

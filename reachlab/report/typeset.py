@@ -96,6 +96,16 @@ def figure_markup(file: str, /, *, caption: str, number: str, key: str, width_cm
             f" image({s(file)}, width: {width_cm:.2f}cm)) {label('fig-' + key)}\n\n")
 
 
+def section_figure(fig, /, *, section: str, title: str, caption: str, key: str, max_cm, missing: str) -> str:
+    """Figure ``fig`` (a :class:`~reachlab.report.vector.VectorFigure`, or None) of section ``section``
+    ("Figure 5", numbered by its last word), at most ``max_cm`` = (width, height) cm; ``missing`` if None."""
+    if fig is None:
+        return text_block(missing)
+    width = min(max_cm[0], max_cm[1] * fig.aspect)
+    return figure_markup(fig.file, caption=f"{title}. {caption}", number=section.split()[-1], key=key,
+                         width_cm=width)
+
+
 def link(key: str, text: str, /) -> str:
     """An internal link (a PDF /Link annotation) to section ``key`` with its page number."""
     target = label("sec-" + key)
