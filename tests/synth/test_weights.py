@@ -66,7 +66,7 @@ def test_dirichlet_moments():
 def test_draws_stay_on_the_simplex(raw, sd, seed):
     total = sum(raw)
     mix = {f"t{i}": v / total for i, v in enumerate(raw)}
-    mix[next(iter(mix))] += 1.0 - sum(mix.values())  # exact sum
+    mix[max(mix, key=mix.get)] += 1.0 - sum(mix.values())  # exact sum, on the largest (a zero stays 0, not -2e-16)
     top = max(mix.values())
     if sd > 0 and sd**2 >= top * (1 - top):
         return
