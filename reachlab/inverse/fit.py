@@ -126,7 +126,7 @@ class _Objective:
     """D(w) summed over references, with warm starts and a count of inner solves."""
 
     def __init__(self, body, refs, terms, settings, weights):
-        self.terms, self.n_solves, self.best = terms, 0, (np.inf, None, None)
+        self.terms, self.n_solves, self.n_flat, self.best = terms, 0, 0, (np.inf, None, None)
         self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
                                    duration_s=r.duration_s) for r in refs]
         self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
@@ -144,7 +144,9 @@ class _Objective:
             self.n_solves += 1
             self.warm[i] = sol.x
             d, g = model(sol.x, gradient=gradient)
-            total += d.value
+            flat = ip.flat_directions(sol) > 0  # x*(w) not unique: D is the start's, not the weights'
+            self.n_flat += flat
+            total += np.inf if flat else d.value
             if gradient:
                 grad += ip.hypergradient(sol, g)
             sols.append(sol)
@@ -207,6 +209,9 @@ def _gauss_newton_search(obj: _Objective, k: int, *, max_solves: int, w0=None, h
     per = len(obj.inner)
     w = np.full(k, 1.0 / k) if w0 is None else project_simplex(w0)
     d_w, _, sols, _ = obj(w)
+    while not np.isfinite(d_w) and obj.n_solves + per <= max_solves:  # a start with flat directions:
+        w = 0.5 * w + 0.5 / k                                          # halfway to equal weights
+        d_w, _, sols, _ = obj(w)
     radius, steps = 0.5, 0
     while obj.n_solves + per <= max_solves:
         d, predicted = _model_step(_linearise(obj, sols, hessian), w, radius)
@@ -221,6 +226,11 @@ def _gauss_newton_search(obj: _Objective, k: int, *, max_solves: int, w0=None, h
         else:
             radius = np.abs(d).max() / 4.0
     return False, f"inner-solve budget {max_solves} reached after {steps} Gauss-Newton steps"
+
+
+def _flat_note(n_flat: int) -> str:
+    return (f" ({n_flat} not used: not unique, the mix leaving part of the posture free; see "
+            f"InnerProblem.flat_directions)") if n_flat else ""
 
 
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
@@ -270,11 +280,16 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
     else:
         ok, msg = _gauss_newton_search(obj, len(terms), max_solves=max_inner_solves, w0=w0, hessian=hessian)
-    total, w, (sols, parts) = obj.best
+    total, w, best = obj.best
+    if best is None:
+        raise ParameterError(f"fit: none of the {obj.n_solves} inner solutions tried was unique (the cost mixes "
+                             f"left part of the posture free), so no weights are determined by the data")
+    sols, parts = best
     sims = tuple(ip.result(s) for ip, s in zip(obj.inner, sols))
     converged = ok and all(s.converged for s in sims)
     return WeightFit(terms=terms, weights=dict(zip(terms, w.tolist())), discrepancy=float(total),
                      components={r.target: p.components() for r, p in zip(refs, parts)},
                      n_inner_solves=obj.n_solves, converged=converged, method=method,
-                     message=f"{method}: {msg}; {obj.n_solves} inner solves", seconds=time.perf_counter() - t_start,
+                     message=f"{method}: {msg}; {obj.n_solves} inner solves{_flat_note(obj.n_flat)}",
+                     seconds=time.perf_counter() - t_start,
                      simulations=sims)

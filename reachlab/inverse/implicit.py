@@ -82,6 +82,8 @@ ACTIVE_TOL_RAD = 1e-7
 HESSIAN_STEP = 1e-6
 #: Hessians of the Lagrangian :meth:`InnerProblem.hessian` offers
 HESSIANS = ("exact", "gauss_newton")
+#: a reduced-Hessian eigenvalue below this × the largest is a flat direction (x*(w) not unique)
+FLAT_RTOL = 1e-10
 
 
 @dataclass(frozen=True, eq=False)
@@ -234,17 +236,23 @@ class InnerProblem:
             raise ParameterError(f"weights: terms {unknown} are not among the fitted terms {list(self.terms)}")
         return np.array([w.get(t, 0.0) for t in self.terms])
 
-    def solve(self, weights, *, x0=None, polish: bool = True) -> InnerSolution:
-        """x*(w) by SLSQP from ``x0`` (default the paper's start), then the KKT polish."""
+    def solve(self, weights, *, x0=None, polish: bool = True, max_iter: int | None = None,
+              fallback: bool = True) -> InnerSolution:
+        """x*(w) by SLSQP from ``x0`` (default the paper's start), then the KKT polish.
+
+        ``max_iter``: SLSQP's iteration limit for this solve (default the settings'); ``fallback``:
+        a warm start that does not converge is retried from the paper's start (the better kept).
+        """
         w = self.wvec(weights)
         problem = self._problem(dict(zip(self.terms, w)))
         objective, error, _ = constrained_callables(problem, self.projector)
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
+        options = self.options if max_iter is None else dataclasses.replace(self.options, max_iter=max_iter)
         with threadpool_limits(limits=1, user_api="blas"):
-            res = solve_constrained(objective, error, self.rows, start, options=self.options)
-            if not res.converged and x0 is not None:  # a warm start that went astray: the paper's start
+            res = solve_constrained(objective, error, self.rows, start, options=options)
+            if fallback and not res.converged and x0 is not None:  # a warm start that went astray
                 cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(),
-                                         options=self.options)
+                                         options=options)
                 res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
             sol = self._kkt_point(w, res.x, res)
             if polish:
@@ -317,8 +325,25 @@ class InnerProblem:
         ``hessian``: ``"exact"`` (default) or ``"gauss_newton"`` (see :meth:`hessian`).
         """
         m, n = sol.active.shape[0], sol.x.size
-        p = np.linalg.solve(self._kkt_matrix(sol, hessian), np.concatenate([grad_x, np.zeros(m)]))[:n]
+        p = _kkt_solve(self._kkt_matrix(sol, hessian), np.concatenate([grad_x, np.zeros(m)]))[:n]
         return -(sol.grads @ p)
+
+    def flat_directions(self, sol: InnerSolution, *, hessian: str = "gauss_newton") -> int:
+        """Directions of the active rows' null space along which the Lagrangian is flat (0: x*(w) locally unique).
+
+        The eigenvalues of the reduced Hessian ZᵀHZ below :data:`FLAT_RTOL` × its largest.  Cost
+        mixes that leave part of the posture free have them: COM alone (any posture with the
+        start's COM and the hand on target gives f = 0; measured 69 of 71), jerk alone or with
+        COM (the hand path fixes few DoFs; 31–32).  Their x*(w) — and so D — depends on the
+        start, not on the weights; unique solutions measured ≥ 2e-8 on the same problems.
+        """
+        w = np.array([sol.weights[t] for t in self.terms])
+        nu = float(sol.multipliers[0]) if sol.error_active else 0.0
+        H = sol.hessian if hessian == "exact" and sol.hessian is not None else self.hessian(w, sol.x, nu, kind=hessian)
+        m = sol.active.shape[0]
+        Z = qr(sol.active.T)[0][:, m:] if m else np.eye(sol.x.size)
+        ev = np.linalg.eigvalsh(Z.T @ H @ Z)
+        return int(np.count_nonzero(ev <= FLAT_RTOL * max(float(ev[-1]), 1e-300))) if ev.size else 0
 
     def sensitivity(self, sol: InnerSolution, *, hessian: str = "exact") -> np.ndarray:
         """dx*/dw (n, K) on the active set of ``sol``: [H Aᵀ; A 0][dx/dwₖ; ·] = [−∇fₖ; 0].
@@ -329,7 +354,7 @@ class InnerProblem:
         """
         m, n = sol.active.shape[0], sol.x.size
         rhs = np.vstack([-sol.grads.T, np.zeros((m, sol.grads.shape[0]))])
-        return np.linalg.solve(self._kkt_matrix(sol, hessian), rhs)[:n]
+        return _kkt_solve(self._kkt_matrix(sol, hessian), rhs)[:n]
 
     def result(self, sol: InnerSolution, *, t_cpu: float | None = None):
         """The :class:`~reachlab.simulation.outcome.SimulationResult` of ``sol`` (1 ms trajectory and metrics)."""
@@ -343,6 +368,22 @@ class InnerProblem:
                                 kkt_residual=sol.kkt_residual, error_bound_active=sol.error_active)
         return final_trajectory(problem, self.projector, outcome, target=self.name, cost="+".join(weights),
                                 settings=settings, lambda0=lam, start=0, t_cpu=t_cpu)
+
+
+def _kkt_solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """M⁻¹ rhs; the minimum-norm least-squares solution when M is singular.
+
+    M is singular when the reduced Hessian is: x*(w) is then not locally unique (e.g. COM alone,
+    which any posture with the start's COM minimises, f = 0), so dx*/dw is not defined and the
+    minimum-norm solution — no motion along the flat directions — is the derivative used.
+    """
+    try:
+        out = np.linalg.solve(M, rhs)
+    except np.linalg.LinAlgError:
+        out = None
+    if out is None or not np.all(np.isfinite(out)) or np.linalg.cond(M) > 1e14:
+        out = np.linalg.lstsq(M, rhs, rcond=1e-12)[0]
+    return out
 
 
 def _constrained(settings: SimulationSettings, lam: dict) -> SimulationSettings:

@@ -171,7 +171,8 @@ def plan_fit(processed_dir, subjects: pd.DataFrame, /, *, terms, targets="all", 
     ok = trials[reaches(trials)]
     chosen = _select_targets(ok, targets, processed_dir)
     base = {"body": None, "terms": tuple(terms), "method": settings.method,
-            "search": (settings.max_inner_solves, settings.grid_step, settings.start_grid_step),
+            "search": (settings.max_inner_solves, settings.grid_step, settings.start_grid_step,
+                       settings.start_max_iter),
             "weights": (settings.angles_per_rad, settings.hand_per_m, settings.com_per_m),
             "simulation": simulation or SimulationSettings(), "processed_dir": str(processed_dir)}
     units, cells = [], {}

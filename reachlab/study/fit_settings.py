@@ -46,6 +46,8 @@ class FitSettings:
     start_grid_step: float = _f(0.5, "the 'hypergradient' search starts from the best point of the simplex grid of "
                                      "this step (vertices and edge midpoints at 0.5; counted in max_inner_solves); "
                                      "0: from equal weights")
+    start_max_iter: int = _f(100, "SLSQP iteration limit of each grid-start solve (the start only ranks grid "
+                                  "points; a solve cut short is not retried from the paper's start)")
     angles_per_rad: float = _f(_D.angles_per_rad, "discrepancy weight of the joint-angle RMSE, per rad")
     hand_per_m: float = _f(_D.hand_per_m, "discrepancy weight of the hand-path RMSE, per m")
     com_per_m: float = _f(_D.com_per_m, "discrepancy weight of the COM-path RMSE, per m")
@@ -75,6 +77,7 @@ class FitSettings:
                                  "weight > 0, got all zero")
         _number("bootstrap", self.bootstrap, lo=0, integer=True)
         _number("max_inner_solves", self.max_inner_solves, lo=1, integer=True)
+        _number("start_max_iter", self.start_max_iter, lo=1, integer=True)
         _number("grid_step", self.grid_step, lo=0.0, strict=True)
         _number("start_grid_step", self.start_grid_step, lo=0.0)
         for name in ("grid_step", "start_grid_step"):

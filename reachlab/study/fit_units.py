@@ -108,7 +108,7 @@ class FitUnit:
     body : ``(mass_kg, height_m, sex)``.
     terms : the cost terms.
     method : the outer search; ``weights`` the discrepancy's (angles, hand, com); ``search``
-        ``(max_inner_solves, grid_step, start_grid_step)`` (:class:`~reachlab.study.fit_settings.FitSettings`).
+        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter)`` (:class:`~reachlab.study.fit_settings.FitSettings`).
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
     processed_dir : where the trials are read (not part of the key: moving the folder keeps the cache).
@@ -164,12 +164,18 @@ def _reference(unit: FitUnit, target: str, ids):
     return dataclasses.replace(ref, q0_rad=inside_limits(ref.q0_rad, margin_rad=START_MARGIN_RAD))
 
 
-def _start_point(unit: FitUnit, refs, step: float):
+def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
     """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
 
     A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
     another local solution), and a coarse derivative-free pass keeps the local search out of
-    the poorer ones.
+    the poorer ones.  The grid's solves only rank its points, so each stops after ``max_iter``
+    SLSQP iterations and is not retried from the paper's start: vertices such as jerk alone
+    leave the posture undetermined (the hand path fixes 3 of 36 DoFs), and their solves wander
+    along the range bounds to the iteration limit (measured: 2–34 s each at 500 iterations;
+    the ranking unchanged at 100 on the ground-truth subjects).  Points whose solution is not
+    unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
+    if every point is such, the search starts from equal weights (``w0`` None).
     """
     dw = DiscrepancyWeights(*unit.weights)
     inner = [InnerProblem(_body(unit), r.target_spec(), unit.terms, settings=unit.simulation, q0=r.q0_rad,
@@ -181,9 +187,9 @@ def _start_point(unit: FitUnit, refs, step: float):
     for w in grid:
         total = 0.0
         for i, (ip, model) in enumerate(zip(inner, models)):
-            sol = ip.solve(dict(zip(unit.terms, w)), x0=warm[i], polish=False)
+            sol = ip.solve(dict(zip(unit.terms, w)), x0=warm[i], polish=False, max_iter=max_iter, fallback=False)
             warm[i] = sol.x
-            total += model(sol.x, gradient=False)[0].value
+            total += np.inf if ip.flat_directions(sol) else model(sol.x, gradient=False)[0].value
         if total < best:
             best, w0 = total, w
     return w0, len(grid) * len(refs)
@@ -191,13 +197,13 @@ def _start_point(unit: FitUnit, refs, step: float):
 
 def _fit(unit: FitUnit, refs):
     """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point."""
-    max_solves, grid_step, start_step = unit.search
+    max_solves, grid_step, start_step, start_iter = unit.search
     kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method)
     ref = refs if len(refs) > 1 else refs[0]
     if unit.method != "hypergradient" or not start_step:
         return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
                            **kw), 0
-    w0, used = _start_point(unit, refs, float(start_step))
+    w0, used = _start_point(unit, refs, float(start_step), int(start_iter))
     fit = fit_weights(_body(unit), ref, unit.terms, max_inner_solves=max(int(max_solves) - used, len(refs)), w0=w0,
                       **kw)
     return fit, used

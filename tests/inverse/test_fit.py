@@ -56,3 +56,13 @@ def test_bad_method_and_reference(body, true_reference):
         fit_weights(body, [], "power,com")
     with pytest.raises(ParameterError, match="hessian"):
         fit_weights(body, true_reference, "power,com", hessian="bfgs")
+
+
+def test_a_start_whose_solution_is_not_unique_is_not_taken_as_the_fit(body, true_reference):
+    """w0 = COM alone: its inner solution leaves the posture free (its D is the start's), so it is not a
+    candidate; the search moves halfway to equal weights and recovers the truth (power 0.7 / com 0.3); the
+    message counts the solution not used."""
+    fit = fit_weights(body, true_reference, ("power", "com"), w0=[0.0, 1.0], max_inner_solves=14)
+    assert "1 not used: not unique" in fit.message, fit.message
+    l1 = sum(abs(fit.weights[t] - TRUE_WEIGHTS[t]) for t in TRUE_WEIGHTS)
+    assert l1 <= 0.05 and fit.weights["com"] < 1.0, fit

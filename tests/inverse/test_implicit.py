@@ -108,3 +108,29 @@ def test_implicit_sensitivity_solves_the_linearised_kkt_equations_on_the_real_ac
     assert A.shape[0] > 5 and np.abs(A @ dx).max() <= 1e-10 * np.abs(dx).max()
     Z = np.linalg.svd(A)[2][A.shape[0]:].T
     assert np.linalg.norm(Z.T @ (H @ dx + g)) <= 1e-9 * np.linalg.norm(Z.T @ g)
+
+
+def test_flat_directions_tell_a_determined_mix_from_one_that_leaves_the_posture_free(inner, at_w0):
+    """COM alone is met exactly (f ~ 0) by a manifold of postures: most reduced-Hessian directions are flat,
+    so x*(w) is the start's, not the weights'.  The power/com mix has none (measured ratio ≥ 2e-8 vs 1e-16)."""
+    assert inner.flat_directions(at_w0[0]) == 0
+    com = inner.solve({"power": 0.0, "com": 1.0}, polish=False)
+    assert com.converged and float(com.values @ [0.0, 1.0]) < 1e-12
+    assert inner.flat_directions(com) > 30
+
+
+def test_sensitivity_at_a_solution_that_is_not_unique_is_the_minimum_norm_one(inner):
+    """The KKT matrix is singular at COM alone; dx*/dw is then the minimum-norm solution (no motion along the
+    flat directions), finite and keeping the active rows, instead of a LinAlgError."""
+    com = inner.solve({"power": 0.0, "com": 1.0}, polish=False)
+    dx = inner.sensitivity(com, hessian="gauss_newton")
+    assert np.all(np.isfinite(dx)) and np.abs(dx).max() > 0
+    if com.active.shape[0]:
+        assert np.abs(com.active @ dx).max() <= 1e-8 * np.abs(com.active).max() * np.abs(dx).max()
+
+
+def test_solve_iteration_limit_and_no_fallback(inner, truth):
+    """``max_iter`` bounds SLSQP's iterations of one solve; ``fallback=False`` keeps a warm start that ran
+    out of iterations instead of retrying from the paper's start."""
+    sol = inner.solve({"power": 0.3, "com": 0.7}, x0=truth[0].x, polish=False, max_iter=5, fallback=False)
+    assert sol.iterations <= 5 and not sol.converged

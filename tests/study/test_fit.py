@@ -174,7 +174,8 @@ def test_settings_checked():
     for kw, match in [({"method": "newton"}, "fit.method"), ({"bootstrap": -1}, "fit.bootstrap"),
                       ({"terms": "power"}, "fit.terms"), ({"alpha": 1.5}, "fit.alpha"), ({"grid_step": 0.3}, "grid_step"),
                       ({"angles_per_rad": 0, "hand_per_m": 0, "com_per_m": 0}, "at least one"),
-                      ({"cross_validation": "yes"}, "cross_validation")]:
+                      ({"cross_validation": "yes"}, "cross_validation"), ({"start_max_iter": 0}, "start_max_iter"),
+                      ({"start_max_iter": 2.5}, "start_max_iter")]:
         with pytest.raises(ParameterError, match=match):
             FitSettings(**kw)
     assert FitSettings(terms=["power", "com"]).terms == ("power", "com")
