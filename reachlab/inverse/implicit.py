@@ -39,11 +39,18 @@ the same active rows, with inner solves tightened to KKT residuals ~3e-9.  What 
 * at h = 1e-4 the active set changes (22 rows on one side), so larger steps cross kinks of the
   piecewise-smooth x*(w) of the sampled ranges.
 
-So on the real problem D(x*(w)) cannot be differenced to 1e-4 with SLSQP's accuracy, and the
-1e-4 acceptance is checked where a finite difference is meaningful (fixed active set, polished
-solves).  The KKT polish (Newton on the equality system) is rejected there: from the SLSQP point
-its full step moves x by 1.6e-2 along the flat directions and a multiplier turns negative, i.e.
-the equality-constrained point on that active set is not the inequality-constrained optimum.
+* the point is degenerate: several active range rows are only weakly active (SLSQP's
+  multipliers 3e-6 … 8e-5 against ~5 for the strongest), so strict complementarity fails at
+  this w.  Damped Newton with the exact Hessian on SLSQP's active set reaches a KKT residual of
+  1e-13 but turns one multiplier to −5.2; a primal-dual active-set iteration (drop the most
+  negative multiplier, add each joint's most violated row) then cycles among 29–31 rows with
+  multipliers −2.6e-6 … −1.8e-10 and violations ≤ 2.7e-8 rad, 2.3e-5 rad from the SLSQP point
+  (f lower by 3e-10).  x*(w) has kinks at this w itself: D is directionally, not
+  Fréchet, differentiable there, and no step h isolates one smooth piece.
+
+So on the real problem D(x*(w)) cannot be differenced to 1e-4 at such a point, and the 1e-4
+acceptance is checked where a finite difference is meaningful (fixed active set, polished
+solves).  The KKT polish (Newton on the equality system) is rejected there, for the reason above.
 
 Units
 -----

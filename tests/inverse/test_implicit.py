@@ -134,3 +134,13 @@ def test_solve_iteration_limit_and_no_fallback(inner, truth):
     out of iterations instead of retrying from the paper's start."""
     sol = inner.solve({"power": 0.3, "com": 0.7}, x0=truth[0].x, polish=False, max_iter=5, fallback=False)
     assert sol.iterations <= 5 and not sol.converged
+
+
+def test_the_real_problem_is_degenerate_at_the_check_point(at_w0):
+    """Why finite differences cannot check the hypergradient on the real ranges (reachlab.inverse.implicit):
+    some active range rows are only weakly active — multipliers below 1e-4 of the largest (measured 3e-6 vs
+    ~5) — so strict complementarity fails and x*(w) has kinks at this w itself."""
+    sol = at_w0[0]
+    lam = np.asarray(sol.multipliers)[np.asarray(sol.row_ids) != 0]
+    assert lam.size > 5 and (lam > 0).all()
+    assert lam.min() < 1e-4 * lam.max()
