@@ -40,8 +40,8 @@ the same active rows, with inner solves tightened to KKT residuals ~3e-9.  What 
   piecewise-smooth x*(w) of the sampled ranges.
 
 * the point is degenerate: several active range rows are only weakly active (SLSQP's
-  multipliers 3e-6 … 8e-5 against ~5 for the strongest), so strict complementarity fails at
-  this w.  Damped Newton with the exact Hessian on SLSQP's active set reaches a KKT residual of
+  multipliers 3e-6 … 1.6e-5 for four of them against 2.1e-2 for the strongest range row), so
+  strict complementarity fails at this w.  Damped Newton with the exact Hessian on SLSQP's active set reaches a KKT residual of
   1e-13 but turns one multiplier to −5.2; a primal-dual active-set iteration (drop the most
   negative multiplier, add each joint's most violated row) then cycles among 29–31 rows with
   multipliers −2.6e-6 … −1.8e-10 and violations ≤ 2.7e-8 rad, 2.3e-5 rad from the SLSQP point

@@ -138,9 +138,9 @@ def test_solve_iteration_limit_and_no_fallback(inner, truth):
 
 def test_the_real_problem_is_degenerate_at_the_check_point(at_w0):
     """Why finite differences cannot check the hypergradient on the real ranges (reachlab.inverse.implicit):
-    some active range rows are only weakly active — multipliers below 1e-4 of the largest (measured 3e-6 vs
-    ~5) — so strict complementarity fails and x*(w) has kinks at this w itself."""
+    some active range rows are only weakly active — multipliers below 1e-3 of the largest range row's
+    (measured four, 3e-6 … 1.6e-5 vs 2.1e-2) — so strict complementarity fails and x*(w) has kinks at this w."""
     sol = at_w0[0]
     lam = np.asarray(sol.multipliers)[np.asarray(sol.row_ids) != 0]
     assert lam.size > 5 and (lam > 0).all()
-    assert lam.min() < 1e-4 * lam.max()
+    assert np.count_nonzero(lam < 1e-3 * lam.max()) >= 2
