@@ -37,16 +37,19 @@ the same active rows, with inner solves tightened to KKT residuals ~3e-9.  What 
   the active rows on orthonormal rows (:func:`orthonormal_rows`, no change in exact arithmetic)
   by < 1e-5; so neither the Hessian nor the conditioning of nearly parallel rows is the cause;
 * at h = 1e-4 the active set changes (22 rows on one side), so larger steps cross kinks of the
-  piecewise-smooth x*(w) of the sampled ranges.
-
+  piecewise-smooth x*(w) of the sampled ranges;
 * the point is degenerate: several active range rows are only weakly active (SLSQP's
   multipliers 3e-6 … 1.6e-5 for four of them against 2.1e-2 for the strongest range row), so
-  strict complementarity fails at this w.  Damped Newton with the exact Hessian on SLSQP's active set reaches a KKT residual of
-  1e-13 but turns one multiplier to −5.2; a primal-dual active-set iteration (drop the most
-  negative multiplier, add each joint's most violated row) then cycles among 29–31 rows with
-  multipliers −2.6e-6 … −1.8e-10 and violations ≤ 2.7e-8 rad, 2.3e-5 rad from the SLSQP point
-  (f lower by 3e-10).  x*(w) has kinks at this w itself: D is directionally, not
-  Fréchet, differentiable there, and no step h isolates one smooth piece.
+  strict complementarity fails at this w.  Not at this w alone: for power/com with w_power =
+  0.2, 0.4, 0.6, 0.8 at each target the smallest range-row multiplier is 5e-6 … 5.7e-4 of the
+  largest (the locked DoFs' tangencies on the 1 ms grid, where rows at neighbouring samples
+  are nearly parallel);
+* damped Newton with the exact Hessian on SLSQP's active set reaches a KKT residual of 1e-13
+  but turns one multiplier to −5.2; a primal-dual active-set iteration (drop the most negative
+  multiplier, add each joint's most violated row) then cycles among 29–31 rows with multipliers
+  −2.6e-6 … −1.8e-10 and violations ≤ 2.7e-8 rad, 2.3e-5 rad from the SLSQP point (f lower by
+  3e-10).  x*(w) has kinks at this w itself: D is directionally, not Fréchet, differentiable
+  there, and no step h isolates one smooth piece.
 
 So on the real problem D(x*(w)) cannot be differenced to 1e-4 at such a point, and the 1e-4
 acceptance is checked where a finite difference is meaningful (fixed active set, polished

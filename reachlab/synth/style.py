@@ -16,6 +16,23 @@ The gains were tuned (``benchmarks/bench_synth_calibration.py``, ``tests/synth/t
 so that the 15-subject cohort's true Table 3 COM and Table 4 energy are within one paper SEM of the
 paper's means with SEMs within a factor 1.5 of the paper's.
 
+Energy spread: measured, not met
+--------------------------------
+The cohort's Table 4 energy means are within one paper SEM but its SEMs are 0.2–0.3× the
+paper's (37.4 ± 3.0 / 61.4 ± 5.0 / 137.0 ± 11.2 J vs 27.6 ± 12.4 / 50.9 ± 21.5 / 98.8 ± 61.3 J;
+the paper's subject SDs are 1.7–2.4× its means, so a few subjects must spend several times the
+mean).  What was tried (15 subjects, ``bench_synth_calibration.py`` set-up):
+
+* knee depth exp(μ + σz), up to (−2, 3.5): SEMs 17/24/47 J but means 55/84/176 J;
+* trunk flexion and knee bend scaled together by a mean-preserving log-normal factor (σ ≤ 1.2):
+  high-target SEM ≤ 5.5 J — the preferred posture (15° scale) is weak against the IK's hand
+  (1 mm) and COM (10 mm) residuals, and the high target's largest subject stays at ~62 J;
+* a shoulder posture of −30° or −15° instead of −45°: means −2…−6 J, SEMs unchanged;
+* speed: the whole cohort's reach time × 0.7 / × 0.5 raises energy × 1.36 / × 2.1, so a
+  subject at several times the mean would reach in ~0.2 s.
+
+None is physiological enough to adopt; the gap stays stated (``tests/synth/test_calibration.py``).
+
 Units
 -----
 z dimensionless; displacements m (``*_mm`` tables mm).
