@@ -253,3 +253,34 @@ def test_fit_table_records_the_tests_settings(tmp_path):
     back = read_fit_table(path)
     assert back.attrs["alpha"] == 0.01 and back.attrs["correction"] == "fdr"
     assert back.attrs["synthetic"] is True and back.attrs["terms"] == ("power", "com")
+
+
+def test_grid_start_ranks_capped_solves_and_skips_solutions_that_are_not_unique(clean, monkeypatch):
+    """The hypergradient start: 6 grid solves (3 terms, step 0.5), each capped at start_max_iter SLSQP iterations
+    and not retried cold; COM alone and jerk alone leave the posture free (flat directions), so neither can be
+    the start however low its start-dependent D."""
+    from reachlab.inverse.implicit import InnerProblem
+    from reachlab.study import fit_units
+
+    _, processed, subjects, _, _ = clean
+    units, _ = plan_fit(processed, read_subjects(subjects), terms=TERMS, settings=FAST)
+    unit = next(u for u in units if u.kind == "fit")
+    refs = [fit_units._reference(unit, t, ids) for t, ids in unit.train]
+    calls, flat = [], {}
+    solve, flat_directions = InnerProblem.solve, InnerProblem.flat_directions
+
+    def recording_solve(self, weights, **kw):
+        calls.append(kw)
+        return solve(self, weights, **kw)
+
+    def recording_flat(self, sol, **kw):
+        flat[tuple(sol.weights[t] for t in TERMS)] = n = flat_directions(self, sol, **kw)
+        return n
+
+    monkeypatch.setattr(InnerProblem, "solve", recording_solve)
+    monkeypatch.setattr(InnerProblem, "flat_directions", recording_flat)
+    w0, used = fit_units._start_point(unit, refs, 0.5, FAST.start_max_iter)
+    assert used == 6 and len(calls) == 6
+    assert all(c["max_iter"] == FAST.start_max_iter == 100 and c["fallback"] is False for c in calls)
+    assert flat[(0.0, 1.0, 0.0)] > 0 and flat[(0.0, 0.0, 1.0)] > 0   # COM alone, jerk alone
+    assert flat[tuple(w0)] == 0 and w0[0] > 0
