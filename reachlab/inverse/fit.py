@@ -160,7 +160,7 @@ class _Objective:
 def _simplex_search(obj: _Objective, k: int, *, grid_step: float, max_solves: int):
     for w in simplex_grid(k, grid_step):
         obj(w)
-    _, w0, _ = obj.best
+    w0 = obj.best[1] if obj.best[1] is not None else np.full(k, 1.0 / k)  # every grid point not unique
     per = len(obj.inner)
     budget = max(max_solves // per - len(obj.cache), 1)
     res = minimize(lambda v: obj(np.append(v, 1.0 - v.sum()))[0], w0[:-1], method="Nelder-Mead",
