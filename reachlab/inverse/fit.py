@@ -123,10 +123,14 @@ def simplex_grid(k: int, step: float) -> np.ndarray:
 
 
 class _Objective:
-    """D(w) summed over references, with warm starts and a count of inner solves."""
+    """D(w) summed over references, with warm starts and a count of inner solves.
 
-    def __init__(self, body, refs, terms, settings, weights):
+    ``solve_kw``: further keywords of :meth:`InnerProblem.solve` (e.g. ``max_iter``, ``fallback``).
+    """
+
+    def __init__(self, body, refs, terms, settings, weights, solve_kw=None):
         self.terms, self.n_solves, self.n_flat, self.best = terms, 0, 0, (np.inf, None, None)
+        self.solve_kw = dict(solve_kw or {})
         self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
                                    duration_s=r.duration_s) for r in refs]
         self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
@@ -140,7 +144,7 @@ class _Objective:
             return self.cache[key]
         total, grad, sols, parts = 0.0, np.zeros(w.size), [], []
         for i, (ip, model) in enumerate(zip(self.inner, self.models)):
-            sol = ip.solve(dict(zip(self.terms, w)), x0=self.warm[i], polish=False)
+            sol = ip.solve(dict(zip(self.terms, w)), x0=self.warm[i], polish=False, **self.solve_kw)
             self.n_solves += 1
             self.warm[i] = sol.x
             d, g = model(sol.x, gradient=gradient)
@@ -155,6 +159,26 @@ class _Objective:
             self.best = (total, w, (sols, parts))
         self.cache[key] = (total, grad if gradient else None, sols, parts)
         return self.cache[key]
+
+
+def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: DiscrepancyWeights, step: float,
+               max_iter: int) -> tuple[np.ndarray | None, int]:
+    """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
+
+    A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
+    another local solution), and a coarse derivative-free pass keeps the local search out of
+    the poorer ones.  The grid's solves only rank its points, so each stops after ``max_iter``
+    SLSQP iterations and is not retried from the paper's start: vertices such as jerk alone
+    leave the posture undetermined (the hand path fixes 3 of 36 DoFs), and their solves wander
+    along the range bounds to the iteration limit (measured: 2–34 s each at 500 iterations;
+    the ranking unchanged at 100 on the ground-truth subjects).  Points whose solution is not
+    unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
+    if every point is such, ``w0`` is None (the search then starts from equal weights).
+    """
+    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"max_iter": max_iter, "fallback": False})
+    for w in simplex_grid(len(terms), step):
+        obj(w)
+    return obj.best[1], obj.n_solves
 
 
 def _simplex_search(obj: _Objective, k: int, *, grid_step: float, max_solves: int):

@@ -321,10 +321,16 @@ class InnerProblem:
                              polished, row_ids=ids)
 
     # --- derivatives ----------------------------------------------------------------------------
-    def _kkt_matrix(self, sol: InnerSolution, hessian: str) -> np.ndarray:
+    def _solution_hessian(self, sol: InnerSolution, hessian: str) -> np.ndarray:
+        """The Hessian of the Lagrangian at ``sol`` (the polish's exact one when kept)."""
+        if hessian == "exact" and sol.hessian is not None:
+            return sol.hessian
         w = np.array([sol.weights[t] for t in self.terms])
         nu = float(sol.multipliers[0]) if sol.error_active else 0.0
-        H = sol.hessian if hessian == "exact" and sol.hessian is not None else self.hessian(w, sol.x, nu, kind=hessian)
+        return self.hessian(w, sol.x, nu, kind=hessian)
+
+    def _kkt_matrix(self, sol: InnerSolution, hessian: str) -> np.ndarray:
+        H = self._solution_hessian(sol, hessian)
         m = sol.active.shape[0]
         Q = orthonormal_rows(sol.active)[0]  # the same null space as the active rows, well conditioned
         return np.block([[H, Q.T], [Q, np.zeros((m, m))]])
@@ -347,9 +353,7 @@ class InnerProblem:
         COM (the hand path fixes few DoFs; 31–32).  Their x*(w) — and so D — depends on the
         start, not on the weights; unique solutions measured ≥ 2e-8 on the same problems.
         """
-        w = np.array([sol.weights[t] for t in self.terms])
-        nu = float(sol.multipliers[0]) if sol.error_active else 0.0
-        H = sol.hessian if hessian == "exact" and sol.hessian is not None else self.hessian(w, sol.x, nu, kind=hessian)
+        H = self._solution_hessian(sol, hessian)
         m = sol.active.shape[0]
         Z = qr(sol.active.T)[0][:, m:] if m else np.eye(sol.x.size)
         ev = np.linalg.eigvalsh(Z.T @ H @ Z)

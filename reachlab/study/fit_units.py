@@ -43,8 +43,8 @@ from reachlab.body.model import build_body
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import trajectory_path
 from reachlab.inverse import validate
-from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights, discrepancy
-from reachlab.inverse.fit import fit_weights, simplex_grid
+from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
+from reachlab.inverse.fit import fit_weights, grid_start
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.atomic import remove_stale_temporaries, write_text
@@ -165,34 +165,9 @@ def _reference(unit: FitUnit, target: str, ids):
 
 
 def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
-    """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
-
-    A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
-    another local solution), and a coarse derivative-free pass keeps the local search out of
-    the poorer ones.  The grid's solves only rank its points, so each stops after ``max_iter``
-    SLSQP iterations and is not retried from the paper's start: vertices such as jerk alone
-    leave the posture undetermined (the hand path fixes 3 of 36 DoFs), and their solves wander
-    along the range bounds to the iteration limit (measured: 2–34 s each at 500 iterations;
-    the ranking unchanged at 100 on the ground-truth subjects).  Points whose solution is not
-    unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
-    if every point is such, the search starts from equal weights (``w0`` None).
-    """
-    dw = DiscrepancyWeights(*unit.weights)
-    inner = [InnerProblem(_body(unit), r.target_spec(), unit.terms, settings=unit.simulation, q0=r.q0_rad,
-                          duration_s=r.duration_s) for r in refs]
-    models = [DiscrepancyModel(_body(unit), ip.ctrl, r, weights=dw) for ip, r in zip(inner, refs)]
-    warm = [None] * len(refs)
-    best, w0 = np.inf, None
-    grid = simplex_grid(len(unit.terms), step)
-    for w in grid:
-        total = 0.0
-        for i, (ip, model) in enumerate(zip(inner, models)):
-            sol = ip.solve(dict(zip(unit.terms, w)), x0=warm[i], polish=False, max_iter=max_iter, fallback=False)
-            warm[i] = sol.x
-            total += np.inf if ip.flat_directions(sol) else model(sol.x, gradient=False)[0].value
-        if total < best:
-            best, w0 = total, w
-    return w0, len(grid) * len(refs)
+    """:func:`~reachlab.inverse.fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
+    return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
+                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
 
 
 def _fit(unit: FitUnit, refs):
