@@ -13,10 +13,10 @@ compute; the caller stores each result as it arrives (so no shared filesystem is
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import re
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -29,8 +29,8 @@ from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.errors import FileFormatError
-from reachlab.io.atomic import atomic_path, remove_stale_temporaries, write_text
-from reachlab.processes import worker_pool
+from reachlab.io.atomic import atomic_path
+from reachlab.io.resumable import CacheWarning, file_digest, local_map, read_record, run_missing, unusable, write_record
 from reachlab.settings import SimulationSettings
 from reachlab.signals.smoothing import LAZY_MODULES
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
@@ -42,6 +42,10 @@ from reachlab.vocabulary import JERK, METRIC_NAMES
 RUNS_DIR = "runs"
 METRICS_FILE = "metrics.csv"
 STARTS_FILE = "starts.csv"
+#: the record field holding the SHA-256 of the run's trajectory file
+TRAJECTORY_DIGEST = "trajectory_sha256"
+_RERUN = "re-run 'reachlab compare' (or simulate)"
+__all__ = ["CacheWarning", "RunSpec", "compute", "load_cached", "local_map", "run_specs", "store"]
 
 
 @dataclass(frozen=True)
@@ -128,37 +132,21 @@ def compute(spec: RunSpec, keep_trajectory: bool = True):
     return rec, (res.trajectory if keep_trajectory else None)
 
 
-class CacheWarning(UserWarning):
-    """A cached run file could not be read: it is ignored and the run recomputed."""
-
-
-def _unreadable(path: Path, exc: Exception, strict: bool) -> None:
-    if strict:  # a reader that must not recompute (report): name the file and what to do
-        raise FileFormatError(f"cached run unreadable ({type(exc).__name__}: {exc}); delete it and re-run "
-                              "'reachlab compare' (or simulate) to recompute it", path=path) from None
-    warnings.warn(f"{path}: cached run unreadable ({type(exc).__name__}: {exc}); ignored and recomputed",
-                  CacheWarning, stacklevel=3)
-
-
 def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True, strict: bool = False) -> dict | None:
     """The stored record of ``spec`` under ``out_dir/runs`` (None if not finished there).
 
-    A record or trajectory that cannot be read (corrupt JSON or Parquet) is reported with a
-    :class:`CacheWarning` and counts as missing, so the run is recomputed; so does a record from
-    another version's layout or one whose trajectory file is missing.  ``strict``: an unreadable
-    file is a :class:`~reachlab.errors.FileFormatError` instead (for readers that never recompute).
+    A record or trajectory that cannot be read (corrupt JSON or Parquet), or whose content no
+    longer matches the digest stored with the record (:mod:`reachlab.io.resumable`), is reported
+    with a :class:`CacheWarning` and counts as missing, so the run is recomputed; so does a record
+    from another version's layout or one whose trajectory file is missing.  ``strict``: an
+    unusable file is a :class:`~reachlab.errors.FileFormatError` instead (for readers that never
+    recompute).
     """
     runs = Path(out_dir) / RUNS_DIR
-    meta = runs / f"{spec.stem()}.json"
-    if not meta.exists():
+    how = dict(strict=strict, what="cached run", rerun=_RERUN)
+    rec = read_record(runs / f"{spec.stem()}.json", spec.key(), **how)
+    if rec is None:
         return None
-    try:
-        rec = json.loads(meta.read_text())
-    except (ValueError, OSError) as exc:
-        _unreadable(meta, exc, strict)
-        return None
-    if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != spec.key():
-        return None  # failed runs are retried
     traj = runs / f"{spec.stem()}.parquet"
     if keep_trajectory:
         if not traj.exists():
@@ -166,7 +154,11 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True, strict:
         try:
             pq.read_metadata(traj)
         except (pa.ArrowException, OSError) as exc:
-            _unreadable(traj, exc, strict)
+            unusable(traj, f"unreadable ({type(exc).__name__}: {exc})", **how)
+            return None
+        if rec.get(TRAJECTORY_DIGEST) != file_digest(traj):
+            unusable(traj, "does not match the content digest in its record (edited or damaged since it was "
+                     "written)", **how)
             return None
     return {**rec, "label": spec.label}
 
@@ -186,49 +178,21 @@ def read_run_trajectory(path, /, *, columns=None) -> pd.DataFrame:
 
 
 def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
-    """Write a finished run (trajectory first, then the record that marks it finished)."""
+    """Write a finished run (trajectory first, then the record that marks it finished and vouches
+    for the trajectory's bytes)."""
     runs = Path(out_dir) / RUNS_DIR
+    rec = dict(rec)
     if trajectory is not None:
         table = arrow_table(trajectory, kind=SIMULATION, synthetic=True, rate_hz=1.0 / spec.settings.dt_s,
                             subject=spec.label or f"{spec.sex}, {spec.mass_kg:g} kg, {spec.height_m:g} m")
-        with atomic_path(runs / f"{spec.stem()}.parquet", suffix=".parquet.tmp") as tmp:
+        path = runs / f"{spec.stem()}.parquet"
+        with atomic_path(path, suffix=".parquet.tmp") as tmp:
             pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
+        rec[TRAJECTORY_DIGEST] = file_digest(path)
     spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "cost", "start",
                                                   "label")},
                  "initial_posture": spec.initial_posture, "settings": spec.settings.to_dict()}
-    write_text(runs / f"{spec.stem()}.json", json.dumps(_jsonable({**rec, "spec": spec_json}), indent=1, sort_keys=True))
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {k: _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, (np.floating, np.integer, np.bool_)):
-        obj = obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None
-    return obj
-
-
-def _compute_star(args):
-    return compute(*args)
-
-
-def local_map(jobs: int):
-    """A ``map(fn, items)`` yielding results as they finish, on a local process pool (in-process for 1 job).
-
-    The workers die with this process (:func:`reachlab.processes.worker_pool`) and are stopped
-    at once when the consumer stops early (an exception, Ctrl-C, SIGTERM closes the generator).
-    """
-    def _map(fn, items):
-        items = list(items)
-        if jobs <= 1 or len(items) <= 1:
-            yield from map(fn, items)
-            return
-        with worker_pool(jobs, preload=LAZY_MODULES) as pool:
-            yield from pool.map(fn, items, chunksize=1)
-    return _map
+    write_record(runs / f"{spec.stem()}.json", {**rec, "spec": spec_json})
 
 
 def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
@@ -236,36 +200,19 @@ def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
     """Run every spec not already finished under ``out_dir`` and return one record per spec, in order.
 
     Finished runs are reused (``cached`` True); each new run is stored as soon as it arrives, so
-    an interrupted batch resumes where it stopped.  ``progress(record)`` is called per spec.
-    Temporaries a killed run left under ``runs/`` (writer pid dead) are removed first; when the
-    batch is interrupted the mapper is closed at once (a local pool stops its workers).
+    an interrupted batch resumes where it stopped.  ``progress(record)`` is called per run.
+    The loop is :func:`reachlab.io.resumable.run_missing`: ``runs/`` is locked while inside (a
+    second batch into the same folder waits, then reuses), temporaries a killed run left there
+    (writer pid dead) are removed first, and when the batch is interrupted the mapper is closed
+    at once (a local pool stops its workers).
     """
     specs = list(specs)
-    remove_stale_temporaries(Path(out_dir) / RUNS_DIR)
-    mapper = mapper or local_map(jobs)
-    records: dict[int, dict] = {}
-    todo = []
-    for i, spec in enumerate(specs):
-        rec = load_cached(spec, out_dir, keep_trajectory=keep_trajectory)
-        if rec is None:
-            todo.append(i)
-        else:
-            records[i] = {**rec, "cached": True}
-            if progress is not None:
-                progress(records[i])
-    by_key = {specs[i].key(): i for i in todo}
-    results = iter(mapper(_compute_star, [(specs[i], keep_trajectory) for i in todo]))
-    try:
-        for rec, traj in results:
-            i = by_key[rec["key"]]
-            if not rec.get("error"):
-                store(specs[i], rec, traj, out_dir)
-            records[i] = {**rec, "label": specs[i].label, "cached": False}
-            if progress is not None:
-                progress(records[i])
-    finally:
-        getattr(results, "close", lambda: None)()  # a generator's pool or client goes now, not at GC
-    return pd.DataFrame.from_records([records[i] for i in range(len(specs))])
+    done = run_missing(specs, Path(out_dir) / RUNS_DIR, key=RunSpec.key,
+                       load=lambda s: load_cached(s, out_dir, keep_trajectory=keep_trajectory),
+                       compute=functools.partial(compute, keep_trajectory=keep_trajectory),
+                       store=lambda s, rec, traj: store(s, rec, traj, out_dir),
+                       mapper=mapper or local_map(jobs, preload=LAZY_MODULES), progress=progress)
+    return pd.DataFrame.from_records([{**done[s.key()], "label": s.label} for s in specs])
 
 
 def succeeded(records: pd.DataFrame) -> pd.Series:

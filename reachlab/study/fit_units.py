@@ -34,7 +34,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 
 from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
@@ -47,9 +46,8 @@ from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
 from reachlab.inverse.fit import fit_weights, grid_start
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
-from reachlab.io.atomic import remove_stale_temporaries, write_text
+from reachlab.io.resumable import jsonable, local_map, read_record, run_missing, write_record
 from reachlab.settings import SimulationSettings
-from reachlab.simulation.runner import local_map
 from reachlab.simulation.simulate import simulate
 from reachlab.vocabulary import DOF_NAMES
 
@@ -252,37 +250,23 @@ def compute_unit(unit: FitUnit) -> dict:
         reason = " ".join(str(exc).split()) or type(exc).__name__
         return {**head, "error": f"{type(exc).__name__}: {reason}" if not isinstance(exc, ParameterError)
                 else reason, "seconds": time.perf_counter() - t0}
-    return {**head, **_jsonable(rec), "error": "", "seconds": time.perf_counter() - t0}
-
-
-def _jsonable(obj):
-    if isinstance(obj, dict):
-        return {str(k): _jsonable(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_jsonable(v) for v in obj]
-    if isinstance(obj, (np.floating, np.integer, np.bool_)):
-        obj = obj.item()
-    if isinstance(obj, float) and not np.isfinite(obj):
-        return None  # JSON has no NaN: read back as null
-    return obj
+    return {**head, **jsonable(rec), "error": "", "seconds": time.perf_counter() - t0}
 
 
 def load_unit(unit: FitUnit, out_dir) -> dict | None:
-    """The stored record of ``unit`` (None when missing, unreadable, failed or from other inputs)."""
-    path = Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json"
-    try:
-        rec = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != unit.key():
-        return None
-    return rec
+    """The stored record of ``unit`` (None when missing, failed or from other inputs; None with a
+    :class:`~reachlab.io.resumable.CacheWarning` when unreadable or edited since it was written)."""
+    return read_record(Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json", unit.key(), what="cached fit unit",
+                       rerun="re-run 'reachlab fit'")
 
 
 def store_unit(unit: FitUnit, rec: dict, out_dir) -> Path:
-    """Write a finished unit's record atomically (NaN as null)."""
-    text = json.dumps(_jsonable(rec), indent=1, sort_keys=True)
-    return write_text(Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json", text)
+    """Write a finished unit's record atomically (NaN as null) with its content digest."""
+    return write_record(Path(out_dir) / UNITS_DIR / f"{unit.stem()}.json", rec)
+
+
+def _compute_pair(unit: FitUnit):
+    return compute_unit(unit), None
 
 
 def run_units(units, out_dir, /, *, jobs: int = 1, mapper=None, progress=None) -> dict[str, dict]:
@@ -290,28 +274,10 @@ def run_units(units, out_dir, /, *, jobs: int = 1, mapper=None, progress=None) -
 
     Units with equal keys run once.  Successful records are stored as they arrive (so an
     interrupted run resumes); failed ones are kept in memory only and retried next time.
-    ``progress(record)`` is called once per unit.
+    ``progress(record)`` is called once per unit.  The loop is
+    :func:`reachlab.io.resumable.run_missing`: ``units/`` is locked while inside, so a second
+    ``fit`` into the same folder waits for the first and then reuses its units.
     """
-    unique = {u.key(): u for u in units}
-    remove_stale_temporaries(Path(out_dir) / UNITS_DIR)
-    out: dict[str, dict] = {}
-    todo = []
-    for key, unit in unique.items():
-        rec = load_unit(unit, out_dir)
-        if rec is None:
-            todo.append(unit)
-        else:
-            out[key] = {**rec, "cached": True}
-            if progress is not None:
-                progress(out[key])
-    results = iter((mapper or local_map(jobs))(compute_unit, todo))
-    try:
-        for rec in results:
-            if not rec.get("error"):
-                store_unit(unique[rec["key"]], rec, out_dir)
-            out[rec["key"]] = {**rec, "cached": False}
-            if progress is not None:
-                progress(out[rec["key"]])
-    finally:
-        getattr(results, "close", lambda: None)()
-    return out
+    return run_missing(units, Path(out_dir) / UNITS_DIR, key=FitUnit.key, load=lambda u: load_unit(u, out_dir),
+                       compute=_compute_pair, store=lambda u, rec, _: store_unit(u, rec, out_dir),
+                       mapper=mapper or local_map(jobs), progress=progress)

@@ -140,7 +140,8 @@ def test_resume_recomputes_nothing_then_only_the_deleted_unit(clean):
     assert third.computed == 1 and [s for s in seen if not s[2]] == [("comparators", "S02", False)]
     new = json.loads(victim[0].read_text())
     # deterministic: the recomputed record and fit.parquet are the same to the bit
-    assert {k: v for k, v in new.items() if k != "seconds"} == {k: v for k, v in old.items() if k != "seconds"}
+    assert {k: v for k, v in new.items() if k not in ("seconds", "digest")} == {k: v for k, v in old.items()
+                                                                              if k not in ("seconds", "digest")}
     assert (out / FIT_FILE).read_bytes() == before
 
 
@@ -297,3 +298,21 @@ def test_grid_start_ranks_capped_solves_and_skips_solutions_that_are_not_unique(
     assert all(c["max_iter"] == FAST.start_max_iter == 100 and c["fallback"] is False for c in calls)
     assert flat[(0.0, 1.0, 0.0)] > 0 and flat[(0.0, 0.0, 1.0)] > 0   # COM alone, jerk alone
     assert flat[tuple(w0)] == 0 and w0[0] > 0
+
+
+def test_an_edited_unit_is_recomputed_with_a_warning(clean):
+    """Issue 24 item 4: a unit with valid JSON but edited content is not reused as is."""
+    from reachlab.io.resumable import CacheWarning
+
+    _, processed, subjects, out, _ = clean
+    before = (out / FIT_FILE).read_bytes()
+    victim, = sorted((out / UNITS_DIR).glob("s01__middle__comparators__*.json"))
+    rec = json.loads(victim.read_text())
+    name = sorted(rec["heldout"])[0]
+    rec["heldout"][name] *= 0.5  # a plausible hand edit: the JSON and the key are still valid
+    victim.write_text(json.dumps(rec, indent=1, sort_keys=True))
+    with pytest.warns(CacheWarning, match=rf"{victim.name}: cached fit unit does not match its content digest"):
+        again = run_fit(processed, subjects, terms=TERMS, out_dir=out, settings=FAST, jobs=1)
+    assert again.computed == 1
+    assert json.loads(victim.read_text())["heldout"][name] == pytest.approx(2 * rec["heldout"][name], rel=1e-12)
+    assert (out / FIT_FILE).read_bytes() == before

@@ -135,7 +135,7 @@ def _outputs(d):
     table = pd.read_parquet(d / SWEEP_FILE).drop(columns=["cpu_s", "cached"])
     del files[SWEEP_FILE]
     for name in [n for n in files if n.endswith(".json")]:
-        files[name] = {k: v for k, v in json.loads(files[name]).items() if k != "cpu_s"}
+        files[name] = {k: v for k, v in json.loads(files[name]).items() if k not in ("cpu_s", "digest")}  # the digest covers cpu_s
     return files, table
 
 
