@@ -24,7 +24,7 @@ ALLOWED = {
     "simulation": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory"},
     "synth": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "simulation"},
     "inverse": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory", "ingest", "simulation"},
-    "stats": FOUNDATION | {"io", "signals", "ingest"},
+    "stats": FOUNDATION | {"io", "signals"},
     "figures": FOUNDATION | {"io", "body", "signals", "trajectory", "stats"},
     "report": FOUNDATION | {"io", "body", "stats", "figures"},
     "study": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "trajectory", "ingest", "simulation",

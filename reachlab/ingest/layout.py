@@ -24,15 +24,21 @@ import pyarrow.parquet as pq
 
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.io import atomic
+from reachlab.io.processed import (  # the folder's names and readers live in io (stats reads them too)
+    MANIFEST_FILE,
+    SUBJECT_MEANS_FILE,
+    TARGET_SUMMARY_FILE,
+    TRAJECTORY_DIR,
+    TRIALS_FILE,
+    load_subject_means,
+    load_target_summary,
+    load_trajectory,
+    load_trials,
+    trajectory_path,
+)
 from reachlab.trajectory.metadata import TRIAL, arrow_table
 from reachlab.vocabulary import DOF_NAMES, FORCE_PLATE_METRICS, METRIC_NAMES, TARGETS
 
-#: the processed folder: these tables, one trajectory file per trial, and the ingest manifest
-TRIALS_FILE = "trials.parquet"
-SUBJECT_MEANS_FILE = "subject_means.parquet"
-TARGET_SUMMARY_FILE = "target_summary.parquet"
-MANIFEST_FILE = "manifest.json"
-TRAJECTORY_DIR = "trajectories"
 #: the ``movement`` column: a reach (events and metrics), quiet standing (none: the hand never moved), or a
 #: movement that is no reach (other: gait, running, a task without onset and contact); only reaches enter the
 #: statistics
@@ -116,39 +122,6 @@ def target_summary(means: pd.DataFrame, /) -> pd.DataFrame:
     return df
 
 
-# --------------------------------------------------------------------------- readers
-
-
-def _read(path: Path) -> pd.DataFrame:
-    if not path.is_file():
-        raise ParameterError(f"processed directory: expected {path} (run 'reachlab ingest' first), "
-                             f"but it does not exist")
-    try:
-        return pd.read_parquet(path)
-    except Exception as exc:  # pyarrow raises several types
-        raise FileFormatError(f"cannot read as Parquet ({exc})", path=path) from exc
-
-
-def load_trials(processed_dir, /) -> pd.DataFrame:
-    """The ``trials`` table of an ingest output directory (all rows, ``ok`` or not)."""
-    return _read(Path(processed_dir) / TRIALS_FILE)
-
-
-def load_subject_means(processed_dir, /) -> pd.DataFrame:
-    """The ``subject_means`` table of an ingest output directory."""
-    return _read(Path(processed_dir) / SUBJECT_MEANS_FILE)
-
-
-def load_target_summary(processed_dir, /) -> pd.DataFrame:
-    """The ``target_summary`` table of an ingest output directory."""
-    return _read(Path(processed_dir) / TARGET_SUMMARY_FILE)
-
-
-def trajectory_path(processed_dir, trial_id: str, /) -> Path:
-    """Where the time series of ``trial_id`` is stored."""
-    return Path(processed_dir) / TRAJECTORY_DIR / f"{trial_id}.parquet"
-
-
 def write_trajectory(df: pd.DataFrame, path, /, *, subject: str | None = None, synthetic: bool | None = None,
                      rate_hz: float | None = None) -> Path:
     """Write a trajectory table (all-float columns) to Parquet atomically, fast.
@@ -164,22 +137,6 @@ def write_trajectory(df: pd.DataFrame, path, /, *, subject: str | None = None, s
     with atomic.atomic_path(path, suffix=".parquet.tmp") as tmp:
         pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
     return Path(path)
-
-
-def load_trajectory(processed_dir, trial_id: str, /) -> pd.DataFrame:
-    """The per-sample trajectory table (``reachlab.trajectory.schema`` columns) of one ingested trial.
-
-    Raises
-    ------
-    ParameterError
-        Unknown ``trial_id`` (the message lists the ids available).
-    """
-    path = trajectory_path(processed_dir, trial_id)
-    if not path.is_file():
-        known = sorted(p.stem for p in (Path(processed_dir) / TRAJECTORY_DIR).glob("*.parquet"))
-        raise ParameterError(f"trial_id: expected one of {known[:20]}{' …' if len(known) > 20 else ''} "
-                             f"in {Path(processed_dir) / TRAJECTORY_DIR}, got {trial_id!r}")
-    return _read(path)
 
 
 def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject=None) -> np.ndarray:

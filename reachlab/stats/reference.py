@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.ingest.layout import SUBJECT_MEANS_FILE
+from reachlab.io.processed import SUBJECT_MEANS_FILE
 
 REFERENCE_COLUMNS = ("target", "metric", "mean", "sd", "sem", "n", "unit", "source", "values")
 _UNIT_SUFFIXES = (("_m_s", "m/s"), ("_J2", "J^2"), ("_m2", "m^2"), ("_mm", "mm"), ("_J", "J"), ("_s", "s"))

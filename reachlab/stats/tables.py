@@ -31,9 +31,8 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
-from reachlab.ingest import load_trials
-from reachlab.ingest.layout import TRIALS_FILE
 from reachlab.io.atomic import atomic_path, write_text
+from reachlab.io.processed import TRIALS_FILE, load_trials
 from reachlab.stats.paper_check import describe_check_row, paper_marker_check
 from reachlab.stats.reference import load_paper_simulations, load_reference, ordered
 from reachlab.stats.sim_vs_reference import rank_strategies
