@@ -20,7 +20,13 @@ _ANGLE_TO_RAD = {"rad": 1.0, "deg": RAD_PER_DEG, "degrees": RAD_PER_DEG, "radian
 
 
 def deg_to_rad(x):
-    """Degrees → radians."""
+    """Degrees → radians.
+
+    Examples
+    --------
+    >>> float(deg_to_rad(180.0))
+    3.141592653589793
+    """
     return np.asarray(x, dtype=float) * RAD_PER_DEG
 
 
@@ -35,7 +41,13 @@ def m_to_mm(x):
 
 
 def mm_to_m(x):
-    """Millimetres → metres."""
+    """Millimetres → metres.
+
+    Examples
+    --------
+    >>> float(mm_to_m(25.0))
+    0.025
+    """
     return np.asarray(x, dtype=float) / MM_PER_M
 
 
@@ -45,7 +57,13 @@ def m_to_cm(x):
 
 
 def length_factor(unit: str) -> float:
-    """Factor converting ``unit`` (m, cm, mm) to metres."""
+    """Factor converting ``unit`` (m, cm, mm) to metres.
+
+    Examples
+    --------
+    >>> length_factor("cm"), length_factor(" MM ")
+    (0.01, 0.001)
+    """
     try:
         return _LENGTH_TO_M[unit.strip().lower()]
     except KeyError:

@@ -73,6 +73,12 @@ class Subject:
     mass_kg : body mass, kg (2–500, else an error; a warning outside 20–250).
     height_m : stature, m (0.4–3, else an error; a warning outside 1.0–2.3).
     sex : ``"male"``, ``"female"`` or ``"mixed"`` (the paper's 7:8 average).
+
+    Examples
+    --------
+    >>> import reachlab as rl
+    >>> rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed")   # the paper's averaged subject
+    Subject(mass_kg=68.59, height_m=1.6912, sex='mixed')
     """
 
     mass_kg: float

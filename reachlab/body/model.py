@@ -176,6 +176,13 @@ def build_body(subject: Subject, /, *, end_effector: str = "r_fingertip",
         marker trial, :func:`reachlab.kinematics.markers.calibrate_markers`); default: de Leva × stature.
     hand_load_kg : a load held in the right hand, at its grip point (the third metacarpal head), for the
         whole movement (:func:`carry`): the simulator then predicts reaching with a weight.
+
+    Examples
+    --------
+    >>> import reachlab as rl
+    >>> body = rl.build_body(rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed"))
+    >>> body.n_dof, round(body.total_mass_kg, 2), body.end_effector   # the feet do not move: not carried
+    (36, 66.77, 'r_fingertip')
     """
     if not isinstance(subject, Subject):
         raise ParameterError(f"subject: expected a reachlab.Subject, got {type(subject).__name__}")

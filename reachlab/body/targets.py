@@ -52,6 +52,15 @@ def target_position(body, target: str, /, *, plane: str = "protocol") -> np.ndar
 
     ``plane``: ``"protocol"`` (the hand in the protocol posture, the default) or
     ``"midsagittal"`` (that point projected to y = 0).
+
+    Examples
+    --------
+    >>> import reachlab as rl
+    >>> body = rl.build_body(rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed"))
+    >>> rl.target_position(body, "high").round(3)   # forward, right, up of the ankles' midpoint
+    array([ 0.813, -0.219,  1.193])
+    >>> rl.target_position(body, "high", plane="midsagittal")[1]
+    0.0
     """
     if plane not in TARGET_PLANES:
         raise ParameterError(f"plane: expected one of {', '.join(TARGET_PLANES)}, got {plane!r}")
@@ -63,5 +72,10 @@ def target_position(body, target: str, /, *, plane: str = "protocol") -> np.ndar
 
 
 def movement_duration_s(target: str) -> float:
-    """The paper's movement duration for ``target``, s."""
+    """The paper's movement duration for ``target``, s.
+
+    Examples
+    --------
+    >>> movement_duration_s("high"), movement_duration_s("low")
+    (0.56, 0.68)"""
     return DURATION_S[check_target(target)]

@@ -95,6 +95,17 @@ def inverse_dynamics(body, q, qd, qdd, /, *, data=None, loads=()) -> InverseDyna
     data : optional Pinocchio Data to reuse (scratch space).
     loads : external :class:`~reachlab.dynamics.external.PointLoad` s (world frame), e.g. on the hands.
 
+    Examples
+    --------
+    Standing still in the neutral posture: no joint power; the COM above the ankles' midpoint.
+
+    >>> import numpy as np, reachlab as rl
+    >>> body = rl.build_body(rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed"))
+    >>> q = np.zeros((3, 36))
+    >>> dyn = rl.inverse_dynamics(body, q, q, q)
+    >>> dyn.tau.shape, float(np.abs(dyn.power).max()), dyn.com[0].round(2)
+    ((3, 36), 0.0, array([ 0.  , -0.  ,  0.98]))
+
     Units
     -----
     rad, rad/s, rad/s² in; N·m, W, m out.

@@ -103,6 +103,13 @@ def differentiate(x, /, *, dt: float, order: int = 1) -> np.ndarray:
     third derivative at the edges).  Signals shorter than the window fall back to repeated
     :func:`gradient`.
 
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 1.0, 0.01)
+    >>> differentiate(t**2, dt=0.01)[[10, 50]].round(6)   # d(t²)/dt = 2t, edges included
+    array([0.2, 1. ])
+
     Units
     -----
     ``x`` in ``u``, ``dt`` in s → ``u / s**order``.

@@ -177,10 +177,10 @@ def check_cost(term, /, *, body=None, seed: int = 0, rtol: float = 1e-4) -> Cost
     >>> class Broken(JointPower):
     ...     def partials(self, ev):
     ...         return {"tau": ev.qd, "qd": -ev.tau}   # a sign slip
-    >>> check_cost(Broken())
+    >>> check_cost(Broken())   # (a class typed in a session cannot be pickled either: also listed)
     Traceback (most recent call last):
     ...
-    reachlab.simulation.conformance.CostCheckError: cost term 'power' (Broken) fails 1 check: partials: the chained gradient differs ...
+    reachlab.simulation.conformance.CostCheckError: cost term 'power' (Broken) fails 2 checks: pickle: ...; partials: the chained gradient differs ...
     """
     who = f"cost term {getattr(term, 'name', '?')!r} ({type(term).__qualname__})"
     bad = _protocol(term)

@@ -159,6 +159,14 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     x0 : (n_params,) parameters to start the optimiser from instead (a warm start, e.g. the
         solution at nearby weights), projected onto the ranges; ``start`` is then only recorded.
 
+    Examples
+    --------
+    >>> import reachlab as rl
+    >>> body = rl.build_body(rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed"))
+    >>> res = rl.simulate(body, target="high", cost="power+com")
+    >>> res.converged, res.cost, res.metrics["final_error_mm"] < 2.0
+    (True, 'power+com', True)
+
     Units
     -----
     SI; see :class:`~reachlab.simulation.outcome.SimulationResult`.

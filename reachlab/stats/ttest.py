@@ -220,6 +220,16 @@ def one_sample_ttest(value, *, sample=None, mean=None, sd=None, sem=None, n=None
     -----
     Units: ``value`` and the experimental data share one unit (e.g. mm);
     ``mean_diff``, ``ci_low``, ``ci_high``, ``sd`` and ``sem`` are in it.
+
+    Examples
+    --------
+    A simulated value against a published mean ± SEM of 15 subjects:
+
+    >>> r = one_sample_ttest(49.1, mean=58.7, sem=17.9, n=15)
+    >>> round(r.t, 4), r.df, round(r.p, 4), r.marker
+    (0.5363, 14, 0.6002, 'ns')
+    >>> one_sample_ttest(0.0, sample=[1.0, 2.0, 3.0]).df
+    2
     """
     value, alpha = _finite("value", value), _check_alpha(alpha)
     s = _summary(sample, mean, sd, sem, n, nan_policy)
