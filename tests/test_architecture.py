@@ -49,12 +49,55 @@ LAZY_OK = {("signals.smoothing", "scipy.signal"), ("stats.corrections", "statsmo
            ("study.cluster", "distributed"), ("synth.markers", "scipy.signal")}
 
 
-def _modules() -> dict[str, ast.Module]:
+#: modules that load others by name (importlib / __import__) besides the plug-in loader, each with its reason
+IMPORTLIB_OK = {
+    "simulation.plugins": "the plug-in loader (cost terms from files, modules and entry points)",
+    "": "the public API imports its names on first use (import reachlab stays light)",
+    "cli.main": "the command registry: one module per command, registered by name",
+    "processes": "worker pools import the named heavy modules once per worker (preload)",
+    "report.provenance": "the report's provenance names each dependency's version (imports it by name)",
+}
+#: modules without a mirrored test file, each with where it is tested instead (docs/architecture.md)
+UNMIRRORED_OK = {
+    "__main__": "three lines: `python -m reachlab` runs cli.main (tests/cli)",
+    "_version": "the version string (tests/trajectory/test_metadata.py, tests/study/test_fit.py)",
+    "rotations": "every joint and sensor rotation goes through it: tests/kinematics/test_angles.py, tests/body",
+    "vocabulary": "names only; tests/test_architecture.py checks they are defined once",
+    "body.geometry": "measured segment geometry: tests/kinematics/test_markers.py, test_ik.py, test_tracking.py",
+    "body.pinocchio_backend": "the Pinocchio wrapper: tests/body/test_model.py, tests/dynamics/*, "
+                              "tests/body/test_protocols.py (the BodyBackend protocol)",
+    "figures.paths": "hand/COM path panels: tests/figures/test_output.py",
+    "figures.timeseries": "time-series panels: tests/figures/test_output.py (every figure drawn)",
+    "ingest.manifest": "the ingest manifest: tests/ingest/test_batch.py, tests/report/test_methods.py",
+    "ingest.sources": "which files a folder holds: tests/ingest/test_batch.py, tests/io/test_dof_mapping.py",
+    "io.sensor_format": "constants of the sensor text format: tests/io/test_sensor_trial.py, test__sensor_checks.py",
+    "kinematics.calibration": "sensor-to-segment calibration: tests/kinematics/test_angles.py",
+    "kinematics.sensors": "the sensor set: tests/kinematics/test_angles.py, tests/settings/test_ingest.py",
+    "report.sections": "report sections: tests/report/test_build.py, tests/cli/test_demo_cmd.py",
+    "simulation.evaluate": "Jacobians against finite differences: tests/simulation/test_problem.py",
+    "simulation.kkt": "the KKT polish: tests/simulation/test_constrained.py",
+    "stats.paper_check": "Table 2's checks against the paper: tests/stats/test_tables.py",
+    "study.cluster": "needs the [cluster] extra (Dask): tests/study/test_sweep.py with a fake map",
+    "study.fit_tables": "the fit's tables: tests/study/test_fit.py (heldout_table, summary_table)",
+    "study.selfcheck": "the demo's self-check: tests/study/test_demo.py, tests/cli/test_demo_cmd.py",
+    "synth.posture": "synthetic postures: tests/synth/test_cohort.py, tests/inverse/*",
+    "synth.sensors": "virtual sensors: tests/synth/test_cohort.py (ingested back to the true angles)",
+    "synth.truth": "the ground-truth files: tests/inverse/test_fit.py, tests/inverse/test_reference.py",
+    "trajectory.schema": "the table schema: tests/trajectory/test_curves.py, test_metadata.py",
+}
+
+
+def module_trees(root: Path) -> dict[str, ast.Module]:
+    """``{module relative to the package ("" the package itself): parsed source}`` of a package folder."""
     out = {}
-    for p in sorted(ROOT.rglob("*.py")):
-        name = ".".join(p.relative_to(ROOT).with_suffix("").parts)
+    for p in sorted(root.rglob("*.py")):
+        name = ".".join(p.relative_to(root).with_suffix("").parts)
         out[name.removesuffix(".__init__").removesuffix("__init__")] = ast.parse(p.read_text(encoding="utf-8"))
     return out
+
+
+def _modules() -> dict[str, ast.Module]:
+    return module_trees(ROOT)
 
 
 MODULES = _modules()
@@ -168,3 +211,121 @@ def test_target_and_strategy_literals_only_in_the_vocabulary():
             if isinstance(node, ast.Tuple) and all(isinstance(e, ast.Constant) for e in node.elts)
             and tuple(e.value for e in node.elts) in literals]
     assert not seen
+
+
+# --- checks that run on any package tree (the real one below, synthetic ones in the planted-violation tests)
+def root_imports(modules: dict[str, ast.Module], package: str = "reachlab") -> list[tuple[str, int, str]]:
+    """``(module, line, statement)`` of imports of the package root's re-exports inside the package:
+    ``import reachlab`` or ``from reachlab import X`` where X is not a subpackage or module."""
+    found = []
+    for m, tree in modules.items():
+        if m == "":
+            continue
+        for node, _ in _imports(tree):
+            if isinstance(node, ast.Import) and any(a.name == package for a in node.names):
+                found.append((m, node.lineno, f"import {package}"))
+            elif isinstance(node, ast.ImportFrom) and node.module == package and not node.level:
+                names = [a.name for a in node.names if a.name not in modules]
+                if names:
+                    found.append((m, node.lineno, f"from {package} import {', '.join(names)}"))
+    return sorted(found)
+
+
+_LOADERS = {("importlib", "import_module"), ("importlib", "reload"), ("importlib.util", "spec_from_file_location"),
+            ("importlib.util", "module_from_spec"), ("util", "spec_from_file_location"), ("util", "module_from_spec"),
+            ("runpy", "run_path"), ("runpy", "run_module")}
+
+
+def _dotted(node) -> str:
+    if isinstance(node, ast.Name):
+        return node.id
+    if isinstance(node, ast.Attribute):
+        return f"{_dotted(node.value)}.{node.attr}"
+    return ""
+
+
+def importlib_loads(modules: dict[str, ast.Module]) -> dict[str, list[int]]:
+    """``{module: lines}`` of calls that load a module by name or path (importlib, __import__, runpy)."""
+    found: dict[str, list[int]] = {}
+    for m, tree in modules.items():
+        aliases = {a.asname or a.name: f"{n.module}.{a.name}" for n in ast.walk(tree)
+                   if isinstance(n, ast.ImportFrom) and n.module in ("importlib", "importlib.util", "runpy")
+                   for a in n.names}
+        for node in ast.walk(tree):
+            if not isinstance(node, ast.Call):
+                continue
+            name = _dotted(node.func)
+            name = aliases.get(name, name)
+            head, _, attr = name.rpartition(".")
+            if name == "__import__" or (head, attr) in _LOADERS:
+                found.setdefault(m, []).append(node.lineno)
+    return found
+
+
+def packages(root: Path) -> set[str]:
+    """The subpackages of a package folder (their ``__init__`` is not a module to mirror)."""
+    return {".".join(p.parent.relative_to(root).parts) for p in root.rglob("__init__.py")} - {""}
+
+
+def unmirrored(modules, tests_root: Path, *, skip=frozenset()) -> list[str]:
+    """Modules (``skip``: the packages) without ``tests/<package>/test_<module>.py``."""
+    missing = []
+    for m in modules:
+        if not m or m in skip:
+            continue
+        parts = m.split(".")
+        if not (tests_root / Path(*parts[:-1], f"test_{parts[-1]}.py")).is_file():
+            missing.append(m)
+    return missing
+
+
+def test_no_module_imports_the_package_root():
+    assert not root_imports(MODULES), "import the defining module, not the package root (it re-exports upward)"
+
+
+def test_importlib_loads_only_in_the_plug_in_loader_or_stated():
+    loads = importlib_loads(MODULES)
+    assert set(loads) <= set(IMPORTLIB_OK), f"modules loaded by name without a stated reason: {loads}"
+    assert all(IMPORTLIB_OK[m] for m in loads)
+
+
+def test_every_module_has_a_mirrored_test_file_or_a_stated_exemption():
+    tests = Path(__file__).resolve().parent
+    missing = unmirrored(MODULES, tests, skip=packages(ROOT))
+    assert not [m for m in missing if m not in UNMIRRORED_OK], "modules without tests/<pkg>/test_<module>.py"
+    stale = [m for m in UNMIRRORED_OK if m not in missing]
+    assert not stale, f"exemptions for modules that are gone or now mirrored: {stale}"
+
+
+# --- each new check fails on a planted violation (a synthetic package tree)
+def _tree(tmp_path, files: dict[str, str]) -> Path:
+    root = tmp_path / "pkg"
+    for rel, text in {"__init__.py": "", **files}.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        (root / rel).write_text(text)
+    return root
+
+
+def test_planted_root_import_is_caught(tmp_path):
+    root = _tree(tmp_path, {"body/__init__.py": "", "body/model.py": "from reachlab import Subject\n",
+                            "io/x.py": "import reachlab\n", "study/ok.py": "from reachlab import body\n"})
+    got = root_imports(module_trees(root))
+    assert got == [("body.model", 1, "from reachlab import Subject"), ("io.x", 1, "import reachlab")]
+
+
+def test_planted_importlib_load_is_caught(tmp_path):
+    root = _tree(tmp_path, {"io/a.py": "import importlib\nm = importlib.import_module('x')\n",
+                            "io/b.py": "from importlib import import_module as im\n\ndef f():\n    return im('y')\n",
+                            "io/c.py": "import importlib.util\ns = importlib.util.spec_from_file_location('m', 'p')\n",
+                            "io/d.py": "x = __import__('os')\n", "io/e.py": "from importlib import resources\n"})
+    assert importlib_loads(module_trees(root)) == {"io.a": [2], "io.b": [4], "io.c": [2], "io.d": [1]}
+
+
+def test_planted_unmirrored_module_is_caught(tmp_path):
+    root = _tree(tmp_path, {"io/__init__.py": "", "io/reader.py": "", "io/writer.py": "", "tool.py": ""})
+    tests = tmp_path / "tests"
+    (tests / "io").mkdir(parents=True)
+    (tests / "io" / "test_reader.py").write_text("")
+    (tests / "test_tool.py").write_text("")
+    assert unmirrored(module_trees(root), tests, skip=packages(root)) == ["io.writer"]
+    assert packages(root) == {"io"}
