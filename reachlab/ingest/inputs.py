@@ -28,6 +28,7 @@ from reachlab.ingest.sources import peek_subject as preamble_subject
 from reachlab.ingest.sources import sha256_file, static_regex
 from reachlab.io import FileFormatWarning, read_sensor_trial
 from reachlab.io.described import read_described_trial
+from reachlab.io.formats import file_kind
 from reachlab.io.joint_angle_trial import (
     MAPPINGS,
     DofMapping,
@@ -35,18 +36,19 @@ from reachlab.io.joint_angle_trial import (
     load_dof_mapping,
     read_joint_angle_trial,
 )
-from reachlab.io.marker_trial import MARKER_SUFFIXES, read_marker_trial
+from reachlab.io.marker_trial import read_marker_trial
 from reachlab.io.plate_table import PlateFormat, plate_format
 from reachlab.io.trial_format import BUILTIN, TrialFormat, load_trial_format, peek_subject, trial_format
 from reachlab.kinematics.markerset import MarkerSet, load_marker_set
 from reachlab.settings import IngestSettings
 
-#: file types ingest recognises but cannot read as trials → why
+#: file kinds (:func:`reachlab.io.formats.file_kind`, the one dispatcher) that only ``kind = "markers"``
+#: reads → why a sensor or joint-angle ingest refuses them
 FOREIGN = {
-    ".c3d": "C3D motion-capture file (markers and analog channels) with ingest.kind = 'sensors' or 'joint_angles': "
-            "set kind = 'markers' (and a static_file per subject) to ingest markers",
-    ".trc": "TRC marker trajectories with ingest.kind = 'sensors' or 'joint_angles': set kind = 'markers' (and a "
-            "static_file per subject) to ingest markers",
+    "c3d": "C3D motion-capture file (markers and analog channels) with ingest.kind = 'sensors' or 'joint_angles': "
+           "set kind = 'markers' (and a static_file per subject) to ingest markers",
+    "trc": "TRC marker trajectories with ingest.kind = 'sensors' or 'joint_angles': set kind = 'markers' (and a "
+           "static_file per subject) to ingest markers",
 }
 #: suffixes of files that accompany data (documentation, settings, images) and are never trials
 COMPANIONS = frozenset({".md", ".rst", ".pdf", ".toml", ".json", ".yaml", ".yml", ".html", ".png", ".jpg",
@@ -150,8 +152,8 @@ def read_trial(path, inputs: Inputs, cfg: IngestSettings, /):
         fmt = inputs.fmt
         return read_marker_trial(path, file_name=fmt.file_name, subject=fmt.subject or None, target=fmt.target or None,
                                  trial=fmt.trial, min_samples=cfg.min_samples)
-    if path.suffix.lower() in FOREIGN:
-        raise FileFormatError(f"cannot ingest a {FOREIGN[path.suffix.lower()]}", path=path)
+    if (found := file_kind(path)) in FOREIGN:
+        raise FileFormatError(f"cannot ingest a {FOREIGN[found]}", path=path)
     kw = dict(min_samples=cfg.min_samples, max_gap_samples=cfg.max_gap_samples)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FileFormatWarning)
@@ -192,8 +194,9 @@ def unusable_files(raw_dir, cfg: IngestSettings, sources, inputs: Inputs, /) -> 
         if (not p.is_file() or name.startswith(".") or name in taken or suffix in COMPANIONS
                 or (static is not None and static.match(name)) or name.upper().startswith(("README", "LICENSE"))):
             continue
-        if suffix in FOREIGN and not (cfg.kind == "markers" and suffix in MARKER_SUFFIXES):
-            why = f"cannot ingest a {FOREIGN[suffix]}"
+        found = file_kind(p)
+        if found in FOREIGN and cfg.kind != "markers":
+            why = f"cannot ingest a {FOREIGN[found]}"
         elif suffix in (".mot", ".sto") and cfg.kind == "sensors":
             why = ("OpenSim motion/storage file: set ingest.kind = 'joint_angles' (and ingest.pattern) to ingest "
                    "joint angles")

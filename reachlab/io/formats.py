@@ -80,6 +80,31 @@ def sniff_format(path, /) -> str:
     raise _refusal(path, f"text starting {first[:40]!r}")
 
 
+#: the kinds a file's extension names when its content cannot tell (an empty or damaged file)
+SUFFIX_KINDS = {".c3d": "c3d", ".trc": "trc"}
+
+
+def file_kind(path, /) -> str | None:
+    """The kind of ``path`` (:func:`sniff_format`), else the kind its extension names
+    (:data:`SUFFIX_KINDS`), else None — for callers with readers of their own (ingest's
+    described formats), which use this to recognise the files they must refuse.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> _ = (folder / "walk.txt").write_text("PathFileType\\t4\\t(X/Y/Z)\\twalk.trc\\n")
+    >>> _ = (folder / "empty.c3d").write_bytes(b"")
+    >>> _ = (folder / "lab.csv").write_text("time,a,b\\n0,1,2\\n")
+    >>> file_kind(folder / "walk.txt"), file_kind(folder / "empty.c3d"), file_kind(folder / "lab.csv")
+    ('trc', 'c3d', None)
+    """
+    try:
+        return sniff_format(path)
+    except FileFormatError:
+        return SUFFIX_KINDS.get(Path(path).suffix.lower())
+
+
 def read_any(path, /):
     """Read ``path`` with the reader its kind needs (:func:`sniff_format`, :data:`FORMATS`).
 

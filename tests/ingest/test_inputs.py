@@ -179,3 +179,13 @@ def test_unusable_files_are_listed_and_fail_the_run(raw_dir, tmp_path):
     assert unusable_files(only, cfg, [], inputs)[0][0] == "walking2.c3d"
     rep = ingest(only, tmp_path / "o4", settings=cfg)
     assert rep.failed[0][0] == "walking2.c3d" and "cannot ingest a C3D" in rep.failed[0][1]
+
+
+def test_a_marker_file_is_recognised_by_its_content_whatever_its_name(raw_dir, tmp_path):
+    """One dispatcher (io.formats.file_kind): a TRC export saved as .txt, matched by the sensor pattern, is
+    refused as a TRC with what to do, not parsed as a broken sensor trial."""
+    (raw_dir / "S01_high_9.txt").write_text("PathFileType\t4\t(X/Y/Z)\tS01_high_9.trc\n")
+    rep = ingest(raw_dir, tmp_path / "out")
+    why = dict(rep.failed)
+    assert "S01_high_9.txt" in why and "cannot ingest a TRC marker trajectories" in why["S01_high_9.txt"]
+    assert "set kind = 'markers'" in why["S01_high_9.txt"]
