@@ -329,3 +329,41 @@ def test_planted_unmirrored_module_is_caught(tmp_path):
     (tests / "test_tool.py").write_text("")
     assert unmirrored(module_trees(root), tests, skip=packages(root)) == ["io.writer"]
     assert packages(root) == {"io"}
+
+
+#: the study workspace's folder names (reachlab/study/workspace.py) as they would be written out
+WORKSPACE_PATHS = {"reports", "data", "data/raw", "data/processed", "reports/simulations", "reports/tables",
+                   "reports/figures", "reports/fit"}
+WORKSPACE_PARTS = {"simulations", "tables", "figures", "fit", "raw", "processed", "reports"}
+#: the layers that may import study/workspace.py (lower layers keep their own defaults: they cannot import study)
+WORKSPACE_USERS = ("cli", "study")
+
+
+def workspace_literals(modules) -> list[tuple[str, int, str]]:
+    """``(module, line, literal)`` of workspace folder names written out in ``cli/`` and ``study/``
+    (``"reports"``, ``Path("data/processed")``, ``out / "tables"`` …) instead of taken from workspace.py."""
+    found = []
+    for m, tree in modules.items():
+        if _unit(m) not in WORKSPACE_USERS or m == "study.workspace":
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and _dotted(node.func) == "Path" or isinstance(node, ast.arguments):
+                values = node.args if isinstance(node, ast.Call) else node.defaults + node.kw_defaults
+                found += [(m, v.lineno, v.value) for v in values
+                          if isinstance(v, ast.Constant) and v.value in WORKSPACE_PATHS]
+            elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.Div):
+                found += [(m, v.lineno, v.value) for v in (node.left, node.right)
+                          if isinstance(v, ast.Constant) and v.value in WORKSPACE_PARTS | WORKSPACE_PATHS]
+    return sorted(found)
+
+
+def test_workspace_folder_names_come_from_workspace_py():
+    assert not workspace_literals(MODULES), "use the names of reachlab/study/workspace.py"
+
+
+def test_planted_workspace_literal_is_caught(tmp_path):
+    root = _tree(tmp_path, {"cli/a.py": "from pathlib import Path\nOUT = Path('reports')\n",
+                            "study/b.py": "def f(out='data/processed'):\n    return out / 'tables'\n",
+                            "study/workspace.py": "REPORTS = 'reports'\n", "io/c.py": "X = Path('reports')\n"})
+    assert workspace_literals(module_trees(root)) == [("cli.a", 2, "reports"), ("study.b", 1, "data/processed"),
+                                                      ("study.b", 2, "tables")]

@@ -19,6 +19,7 @@ from reachlab.cli.common import (
 )
 from reachlab.cli.options import settings_options
 from reachlab.settings import Config
+from reachlab.study.workspace import REPORTS_DIR, TABLES_DIR  # light: names only (no stage is imported)
 from reachlab.vocabulary import JERK, METRIC_LABELS
 
 
@@ -50,7 +51,7 @@ def print_summary(result, out: Path) -> None:
     runs = result.all_records if result.all_records is not None else rec
     n_new = int((~runs["cached"].astype(bool)).sum())
     console.print(f"{len(runs)} simulations ({n_new} new, {len(runs) - n_new} reused: this configuration's "
-                  f"{len(rec)} runs × starts and the claim variants); tables in {out / 'tables'} (CSV, Markdown, LaTeX)")
+                  f"{len(rec)} runs × starts and the claim variants); tables in {out / TABLES_DIR} (CSV, Markdown, LaTeX)")
 
 
 def _personalised(spec, subjects, out, sim_dir, jobs):
@@ -80,7 +81,7 @@ def print_reproduction(result) -> None:
 
 
 def command(
-    out: Path = typer.Option(Path("reports"), "--out", help="Report directory (tables go to OUT/tables)."),
+    out: Path = typer.Option(REPORTS_DIR, "--out", help=f"Report directory (tables go to OUT/{TABLES_DIR})."),
     sim_dir: Path = typer.Option(None, "--sim-dir", help="Simulation cache (default OUT/simulations)."),
     jobs: int = jobs_option(1, "Parallel simulation processes."),
     personalised: bool = flag_option(False, "personalised", "Also simulate every subject with their own body and "
@@ -103,6 +104,6 @@ def command(
     print_summary(result, out)
     print_reproduction(result)
     for name, df in extra.items():
-        console.print(f"{name}: {len(df)} rows → {out / 'tables' / name}.csv")
+        console.print(f"{name}: {len(df)} rows → {out / TABLES_DIR / name}.csv")
     if not succeeded(result.records).all():
         raise typer.Exit(1)

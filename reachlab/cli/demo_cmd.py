@@ -16,7 +16,9 @@ def command(
     jobs: int = jobs_option(2, "Worker processes."),
 ):
     """Run the whole study on built-in synthetic data and write the PDF report."""
+    from reachlab.io.processed import TRIALS_FILE
     from reachlab.study.demo import STAGES, run_demo
+    from reachlab.study.workspace import PROCESSED_DIR
 
     console.print(f"[bold]reachlab demo[/] → {escape(str(workspace))}")
     with user_errors():
@@ -24,7 +26,7 @@ def command(
                           on_stage=lambda name, s: console.print(f"  [green]✓[/] {name:<28} {s:6.1f} s"))
     if result.failed_trials:
         console.print(f"[yellow]{len(result.failed_trials)} trials failed to ingest[/] (listed in "
-                      f"{workspace / 'data' / 'processed' / 'trials.parquet'})")
+                      f"{workspace / PROCESSED_DIR / TRIALS_FILE})")
     console.print("stage times: " + ", ".join(f"{n} {result.stage_s[n]:.1f} s" for n in STAGES)
                   + f"; total {sum(result.stage_s.values()):.1f} s")
     console.print(f"PDF report: {escape(str(result.report))}")

@@ -10,6 +10,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, TextColumn, TimeElapsed
 from reachlab.cli.common import console, flag_option, interruptible, jobs_option, progress_bar, user_errors
 from reachlab.cli.options import settings_options
 from reachlab.settings import Config
+from reachlab.study.workspace import PROCESSED_DIR  # light: names only (no stage is imported)
 
 
 def print_summary(report) -> None:
@@ -36,7 +37,7 @@ def print_summary(report) -> None:
 
 def command(
     raw_dir: Path = typer.Argument(..., help="Directory with the trial files (sensor trials, a described export or joint angles: [ingest] kind/format/mapping) and subjects.csv."),
-    out: Path = typer.Option(Path("data/processed"), "--out", help="Output directory."),
+    out: Path = typer.Option(PROCESSED_DIR, "--out", help="Output directory."),
     jobs: int = jobs_option(1, "Worker processes (per-subject chunks)."),
     force: bool = flag_option(False, "force", "Recompute every trial even if its inputs are unchanged."),
     config: Config = settings_options("ingest"),

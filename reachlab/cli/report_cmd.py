@@ -7,10 +7,11 @@ import typer
 from rich.markup import escape
 
 from reachlab.cli.common import console, jobs_option, status, user_errors
+from reachlab.study.workspace import FIGURES_DIR, REPORTS_DIR, TABLES_DIR  # light: names only
 
 
 def command(
-    reports: Path = typer.Option(Path("reports"), "--reports", help="Where 'reachlab compare' wrote its outputs."),
+    reports: Path = typer.Option(REPORTS_DIR, "--reports", help="Where 'reachlab compare' wrote its outputs."),
     processed: Path = typer.Option(None, "--processed", help="Ingest output for the experimental curves "
                                    "(default: the comparison's reference directory, if any)."),
     out: Path = typer.Option(None, "--out", help="PDF path (default REPORTS/reachlab-report.pdf)."),
@@ -25,4 +26,4 @@ def command(
         with status("building figures and report …"):
             path = build_study_report(reports, processed_dir=processed, out=out, sim_dir=sim_dir, jobs=jobs)
     console.print(f"report: {escape(str(path))}")
-    console.print(f"figures: {escape(str(reports / 'figures'))}  tables: {escape(str(reports / 'tables'))}")
+    console.print(f"figures: {escape(str(reports / FIGURES_DIR))}  tables: {escape(str(reports / TABLES_DIR))}")

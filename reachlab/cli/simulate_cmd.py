@@ -23,6 +23,7 @@ from reachlab.cli.common import (
 )
 from reachlab.cli.options import settings_options
 from reachlab.settings import Config
+from reachlab.study.workspace import REPORTS_DIR, SIMULATIONS_DIR  # light: names only
 from reachlab.vocabulary import PAPER_COSTS
 
 
@@ -66,7 +67,7 @@ def command(
     cost: list[str] = typer.Option(["all"], "--cost", help="error, power, com, power+com, jerk, all, a "
                                    "'+'-joined combination, or a plug-in file.py:Name / module:Name (repeatable or "
                                    "comma-separated)."),
-    out: Path = typer.Option(Path("reports/simulations"), "--out", help="Output directory."),
+    out: Path = typer.Option(REPORTS_DIR / SIMULATIONS_DIR, "--out", help="Output directory."),
     jobs: int = jobs_option(1, "Parallel worker processes."),
     strict: bool = flag_option(False, "strict", "Exit 1 if any run did not converge."),
     config: Config = settings_options("simulate", "subject"),

@@ -42,7 +42,7 @@ from reachlab.simulation.runner import (
 from reachlab.stats import compare_curves
 from reachlab.stats.ground import force_plate_summary
 from reachlab.study import reproduction
-from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
+from reachlab.study.workspace import REPORTS_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
 from reachlab.vocabulary import JERK, PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
 
@@ -325,7 +325,7 @@ def left_out_trials(trials: pd.DataFrame, /) -> pd.DataFrame:
     return out.reset_index(drop=True)
 
 
-def run_comparison(spec: ComparisonSpec = ComparisonSpec(), /, *, out_dir="reports", sim_dir=None,
+def run_comparison(spec: ComparisonSpec = ComparisonSpec(), /, *, out_dir=REPORTS_DIR, sim_dir=None,
                    jobs: int = 1, progress=None, require_cached: bool = False) -> ComparisonResult:
     """Simulate, test, tabulate; tables go to ``out_dir/tables`` (CSV, Markdown, LaTeX).
 

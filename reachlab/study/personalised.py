@@ -28,7 +28,7 @@ from reachlab.stats import adjust_pvalues, compare_curves, paired_ttest, write_t
 from reachlab.stats.tables import synthetic_reference
 from reachlab.study.compare import AGREEMENT_QUANTITIES, experimental_trials_by_subject, strategies
 from reachlab.study.sweep import run_sweep, subject_postures, sweep_specs
-from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
+from reachlab.study.workspace import REPORTS_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import experiment_summary, simulation_curve
 from reachlab.vocabulary import PAPER_METRICS, TARGETS
 
@@ -91,7 +91,7 @@ def curve_table(sweep: pd.DataFrame, sim_dir, processed_dir, /, *, curves=None, 
     return out
 
 
-def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir="reports", sim_dir=None, jobs=1,
+def run_personalised(subjects_csv, processed_dir, /, *, costs=(), out_dir=REPORTS_DIR, sim_dir=None, jobs=1,
                      scheduler=None, settings=None, alpha=0.05, correction="none",
                      progress=None) -> dict[str, pd.DataFrame]:
     """Simulate every subject (paper strategies + ``costs``) with the one ``settings``, test, write the tables.

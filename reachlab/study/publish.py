@@ -43,7 +43,7 @@ from reachlab.study.compare import (
 )
 from reachlab.study.fit import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
-from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
+from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, REPORTS_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.synth.weights import WEIGHTS_FILE
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
@@ -214,7 +214,7 @@ def _fit_parts(reports: Path, synthetic: bool, tables: dict, extra_tables: dict 
     return {"fit": fit, "fit_truth": found["truth"]}, {name: paths["pdf"] for name, paths in written.items()}
 
 
-def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config: dict | None = None,
+def study_report_inputs(reports_dir=REPORTS_DIR, /, *, processed_dir=None, config: dict | None = None,
                         extra_tables: dict | None = None, sim_dir=None, comparison: ComparisonResult | None = None,
                         jobs: int = 1) -> ReportInputs:
     """Everything the PDF of the comparison saved in ``reports_dir`` shows (figures written to
@@ -253,7 +253,7 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
                         **fit_kwargs)
 
 
-def build_study_report(reports_dir="reports", /, *, processed_dir=None, out=None, config: dict | None = None,
+def build_study_report(reports_dir=REPORTS_DIR, /, *, processed_dir=None, out=None, config: dict | None = None,
                        extra_tables: dict | None = None, sim_dir=None, comparison: ComparisonResult | None = None,
                        jobs: int = 1) -> Path:
     """Build the PDF of the comparison saved in ``reports_dir`` (see module docstring).
