@@ -16,11 +16,13 @@ Units
 -----
 SI inputs; mm on position/distance axes, m/s, m/s², m/s³, W, s.
 """
+from reachlab.figures import fit as _fit  # registers Figures 7-8 (the registry is complete once figures is imported)
 from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import legend_labels
 from reachlab.figures.output import DEFAULT_DIR, FIGURES, draw_figure, make_all_figures, save_figure
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import draw_stick, figure5
+from reachlab.figures.registry import REGISTRY, FigureEntry, figures_of
 from reachlab.figures.style import DEFAULT_STYLES, PLUGIN_PALETTE, StrategyStyle, StyleRegistry, strategy_label
 from reachlab.figures.timeseries import figure2, figure6
 from reachlab.trajectory.curves import (
@@ -42,5 +44,5 @@ __all__ = [
     "QUANTITIES", "quantity", "CurveSummary", "experiment_summary", "normalise_curve", "simulation_curve",
     "contact_posture", "mean_contact_posture", "posture_points",
     "figure2", "figure3", "figure4", "figure5", "figure6", "draw_stick",
-    "FIGURES", "DEFAULT_DIR", "draw_figure", "save_figure", "make_all_figures", "legend_labels",
+    "FIGURES", "REGISTRY", "FigureEntry", "figures_of", "DEFAULT_DIR", "draw_figure", "save_figure", "make_all_figures", "legend_labels",
 ]

@@ -33,6 +33,7 @@ from matplotlib.lines import Line2D
 from reachlab.errors import InputShapeError, ParameterError
 from reachlab.figures.layout import figure_rc, mark_synthetic, new_figure, note, target_title
 from reachlab.figures.output import FORMATS, save_figure
+from reachlab.figures.registry import FigureEntry, register
 from reachlab.figures.style import DEFAULT_STYLES, StyleRegistry
 from reachlab.vocabulary import PAPER_STRATEGIES, STRATEGY_LABELS, TARGETS, TERM_LABELS
 
@@ -402,19 +403,17 @@ def heldout_figure(fit: pd.DataFrame, /, *, tests: pd.DataFrame | None = None, a
     return fig
 
 
-#: name -> (function, title, caption) of the fit figures (report Figures 7 and 8)
-FIT_FIGURES = {
-    "fit_weights": (fit_weights_figure, "Fitted cost weights",
-                    "Weights of the cost terms (on the simplex, each term normalised by its value at the min Error "
-                    "solution) fitted to each subject's mean trial at each target. Three terms: ternary plot, "
-                    "dots = subjects, diamond = mean over subjects, crosses = bootstrap CI over trials, open "
-                    "circles = the true weights of a synthetic cohort; otherwise stacked bars per subject."),
-    "fit_heldout": (heldout_figure, "Held-out error by strategy",
-                    "Discrepancy between each subject's held-out movement (leave-one-target-out) and the prediction of the fitted mix "
-                    "(black), of every single term and of the paper's strategies (hatched); boxes over subjects, thin "
-                    "lines join one subject's values. * the fitted mix predicts better (paired test across "
-                    "subjects, Holm-corrected p < α)."),
-}
+register(FigureEntry("fit_weights", fit_weights_figure, "Fitted cost weights",
+                     "Weights of the cost terms (on the simplex, each term normalised by its value at the min Error "
+                     "solution) fitted to each subject's mean trial at each target. Three terms: ternary plot, "
+                     "dots = subjects, diamond = mean over subjects, crosses = bootstrap CI over trials, open "
+                     "circles = the true weights of a synthetic cohort; otherwise stacked bars per subject.",
+                     "Figure 7", group="fit"))
+register(FigureEntry("fit_heldout", heldout_figure, "Held-out error by strategy",
+                     "Discrepancy between each subject's held-out movement (leave-one-target-out) and the prediction "
+                     "of the fitted mix (black), of every single term and of the paper's strategies (hatched); boxes "
+                     "over subjects, thin lines join one subject's values. * the fitted mix predicts better (paired "
+                     "test across subjects, Holm-corrected p < α).", "Figure 8", group="fit"))
 
 
 def make_fit_figures(fit: pd.DataFrame, out_dir, /, *, truth: pd.DataFrame | None = None,

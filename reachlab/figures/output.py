@@ -19,41 +19,49 @@ from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import figure_rc, is_marked_synthetic
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import figure5
+from reachlab.figures.registry import FigureEntry, figures_of, register
 from reachlab.figures.timeseries import figure2, figure6
 from reachlab.io.atomic import atomic_path
 from reachlab.processes import map_ordered
 from reachlab.stats.textfmt import SYNTHETIC_LABEL, SYNTHETIC_NOTE
 
 DEFAULT_DIR = Path("reports") / "figures"
-#: the figures that take longest to draw (given to workers first)
-HEAVY_FIGURES = ("figure2", "figure5")
 FORMATS = ("pdf", "png")
 
-#: name -> (function, title, caption) of the paper's Figures 2–6.
-FIGURES = {
-    "figure2": (figure2, "End-effector trajectories",
+for _entry in (
+    FigureEntry("figure2", figure2, "End-effector trajectories",
                 "Hand distance to the target, speed, acceleration and jerk (acceleration and jerk projected "
                 "on the movement direction: unit vector from the hand at onset to the hand at contact) for "
                 "the high, middle and low targets. Experiment: mean of the time-normalised trials with a "
                 "± SE band, drawn against % of movement × the mean movement time; simulations and the "
-                "minimum-jerk reference on their own time from onset."),
-    "figure3": (figure3, "End-effector paths",
+                "minimum-jerk reference on their own time from onset.",
+                "Figure 2", heavy=True),
+    FigureEntry("figure3", figure3, "End-effector paths",
                 "Hand paths: A sagittal plane (x–z) and B frontal plane (y–z) for all targets; C–E transverse "
                 "plane (x–y) for the high, middle and low targets. Experiment: node-wise mean of the "
-                "time-normalised trials. x marks the target."),
-    "figure4": (figure4, "Centre-of-mass movement",
+                "time-normalised trials. x marks the target.",
+                "Figure 3"),
+    FigureEntry("figure4", figure4, "Centre-of-mass movement",
                 "Whole-body COM displacement from the start posture in the horizontal plane (AP = x, "
                 "ML = y). Shaded ellipses: bidirectional standard error of the experiment (semi-axes SE_AP, "
-                "SE_ML) every 10 % of the movement; dots: position at target contact."),
-    "figure5": (figure5, "Posture adopted at target contact",
+                "SE_ML) every 10 % of the movement; dots: position at target contact.",
+                "Figure 4"),
+    FigureEntry("figure5", figure5, "Posture adopted at target contact",
                 "Stick figures (sagittal view, x–z) at target contact. Upper panels: one row per target, one "
                 "column per strategy (in legend order), all on the same scale; lower row: min Power+COM over "
                 "the observed mean posture. Line widths by body part (trunk widest), open circles: joints of the "
-                "right side and the leg, thin light segments: left side, grey line: floor. x marks the target."),
-    "figure6": (figure6, "Total joint power",
+                "right side and the leg, thin light segments: left side, grey line: floor. x marks the target.",
+                "Figure 5", heavy=True),
+    FigureEntry("figure6", figure6, "Total joint power",
                 "Total joint power Σ|τᵢ·q̇ᵢ| (sum over the 36 DoF of the absolute joint power) over time. "
-                "Experiment: mean ± SE of the time-normalised trials against % × mean movement time."),
-}
+                "Experiment: mean ± SE of the time-normalised trials against % × mean movement time.",
+                "Figure 6"),
+):
+    register(_entry)
+#: name -> (function, title, caption) of the paper's Figures 2–6 (a view of the registry)
+FIGURES = {n: (e.draw, e.title, e.caption) for n, e in figures_of("study").items()}
+#: the figures that take longest to draw (given to workers first)
+HEAVY_FIGURES = tuple(n for n, e in figures_of("study").items() if e.heavy)
 
 
 def save_figure(fig, out_dir, name: str, /, *, formats=FORMATS, dpi: int = 200,

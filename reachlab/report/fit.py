@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from reachlab.figures.fit import FIT_FIGURES, SCHEMES, comparator_label, term_label, weight_terms
+from reachlab.figures.fit import SCHEMES, comparator_label, term_label, weight_terms
+from reachlab.figures.registry import REGISTRY
 from reachlab.report.captions import Numbering
 from reachlab.report.cells import display_table
 from reachlab.report.inputs import FIT_FIGURE_SECTIONS, FIT_SECTION, FIT_TABLE_SECTIONS, ReportInputs
@@ -152,7 +153,7 @@ def fit_section(inputs: ReportInputs, figures: dict[str, VectorFigure], numbers:
         out.append(text_block(f"Inverse optimal control (reachlab fit): weights of {terms} fitted per subject "
                               f"({n_sub} subjects) and target. {fit_summary_line(inputs)}", size=8.5))
     for name, section in FIT_FIGURE_SECTIONS.items():
-        _, title, caption = FIT_FIGURES[name]
+        title, caption = REGISTRY[name].title, REGISTRY[name].caption
         out.append(heading(f"{section}: {title}", level=2, key=section))
         out.append(section_figure(figures.get(name), section=section, title=title, caption=caption, key=name,
                                   max_cm=FIT_FIGURE_MAX_CM,

@@ -17,6 +17,7 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
+from reachlab.figures.registry import figures_of
 from reachlab.report.provenance import check_provenance
 from reachlab.vocabulary import CORRECTION_LABELS
 
@@ -29,12 +30,12 @@ OPTIONAL_TABLE_SECTIONS = {"lambda0": "Lambda0 in the open", "robustness": "Robu
                            "ranking_paper": "Ranking vs paper summary", "curves": "Curve agreement",
                            "personalised": "Personalised tests", "personalised_curves": "Personalised curves",
                            "force_plates": "Force plates"}
-FIGURE_SECTIONS = {"figure2": "Figure 2", "figure3": "Figure 3", "figure4": "Figure 4", "figure5": "Figure 5",
-                   "figure6": "Figure 6"}
+#: figure name -> report section, in report order (views of reachlab.figures.registry)
+FIGURE_SECTIONS = {n: e.section for n, e in figures_of("study").items()}
 #: the section of a ``reachlab fit`` (shown only when its outputs are given), its tables and figures.
 FIT_SECTION = "Which cost explains the data"
 FIT_TABLE_SECTIONS = {"fit_summary": "Fitted weights per target", "fit_heldout": "Held-out tests"}
-FIT_FIGURE_SECTIONS = {"fit_weights": "Figure 7", "fit_heldout": "Figure 8"}
+FIT_FIGURE_SECTIONS = {n: e.section for n, e in figures_of("fit").items()}
 #: every section of the report, in order (the fit section, when present, comes after Figure 6).
 SECTIONS = ("Summary", "Provenance", "Methods", "Table 1", *TABLE_SECTIONS.values(), *FIGURE_SECTIONS.values(),
             "Self-checks")

@@ -11,7 +11,7 @@ import pandas as pd
 
 from reachlab.body.joints import joint_table as default_joint_table
 from reachlab.errors import ParameterError
-from reachlab.figures.output import FIGURES
+from reachlab.figures.registry import REGISTRY
 from reachlab.report.captions import Numbering, table_caption
 from reachlab.report.cells import NO, YES, display_table, format_number
 from reachlab.report.inputs import FIGURE_SECTIONS, ReportInputs
@@ -134,7 +134,7 @@ def figure_sections(inputs: ReportInputs, figures: dict[str, VectorFigure], /) -
     """Figures 2–6, each in its section with a numbered caption (the paper's figure numbers)."""
     out = []
     for name, section in FIGURE_SECTIONS.items():
-        _, title, caption = FIGURES[name]
+        title, caption = REGISTRY[name].title, REGISTRY[name].caption
         out.append(f"#pagebreak(weak: true)\n{heading(f'{section}: {title}', key=section)}")
         out.append(section_figure(figures.get(name), section=section, title=title, caption=caption, key=name,
                                   max_cm=FIGURE_MAX_CM,

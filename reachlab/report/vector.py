@@ -14,9 +14,9 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from reachlab.errors import FileFormatError
-from reachlab.figures.fit import FIT_FIGURES
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import draw_figure
+from reachlab.figures.registry import REGISTRY
 from reachlab.report.inputs import FIGURE_SECTIONS, FIT_FIGURE_SECTIONS, ReportInputs
 
 #: size of the figure a drawing callable gets (A4 text width), inches
@@ -64,7 +64,7 @@ def _draw_fit(name: str, inputs: ReportInputs):
         "tests": inputs.tables.get("fit_heldout"), "alpha": inputs.fit_statistics["alpha"]}
     synthetic = bool(inputs.fit.attrs.get("synthetic", False)) or inputs.synthetic_data or inputs.fit_truth is not None
     with figure_rc():
-        return FIT_FIGURES[name][0](inputs.fit, synthetic=synthetic, **kwargs)
+        return REGISTRY[name].draw(inputs.fit, synthetic=synthetic, **kwargs)
 
 
 def vector_figures(inputs: ReportInputs, /) -> dict[str, VectorFigure]:
