@@ -117,3 +117,30 @@ def test_stale_temporaries_in_runs_are_removed_live_ones_kept(tmp_path):
     finally:
         other.kill()
         other.wait()
+
+
+@pytest.mark.parametrize("what", ["record", "trajectory"])
+def test_an_edited_run_is_reported_and_recomputed(tmp_path, what):
+    """Valid JSON / Parquet with edited content: the digest stored with the record catches it."""
+    import json
+
+    import pandas as pd
+
+    from reachlab.simulation.runner import CacheWarning, load_cached, run_specs
+
+    spec, stem = _stored(tmp_path)
+    if what == "record":
+        rec = json.loads(Path(f"{stem}.json").read_text())
+        rec["final_error_mm"] *= 0.5
+        Path(f"{stem}.json").write_text(json.dumps(rec))
+        suffix = ".json"
+    else:
+        df = pd.read_parquet(f"{stem}.parquet")
+        df.iloc[-1, 1] += 1e-3
+        df.to_parquet(f"{stem}.parquet")
+        suffix = ".parquet"
+    with pytest.warns(CacheWarning, match=rf"{spec.stem()}\{suffix}: cached run does not match .*content digest"):
+        records = run_specs([spec], tmp_path)
+    assert not bool(records["cached"].iloc[0])
+    assert load_cached(spec, tmp_path) is not None
+    assert bool(run_specs([spec], tmp_path)["cached"].iloc[0])
