@@ -20,7 +20,8 @@ from reachlab.dynamics.inverse import InverseDynamicsResult, inverse_dynamics
 from reachlab.errors import ReachlabError
 from reachlab.settings import SimulationSettings
 from reachlab.signals.smoothing import differentiate
-from reachlab.simulation.simulate import SimulationResult, simulate
+from reachlab.simulation.outcome import SimulationResult
+from reachlab.simulation.simulate import simulate
 from reachlab.vocabulary import DOF_NAMES, JOINTS, TARGETS
 
 _LAZY = ("stats", "ingest", "figures", "report", "synth", "study")

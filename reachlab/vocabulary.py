@@ -43,15 +43,16 @@ N_DOF = len(DOF_NAMES)
 STRATEGY_TERMS = MappingProxyType({"error": (), "power": ("power",), "com": ("com",),
                                    "power+com": ("power", "com")})
 PAPER_STRATEGIES: tuple[str, ...] = tuple(STRATEGY_TERMS)
-#: the cost name of the minimum-jerk reference trajectory (closed form, no optimisation)
-JERK = "jerk"
-#: the four strategies and min jerk: what ``--cost all`` runs
-PAPER_COSTS: tuple[str, ...] = (*PAPER_STRATEGIES, JERK)
+#: the minimum-jerk hand path (Flash & Hogan; closed form, optimises nothing): a reference motion,
+#: not a cost (``--reference-motion min-jerk``); ``jerk`` alone is the hand-jerk cost term
+MIN_JERK = "min-jerk"
+#: the reference motions shown beside the optimised strategies (their rows hold hand quantities only)
+REFERENCE_MOTIONS: tuple[str, ...] = (MIN_JERK,)
 #: key of the experimental data beside the strategies (figure styles, legends)
 EXPERIMENT = "experiment"
 STRATEGY_LABELS = MappingProxyType({
     EXPERIMENT: "Experiment", "error": "min Error", "power": "min Power", "com": "min COM",
-    "power+com": "min Power+COM", JERK: "min Jerk",
+    "power+com": "min Power+COM", MIN_JERK: "min Jerk",
 })
 #: cost term (``reachlab.simulation.costs`` names, ``reachlab fit --terms``) → label in figures and tables
 TERM_LABELS = MappingProxyType({

@@ -40,7 +40,7 @@ PUBLIC_API = FOUNDATION | {"body", "dynamics", "signals", "simulation"}
 PURE_NUMERICS = ("simulation.optimiser", "simulation.constrained", "simulation.kkt")
 #: names of the shared vocabulary: assigned in reachlab/vocabulary.py and nowhere else
 VOCABULARY = ("TARGETS", "TARGET_PLANES", "END_EFFECTORS", "SEXES", "JOINTS", "AXES", "DOF_NAMES", "N_DOF", "STRATEGY_TERMS", "PAPER_STRATEGIES",
-              "PAPER_COSTS", "JERK", "EXPERIMENT", "STRATEGY_LABELS", "STRATEGY_ABBREVIATIONS", "METRIC_NAMES",
+              "MIN_JERK", "REFERENCE_MOTIONS", "EXPERIMENT", "STRATEGY_LABELS", "STRATEGY_ABBREVIATIONS", "METRIC_NAMES",
               "PAPER_METRICS", "TABLE_METRICS", "METRIC_LABELS", "MEASURE_LABELS", "FORCE_PLATE_METRICS",
               "FORCE_PLATE_LABELS")
 #: function-level imports outside cli/ (module, imported name): each buys start-up time or guards an extra

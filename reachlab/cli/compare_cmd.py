@@ -19,7 +19,7 @@ from reachlab.cli.common import (
 )
 from reachlab.cli.options import settings_options
 from reachlab.settings import Config
-from reachlab.vocabulary import JERK, METRIC_LABELS
+from reachlab.vocabulary import METRIC_LABELS, REFERENCE_MOTIONS
 
 
 def _print_display(df, title):
@@ -40,7 +40,7 @@ def print_summary(result, out: Path) -> None:
     for r in rec.itertuples(index=False):
         if getattr(r, "error", ""):
             err_console.print(f"[red]FAILED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.error))}")
-        elif r.cost != JERK and not bool(r.converged):
+        elif r.cost not in REFERENCE_MOTIONS and not bool(r.converged):
             err_console.print(f"[yellow]NOT CONVERGED[/] {r.target} / {escape(str(r.cost))}: {escape(str(r.message))}")
     left = result.tables.get("left_out")
     if left is not None and len(left):

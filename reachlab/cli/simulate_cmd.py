@@ -18,12 +18,13 @@ from reachlab.cli.common import (
     interruptible,
     jobs_option,
     progress_bar,
+    split_values,
     subject_of,
     user_errors,
 )
 from reachlab.cli.options import settings_options
 from reachlab.settings import Config
-from reachlab.vocabulary import PAPER_COSTS
+from reachlab.vocabulary import PAPER_STRATEGIES, REFERENCE_MOTIONS
 
 
 def print_metrics(records, *, title: str) -> int:
@@ -60,12 +61,26 @@ def _fmt(v):
     return str(v)
 
 
+def _strategies(cost: list[str], motions: list[str] | None, lambda0) -> list:
+    """Each ``--cost`` parsed once, then the reference motions (min jerk by default with ``--cost all``)."""
+    from reachlab.simulation.costspec import CostSpec, reference_motions
+
+    costs = [CostSpec.parse(c, lambda0=lambda0) for c in expand(cost, PAPER_STRATEGIES, "cost")]
+    if motions is None:
+        motions = list(REFERENCE_MOTIONS) if "all" in split_values(cost) else []
+    return [*costs, *reference_motions(split_values(motions))]
+
+
 def command(
     target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (repeatable or "
                                      "comma-separated)."),
-    cost: list[str] = typer.Option(["all"], "--cost", help="error, power, com, power+com, jerk, all, a "
-                                   "'+'-joined combination, or a plug-in file.py:Name / module:Name (repeatable or "
-                                   "comma-separated)."),
+    cost: list[str] = typer.Option(["all"], "--cost", help="error, power, com, power+com, all (the four), a "
+                                   "'+'-joined combination of terms (e.g. error+jerk: the hand-jerk term), or a plug-in "
+                                   "file.py:Name / module:Name (repeatable or comma-separated)."),
+    reference_motion: list[str] = typer.Option(None, "--reference-motion", help="Reference motions computed in "
+                                               "closed form beside the costs: min-jerk (Flash & Hogan's hand path, "
+                                               "hand quantities only) or none [default: min-jerk with --cost all, "
+                                               "else none]."),
     out: Path = typer.Option(Path("reports/simulations"), "--out", help="Output directory."),
     jobs: int = jobs_option(1, "Parallel worker processes."),
     strict: bool = flag_option(False, "strict", "Exit 1 if any run did not converge."),
@@ -93,10 +108,10 @@ def command(
         for t in targets:
             if t not in TARGETS:
                 raise typer.BadParameter(f"--target: expected one of {TARGETS} or all, got {t!r}")
-        costs = expand(cost, PAPER_COSTS, "cost")
+        strategies = _strategies(cost, reference_motion, config.simulate.lambda0)
         q0 = initial_postures(config.simulate.initial_posture, targets)
         specs = with_starts([RunSpec(subj.mass_kg, subj.height_m, subj.sex, t, c, config.simulate, q0[t])
-                             for t in targets for c in costs])
+                             for t in targets for c in strategies])
         with interruptible(f"simulate into {out}", "run it again to resume (finished runs are kept)"), \
                 progress_bar(TextColumn("{task.description}"), BarColumn(), TextColumn("{task.completed}/{task.total}"),
                          TimeElapsedColumn(), transient=True) as bar:

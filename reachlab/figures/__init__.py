@@ -4,7 +4,7 @@ Usage::
 
     from reachlab.figures import StudyCurves, make_all_figures
     study = StudyCurves(experiment={"high": [trial_df, ...]},
-                        simulations={("high", "power+com"): sim_df, ("high", "jerk"): jerk_df})
+                        simulations={("high", "power+com"): sim_df, ("high", "min-jerk"): jerk_df})
     paths = make_all_figures(study, "reports/figures")   # {"figure2": {"pdf": ..., "png": ...}, ...}
 
 Each ``figureN(study, *, fig=None, styles=None, ...)`` returns a matplotlib Figure (or draws
@@ -34,10 +34,10 @@ from reachlab.trajectory.curves import (
                      quantity,
                      simulation_curve,
 )
-from reachlab.vocabulary import EXPERIMENT, JERK
+from reachlab.vocabulary import EXPERIMENT, MIN_JERK
 
 __all__ = [
-    "StudyCurves", "EXPERIMENT", "JERK",
+    "StudyCurves", "EXPERIMENT", "MIN_JERK",
     "StyleRegistry", "StrategyStyle", "DEFAULT_STYLES", "PLUGIN_PALETTE", "strategy_label",
     "QUANTITIES", "quantity", "CurveSummary", "experiment_summary", "normalise_curve", "simulation_curve",
     "contact_posture", "mean_contact_posture", "posture_points",

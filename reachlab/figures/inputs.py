@@ -94,7 +94,7 @@ class StudyCurves:
         simulations only.
     simulations : dict
         ``(target, cost) -> DataFrame``: simulated trajectory tables on t = 0 … t_f.  The
-        ``"jerk"`` entry may hold only ``time_s`` and ``hand_*`` columns (others NaN or absent).
+        ``"min-jerk"`` entry (a reference motion) may hold only ``time_s`` and ``hand_*`` columns (others NaN or absent).
     observed_posture : dict, optional
         ``target -> landmarks`` of the mean experimental posture at contact: a dict
         ``name -> (3,)``, a DataFrame with ``lm_<name>_{x,y,z}_m`` columns (last row used), or

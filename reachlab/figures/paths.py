@@ -20,7 +20,7 @@ from reachlab.figures.style import band_kwargs
 from reachlab.figures.timeseries import _check_study
 from reachlab.trajectory.curves import available, quantity
 from reachlab.units import m_to_mm
-from reachlab.vocabulary import EXPERIMENT, JERK
+from reachlab.vocabulary import EXPERIMENT, REFERENCE_MOTIONS
 
 #: plane -> (horizontal axis, vertical axis, their labels) of the path panels.
 PLANES = {
@@ -40,7 +40,7 @@ def _paths(study: StudyCurves, target: str, qname: str, legend: LegendEntries, n
         yield EXPERIMENT, styles[EXPERIMENT], m_to_mm(s.mean), s
     for cost in legend.styles.order(study.costs):
         df = study.simulation(target, cost)
-        if df is None or (cost == JERK and not available(df, qname)):
+        if df is None or (cost in REFERENCE_MOTIONS and not available(df, qname)):
             continue
         yield cost, styles[cost], m_to_mm(quantity(df, qname, where=f"simulations[({target!r}, {cost!r})]")), None
 

@@ -26,7 +26,7 @@ from reachlab.figures.layout import LegendEntries, figure_rc, mark_synthetic, ne
 from reachlab.figures.timeseries import _check_study
 from reachlab.trajectory.curves import contact_posture, mean_contact_posture, posture_points
 from reachlab.units import m_to_mm
-from reachlab.vocabulary import EXPERIMENT, JERK
+from reachlab.vocabulary import EXPERIMENT, REFERENCE_MOTIONS
 
 LAYOUTS = ("side_by_side", "overlay", "shifted")
 REQUIRED_LANDMARKS = tuple(dict.fromkeys(n for pair in SEGMENT_ENDPOINTS.values() for n in pair))
@@ -113,7 +113,7 @@ def simulated_posture(study: StudyCurves, target: str, cost: str) -> dict | None
     if df is None:
         return None
     pts = contact_posture(df)
-    if not pts and cost != JERK:
+    if not pts and cost not in REFERENCE_MOTIONS:
         raise ParameterError(f"simulations[({target!r}, {cost!r})]: expected landmark columns "
                              f"lm_<name>_{{x,y,z}}_m for {list(REQUIRED_LANDMARKS)}, found none")
     return pts or None
@@ -149,7 +149,7 @@ def _bounds_mm(postures, targets, pad_mm: float = 60.0):
 
 def _upper_panels(fig, spec, study, targets, legend, styles) -> None:
     """One small panel per (target, strategy): targets in rows, strategies in columns, same scale."""
-    costs = [c for c in legend.styles.order(study.costs) if c != JERK]
+    costs = [c for c in legend.styles.order(study.costs) if c not in REFERENCE_MOTIONS]
     rows = {t: dict(_strategy_postures(study, t, costs)) for t in targets}
     costs = [c for c in costs if any(rows[t].get(c) for t in targets)] or costs[:1]
     grid = spec.subgridspec(len(targets), max(len(costs), 1), wspace=0.04, hspace=0.04)
@@ -190,7 +190,7 @@ def _upper_panels(fig, spec, study, targets, legend, styles) -> None:
 
 def _upper(ax, study, target, legend, styles, layout, spacing_m) -> None:
     """All strategies of one target in one panel: overlaid, or shifted along x (``shifted``)."""
-    costs = [c for c in legend.styles.order(study.costs) if c != JERK]
+    costs = [c for c in legend.styles.order(study.costs) if c not in REFERENCE_MOTIONS]
     postures = [(c, p) for c, p in _strategy_postures(study, target, costs) if p]
     if not postures:
         note(ax, "no simulated posture")

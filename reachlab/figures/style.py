@@ -23,10 +23,10 @@ from types import MappingProxyType
 from matplotlib.colors import to_rgba
 
 from reachlab.errors import ParameterError
-from reachlab.vocabulary import EXPERIMENT, JERK, PAPER_COSTS, STRATEGY_LABELS
+from reachlab.vocabulary import EXPERIMENT, MIN_JERK, PAPER_STRATEGIES, REFERENCE_MOTIONS, STRATEGY_LABELS
 
 #: Built-in strategy order in legends and tables.
-BUILTIN_ORDER = (EXPERIMENT, *PAPER_COSTS)
+BUILTIN_ORDER = (EXPERIMENT, *PAPER_STRATEGIES, *REFERENCE_MOTIONS)
 
 
 @dataclass(frozen=True)
@@ -51,7 +51,7 @@ _BUILTIN = MappingProxyType({
     "power": StrategyStyle(STRATEGY_LABELS["power"], "#0072B2", "--"),
     "com": StrategyStyle(STRATEGY_LABELS["com"], "#009E73", "-."),
     "power+com": StrategyStyle(STRATEGY_LABELS["power+com"], "#CC79A7", "-", 1.8),
-    JERK: StrategyStyle(STRATEGY_LABELS[JERK], "#E69F00", ":", 1.8),
+    MIN_JERK: StrategyStyle(STRATEGY_LABELS[MIN_JERK], "#E69F00", ":", 1.8),
 })
 #: Colours for plug-in costs (none used by a built-in strategy).
 PLUGIN_PALETTE = ("#56B4E9", "#8C564B", "#9467BD", "#17BECF", "#BCBD22", "#7F7F7F", "#1F3A93",
@@ -119,12 +119,12 @@ class StyleRegistry:
         return self._fixed[name].label if name in self._fixed else str(name)
 
     def order(self, names) -> list[str]:
-        """Distinct ``names``: built-ins in :data:`BUILTIN_ORDER`, plug-ins sorted, ``jerk`` last."""
+        """Distinct ``names``: built-ins in :data:`BUILTIN_ORDER`, plug-ins sorted, the reference motions (min jerk) last."""
         names = list(dict.fromkeys(str(n) for n in names))
-        builtin = [n for n in BUILTIN_ORDER if n in names and n != JERK]
+        builtin = [n for n in BUILTIN_ORDER if n in names and n not in REFERENCE_MOTIONS]
         fixed = sorted(n for n in names if n in self._fixed and n not in BUILTIN_ORDER)
         plugins = sorted(n for n in names if n not in self._fixed)
-        return builtin + fixed + plugins + ([JERK] if JERK in names else [])
+        return builtin + fixed + plugins + [m for m in REFERENCE_MOTIONS if m in names]
 
     def resolve(self, names) -> dict[str, StrategyStyle]:
         """Styles of all ``names`` at once; plug-ins distinct from each other (see module doc)."""

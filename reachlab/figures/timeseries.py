@@ -18,7 +18,7 @@ from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import LegendEntries, band, figure_rc, mark_synthetic, new_figure, note, target_title
 from reachlab.trajectory.curves import available, simulation_curve
 from reachlab.units import m_to_mm
-from reachlab.vocabulary import EXPERIMENT, JERK
+from reachlab.vocabulary import EXPERIMENT, REFERENCE_MOTIONS
 
 X_LABELS = {"time": "Time from movement onset (s)", "percent": "Movement (%)"}
 ACCELERATION_MODES = {
@@ -40,7 +40,7 @@ def _check_x_axis(x_axis: str) -> str:
 
 
 def plot_series(ax, study: StudyCurves, target: str, qname: str, legend: LegendEntries, /, *,
-                scale=lambda y: y, x_axis: str = "time", n_points: int = 101, skip=(JERK,)) -> int:
+                scale=lambda y: y, x_axis: str = "time", n_points: int = 101, skip=REFERENCE_MOTIONS) -> int:
     """Draw the experimental mean ± SE and every simulated curve of one quantity on ``ax``.
 
     Costs in ``skip`` are left out when their table lacks the quantity's columns (the

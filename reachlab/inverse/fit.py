@@ -43,7 +43,7 @@ from reachlab.inverse.implicit import HESSIANS, InnerProblem
 from reachlab.inverse.reference import Reference
 from reachlab.settings import SimulationSettings
 from reachlab.settings.fit import METHODS
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.costspec import cost_of_terms
 
 #: smoothing of ‖r‖ in the Gauss-Newton model (rad or m): keeps it differentiable at an exact fit
 NORM_EPS = 1e-12
@@ -94,7 +94,7 @@ def check_terms(terms) -> tuple[str, ...]:
         terms = [t.strip() for t in terms.split(",") if t.strip()]
     terms = tuple(str(t) for t in terms)
     for t in terms:
-        resolve_cost(t)  # unknown → ParameterError naming it
+        cost_of_terms([t])  # unknown → ParameterError naming it
         if t == "error":
             raise ParameterError("terms: 'error' is the constraint, not a cost term to weight")
     if len(set(terms)) != len(terms):

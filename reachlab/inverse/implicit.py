@@ -81,7 +81,7 @@ from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.evaluate import Evaluation
 from reachlab.simulation.kkt import LinearRows
 from reachlab.simulation.outcome import SolverOutcome, final_trajectory
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.costspec import cost_of_terms
 from reachlab.simulation.problem import Problem, constrained_callables, hand_error, range_rows, term_rows
 from reachlab.simulation.quadrature import gauss_legendre, uniform
 from reachlab.simulation.weighted import ZERO_WEIGHT, check_weights, term_normalisers
@@ -147,7 +147,7 @@ class InnerProblem:
     ----------
     body : :class:`~reachlab.body.Body`.
     target : a target name or a (3,) position (m).
-    terms : the cost-term names (≥ 1; each resolvable by :func:`~reachlab.simulation.plugins.resolve_cost`).
+    terms : the cost-term names (≥ 1; each resolvable by :func:`~reachlab.simulation.costspec.cost_of_terms`).
     settings : :class:`~reachlab.settings.SimulationSettings` (the formulation is
         forced to ``constrained``).
     q0 : (36,) start posture (rad); duration_s : movement time (s).
@@ -187,7 +187,7 @@ class InnerProblem:
     def _objects(self):
         out = []
         for t in self.terms:
-            objs = resolve_cost(t)[1]
+            objs = cost_of_terms([t]).objects()
             if len(objs) != 1:
                 raise ParameterError(f"terms: expected single cost terms, got {t!r} ({len(objs)} terms)")
             out.extend(objs)

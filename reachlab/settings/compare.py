@@ -1,7 +1,8 @@
 """Section ``[compare]``: the settings of ``reachlab compare`` (:class:`CompareSettings`).
 
 ``costs`` names cost functions that the simulation stage resolves (built-ins, entry points,
-``file.py:Name``); ``reference`` is ``"paper"`` or an ingest output directory, read by the stage.
+``file.py:Name``) as :class:`reachlab.simulation.costspec.CostSpec`; ``reference_motions``
+are computed in closed form beside them (min jerk); ``reference`` is ``"paper"`` or an ingest output directory, read by the stage.
 
 Units
 -----
@@ -10,7 +11,7 @@ Units
 from __future__ import annotations
 
 from reachlab.settings.declare import Invalid, Settings, setting
-from reachlab.vocabulary import PAPER_METRICS
+from reachlab.vocabulary import MIN_JERK, PAPER_METRICS, REFERENCE_MOTIONS
 
 #: multiple-comparison corrections of a table of tests
 CORRECTIONS = ("none", "holm", "fdr")
@@ -19,6 +20,19 @@ CORRECTIONS = ("none", "holm", "fdr")
 def _reference(v: str) -> str:
     if not v.strip():
         raise Invalid("'paper' or an ingest output directory")
+    return v
+
+
+def _costs(v: tuple) -> tuple:
+    if "jerk" in v or MIN_JERK in v:   # the old spelling of the min-jerk reference motion
+        raise Invalid("costs to optimise: minimum jerk is a reference motion now (reference_motions = [\"min-jerk\"], "
+                      "--reference-motion min-jerk); the hand-jerk cost term is 'error+jerk'")
+    return v
+
+
+def _motions(v: tuple) -> tuple:
+    if not set(v) <= {*REFERENCE_MOTIONS, "none"}:
+        raise Invalid(f"reference motions among {[*REFERENCE_MOTIONS, 'none']}")
     return v
 
 
@@ -50,7 +64,11 @@ class CompareSettings(Settings, section="compare"):
                                       "published mean ± SEM)", check=_reference, flag="--reference")
     costs: tuple = setting((), "extra costs compared with the paper's four (built-in, entry point, file.py:Name or "
                                "module:Name), e.g. [\"error+examples/costs/discomfort.py:JointDiscomfort\"]",
-                           flag="--cost")
+                           check=_costs, flag="--cost")
+    reference_motions: tuple = setting((MIN_JERK,), "reference motions computed in closed form (no cost optimised) "
+                                                    "and shown beside the strategies: 'min-jerk' (Flash & Hogan's "
+                                                    "hand path; hand quantities only) or 'none'",
+                                       check=_motions, flag="--reference-motion")
     correction: str = setting("none", "multiple-comparison correction per table: 'none', 'holm' or 'fdr'",
                               choices=CORRECTIONS, flag="--correction")
     alpha: float = setting(0.05, "significance level of the t-tests", gt=0.0, lt=1.0)

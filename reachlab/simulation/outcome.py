@@ -28,7 +28,7 @@ from reachlab.simulation.problem import evaluate_terms
 from reachlab.simulation.quadrature import uniform
 from reachlab.trajectory.schema import trajectory_table
 from reachlab.units import MM_PER_M
-from reachlab.vocabulary import JERK, METRIC_NAMES
+from reachlab.vocabulary import METRIC_NAMES, MIN_JERK
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",
@@ -195,7 +195,7 @@ def min_jerk_result(body, /, *, target: str, position, q0, duration_s: float, se
     metrics.update(movement_time_s=duration, final_error_mm=float(np.linalg.norm(hand[-1] - pos) * MM_PER_M),
                    peak_hand_speed_m_s=float(np.linalg.norm(vel, axis=1).max()), p6_norm=np.nan,
                    range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None)
-    return SimulationResult(target=target, cost=JERK, formulation="closed-form", jacobian="none", converged=True,
+    return SimulationResult(target=target, cost=MIN_JERK, formulation="closed-form", jacobian="none", converged=True,
                             stop_reason="", message="closed form (Flash & Hogan, Eq. 8)", iterations=0, n_evals=0,
                             cpu_s=cpu_s, x=np.array([]), controller=None, lambda0={}, cost_terms={}, metrics=metrics,
                             trajectory=traj, settings=settings, start=0)

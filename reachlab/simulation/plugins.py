@@ -1,4 +1,4 @@
-"""Resolving cost specifications: built-ins, entry points, files and modules.
+"""Resolving the tokens of a cost specification: built-ins, entry points, files and modules.
 
 A cost specification is a ``+``-joined list of tokens, e.g. ``"power+com"``,
 ``"error+power+mine"`` or ``"examples/costs/torque_change.py:MinTorqueChange"``:
@@ -8,6 +8,8 @@ A cost specification is a ``+``-joined list of tokens, e.g. ``"power+com"``,
 - a name registered in the entry-point group ``reachlab.costs``;
 - ``path/to/file.py:Name`` or ``package.module:Name`` — a class (instantiated without
   arguments) or an already-built term object.
+
+:class:`reachlab.simulation.costspec.CostSpec` parses a whole specification (once) with these.
 """
 from __future__ import annotations
 
@@ -85,27 +87,10 @@ def resolve_token(token: str) -> list:
         return [_instantiate(obj, token)]
     known = sorted(set(REGISTRY) | set(STRATEGY_TERMS) | {ep.name for ep in entry_points(group=ENTRY_POINT_GROUP)})
     raise ParameterError(f"cost: unknown term {token!r}; expected one of {known}, "
-                         "'jerk' (min jerk path), or 'path/file.py:Name' / 'package.module:Name'")
+                         "or 'path/file.py:Name' / 'package.module:Name'")
 
 
-def resolve_cost(cost) -> tuple[str, list]:
-    """(display name, term objects) for a cost specification string or a list of terms."""
-    if isinstance(cost, (list, tuple)):
-        terms = [check_term(t) for t in cost]
-        return "+".join(["error", *(t.name for t in terms)]), terms
-    if not isinstance(cost, str) or not cost.strip():
-        raise ParameterError(f"cost: expected a name such as 'power+com', got {cost!r}")
-    if cost in STRATEGY_TERMS:
-        return cost, resolve_token(cost)
-    # split on '+' but keep 'power+com' style strategies intact only at the whole-string level
-    terms, seen, shown = [], set(), []
-    for token in cost.split("+"):
-        token = token.strip()
-        new = resolve_token(token)
-        shown.append(new[0].name if ":" in token else token)  # a plug-in shows as its own name
-        for term in new:
-            if term.name in seen:
-                raise ParameterError(f"cost {cost!r}: term {term.name!r} appears twice")
-            seen.add(term.name)
-            terms.append(term)
-    return "+".join(shown), terms
+def plugin_file(token: str) -> Path | None:
+    """The file a ``path/file.py:Name`` token names (None for ``package.module:Name`` and the other tokens)."""
+    where = token.rpartition(":")[0]
+    return Path(where) if where and Path(where).is_file() else None

@@ -1,7 +1,8 @@
 """Running many simulations: content-hashed run specs, a result cache, local or cluster pools.
 
-A :class:`RunSpec` holds every input of one simulation; its :meth:`~RunSpec.key` is a SHA-256
-of those inputs (plus the reachlab version and, for plug-in costs, the plug-in file's bytes),
+A :class:`RunSpec` holds every input of one simulation (its cost parsed once into a
+:class:`~reachlab.simulation.costspec.CostSpec`); its :meth:`~RunSpec.key` is a SHA-256 of those
+inputs (plus the reachlab version and, for plug-in costs, the plug-in files' bytes),
 so a run already on disk is reused instead of recomputed.  Each run leaves
 ``runs/<target>__<cost>__<formulation>__<key12>.parquet`` (the 1 ms trajectory) and a ``.json``
 beside it (the ``metrics.csv`` row, the status message, λ₀ and the spec).
@@ -15,7 +16,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import re
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -33,9 +33,11 @@ from reachlab.io.atomic import atomic_path, remove_stale_temporaries, write_text
 from reachlab.processes import worker_pool
 from reachlab.settings import SimulationSettings
 from reachlab.signals.smoothing import LAZY_MODULES
-from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
+from reachlab.simulation.costspec import CLOSED_FORM, CostSpec, ReferenceMotion, parse_strategy
+from reachlab.simulation.outcome import METRICS_COLUMNS
+from reachlab.simulation.simulate import simulate
 from reachlab.trajectory.metadata import SIMULATION, arrow_table
-from reachlab.vocabulary import JERK, METRIC_NAMES
+from reachlab.vocabulary import METRIC_NAMES
 
 #: a simulation folder: one record + trajectory per run under ``runs/``, and the tables of a
 #: ``reachlab simulate`` (start 0 and one row per start)
@@ -46,51 +48,50 @@ STARTS_FILE = "starts.csv"
 
 @dataclass(frozen=True)
 class RunSpec:
-    """All inputs of one simulation (picklable): subject, target, cost, settings, start posture, start."""
+    """All inputs of one simulation (picklable): subject, target, strategy, settings, start posture, start.
+
+    ``cost`` is a :class:`~reachlab.simulation.costspec.CostSpec` or a
+    :class:`~reachlab.simulation.costspec.ReferenceMotion`; a string is parsed into a ``CostSpec``
+    (once, here, with the λ₀ of ``settings``).
+    """
 
     mass_kg: float
     height_m: float
     sex: str
     target: str
-    cost: str
+    cost: CostSpec | ReferenceMotion
     settings: SimulationSettings = field(default_factory=SimulationSettings)
     initial_posture: tuple | None = None
     start: int = 0
     label: str = ""
 
-    def _plugin_digest(self) -> str:
-        digest = hashlib.sha256()
-        for token in self.cost.split("+"):
-            where = token.rpartition(":")[0]
-            if where and Path(where).is_file():
-                digest.update(Path(where).read_bytes())
-        return digest.hexdigest()
+    def __post_init__(self):
+        object.__setattr__(self, "cost", parse_strategy(self.cost, lambda0=self.settings.lambda0))
 
     def key(self) -> str:
         """Content hash of everything that determines the run (the label does not count)."""
+        closed = self.cost.closed_form
         d = {"mass_kg": self.mass_kg, "height_m": self.height_m, "sex": self.sex, "target": self.target,
-             "cost": self.cost, "initial_posture": self.initial_posture, "start": self.start,
-             "settings": self.settings.run_fields(self.start) if self.cost != JERK else
-             {k: getattr(self.settings, k) for k in ("target_plane", "dt_s")},
-             "plugins": self._plugin_digest(), "version": __version__}
+             "cost": self.cost.text, "initial_posture": self.initial_posture, "start": self.start,
+             "settings": {k: getattr(self.settings, k) for k in ("target_plane", "dt_s")} if closed else
+             self.settings.run_fields(self.start),
+             "plugins": self.cost.digest, "version": __version__}
         blob = json.dumps(d, sort_keys=True, default=repr).encode()
         return hashlib.sha256(blob).hexdigest()
 
     @property
     def formulation(self) -> str:
-        return "closed-form" if self.cost == JERK else self.settings.formulation
+        return CLOSED_FORM if self.cost.closed_form else self.settings.formulation
 
     def stem(self) -> str:
-        shown = "+".join(t.rpartition(":")[2] if ":" in t else t for t in self.cost.split("+"))
-        slug = re.sub(r"[^A-Za-z0-9+._-]+", "-", shown)[:60]
         tail = f"__s{self.start}" if self.start else ""
-        return f"{self.target}__{slug}__{self.formulation}__{self.key()[:12]}{tail}"
+        return f"{self.target}__{self.cost.slug}__{self.formulation}__{self.key()[:12]}{tail}"
 
 
 def with_starts(specs) -> list[RunSpec]:
-    """Each spec once per start ``0 … settings.starts − 1`` (min jerk, having no optimiser, once)."""
+    """Each spec once per start ``0 … settings.starts − 1`` (a reference motion, having no optimiser, once)."""
     return [dataclasses.replace(s, start=k) for s in specs
-            for k in range(1 if s.cost == JERK else s.settings.starts)]
+            for k in range(1 if s.cost.closed_form else s.settings.starts)]
 
 
 _BODIES: dict = {}
@@ -105,7 +106,7 @@ def _body(spec: RunSpec):
 
 
 def _failure(spec: RunSpec, exc: Exception) -> dict:
-    return {"key": spec.key(), "label": spec.label, "target": spec.target, "cost": spec.cost,
+    return {"key": spec.key(), "label": spec.label, "target": spec.target, "cost": spec.cost.text,
             "formulation": spec.formulation, "start": spec.start, "error": f"{type(exc).__name__}: {exc}"}
 
 
@@ -193,8 +194,8 @@ def store(spec: RunSpec, rec: dict, trajectory, out_dir) -> None:
                             subject=spec.label or f"{spec.sex}, {spec.mass_kg:g} kg, {spec.height_m:g} m")
         with atomic_path(runs / f"{spec.stem()}.parquet", suffix=".parquet.tmp") as tmp:
             pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
-    spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "cost", "start",
-                                                  "label")},
+    spec_json = {**{k: getattr(spec, k) for k in ("mass_kg", "height_m", "sex", "target", "start", "label")},
+                 "cost": spec.cost.text,
                  "initial_posture": spec.initial_posture, "settings": spec.settings.to_dict()}
     write_text(runs / f"{spec.stem()}.json", json.dumps(_jsonable({**rec, "spec": spec_json}), indent=1, sort_keys=True))
 

@@ -40,14 +40,8 @@ from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.costs import paper_lambda0
 from reachlab.simulation.optimiser import LMOptions, levenberg_marquardt
-from reachlab.simulation.outcome import (  # noqa: F401
-    METRICS_COLUMNS,
-    SimulationResult,
-    SolverOutcome,
-    final_trajectory,
-    min_jerk_result,
-)
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.outcome import SimulationResult, SolverOutcome, final_trajectory, min_jerk_result
+from reachlab.simulation.costspec import ReferenceMotion, check_terms, lambda0_rules, parse_strategy
 from reachlab.simulation.problem import (
     Problem,
     analytic_model,
@@ -57,28 +51,20 @@ from reachlab.simulation.problem import (
     unweighted_terms,
 )
 from reachlab.simulation.quadrature import gauss_legendre, uniform
-from reachlab.vocabulary import JERK
 
 
-def _lambda0(terms, spec, target, rule_values):
-    """λ₀ per term from ``spec``: 'paper', 'rule'/'auto', a number, or a dict of those per term."""
+def _lambda0(rules, target, rule_values):
+    """λ₀ per term from its rule (:attr:`CostSpec.lambda0`): 'paper', 'rule'/'auto' or a number."""
     out = {}
-    for term in terms:
-        value = spec
-        if isinstance(spec, dict):
-            if term.name not in spec:
-                raise ParameterError(f"lambda0: no value for term {term.name!r} in {spec!r}")
-            value = spec[term.name]
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            out[term.name] = float(value)
-        elif value == "paper" and paper_lambda0(term.name, target) is not None:
-            out[term.name] = paper_lambda0(term.name, target)
-        elif value in ("paper", "rule", "auto"):
-            out[term.name] = 1.0 / max(rule_values()[term.name], 1e-300)
-        else:
-            raise ParameterError(f"lambda0: expected 'paper', 'rule', a number or a dict, got {value!r}")
-        if not (np.isfinite(out[term.name]) and out[term.name] >= 0):
-            raise ParameterError(f"lambda0[{term.name!r}]: expected a finite number ≥ 0, got {out[term.name]!r}")
+    for name, value in rules:
+        if isinstance(value, float):
+            out[name] = value
+        elif value == "paper" and paper_lambda0(name, target) is not None:
+            out[name] = paper_lambda0(name, target)
+        else:  # 'rule', 'auto', or 'paper' for a term the paper gives no value for
+            out[name] = 1.0 / max(rule_values()[name], 1e-300)
+        if not (np.isfinite(out[name]) and out[name] >= 0):
+            raise ParameterError(f"lambda0[{name!r}]: expected a finite number ≥ 0, got {out[name]!r}")
     return out
 
 
@@ -149,8 +135,10 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     body : :class:`reachlab.body.Body`.
     target : ``"high"``, ``"middle"`` or ``"low"`` — or a (3,) position in m (then give
         ``duration_s``).
-    cost : strategy (``error``, ``power``, ``com``, ``power+com``, ``jerk``), a ``+``-joined
-        list of terms (built-in, entry point, ``file.py:Name``, ``module:Name``) or term objects.
+    cost : strategy (``error``, ``power``, ``com``, ``power+com``), a ``+``-joined list of terms
+        (built-in, entry point, ``file.py:Name``, ``module:Name``), a
+        :class:`~reachlab.simulation.costspec.CostSpec`, term objects, or the
+        :class:`~reachlab.simulation.costspec.ReferenceMotion` ``MIN_JERK_MOTION`` (closed form).
     settings : :class:`reachlab.settings.SimulationSettings` (default: the defaults); any of its
         fields may also be given as a keyword (``formulation="constrained"``, ``lambda0="rule"``,
         ``damping="marquardt"`` …), overriding it.
@@ -170,10 +158,15 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     name, pos, duration = _target(body, target, settings, duration_s)
     q0 = np.zeros(body.n_dof) if initial_posture is None else check_finite_array(
         "initial_posture", initial_posture, shape=(body.n_dof,))
-    if cost == JERK:
+    if isinstance(cost, ReferenceMotion):
         return min_jerk_result(body, target=name, position=pos, q0=q0, duration_s=duration, settings=settings,
                                cpu_s=time.process_time() - t_cpu)
-    cost_name, terms = resolve_cost(cost)
+    if isinstance(cost, (list, tuple)):
+        cost_name, terms = check_terms(cost)
+        rules = lambda0_rules([t.name for t in terms], settings.lambda0)
+    else:
+        spec = parse_strategy(cost, lambda0=settings.lambda0)
+        cost_name, terms, rules = spec.name, spec.objects(), spec.lambda0
     ctrl = PolynomialController(duration, q0, settings.order)
 
     def rule_values():  # J of every term at the min Error solution (start 0), on the 1 ms grid
@@ -181,7 +174,7 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
                         initial_posture=q0, duration_s=duration)
         return unweighted_terms(body, ctrl, pos, terms, base.x, dt_s=settings.dt_s)
 
-    lam = _lambda0(terms, settings.lambda0, name, rule_values)
+    lam = _lambda0(rules, name, rule_values)
     problem = Problem.create(body, ctrl, pos, terms, [lam[t.name] for t in terms],
                              gauss_legendre(duration, settings.n_nodes))
     projector = RangeProjector(ctrl, body.lower, body.upper, uniform(duration, settings.dt_s).t)

@@ -20,10 +20,9 @@ from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.controller import PolynomialController
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.costspec import cost_of_terms
 from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.simulate import simulate
-from reachlab.vocabulary import JERK
 
 #: weights below this are treated as zero (the term is dropped from the cost)
 ZERO_WEIGHT = 1e-12
@@ -63,7 +62,7 @@ def term_normalisers(body, target, terms, /, *, settings: SimulationSettings | N
         An unknown term, or a term that is zero at the min Error solution (it cannot be normalised).
     """
     settings = settings or SimulationSettings()
-    _, objs = resolve_cost("+".join(terms))
+    objs = cost_of_terms(terms).objects()
     base = simulate(body, target, "error", settings=settings, initial_posture=initial_posture,
                     duration_s=duration_s)
     q0 = np.zeros(body.n_dof) if initial_posture is None else np.asarray(initial_posture, dtype=float)
@@ -101,8 +100,6 @@ def simulate_weighted(body, target, weights: Mapping[str, float], /, *, normalis
     kept = {t: v for t, v in w.items() if v > ZERO_WEIGHT}
     settings = dataclasses.replace(settings or SimulationSettings(), formulation="constrained",
                                    lambda0={t: v / float(normalisers[t]) for t, v in kept.items()})
-    cost = "+".join(kept)
-    if cost == JERK:  # the term alone, not the closed-form min jerk strategy of that name
-        cost = f"error+{JERK}"
+    cost = cost_of_terms(kept, lambda0=settings.lambda0)
     return simulate(body, target, cost, settings=settings, initial_posture=initial_posture,
                     duration_s=duration_s, start=start, x0=x0)

@@ -47,7 +47,7 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.signals.shape import count_speed_peaks, path_deviation
-from reachlab.vocabulary import JERK, PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
+from reachlab.vocabulary import MIN_JERK, PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
 
 CLAIM_IDS = ("C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8")
 CLAIM_COLUMNS = ("claim", "statement", "held", "evidence")
@@ -277,7 +277,7 @@ def _c7_peaks(trajs) -> tuple[dict, list]:
 
 
 def _c7(ctx):
-    trajs, jerks = ctx["trajectories"], [(t, JERK) for t in TARGETS]
+    trajs, jerks = ctx["trajectories"], [(t, MIN_JERK) for t in TARGETS]
     if trajs is None:
         return pd.NA, "no trajectories given", _SIM_KEYS
     absent = [k for k in (*_SIM_KEYS, *jerks) if k not in trajs]
@@ -338,7 +338,7 @@ def paper_claims(sim: pd.DataFrame, comparisons, trajectories, /, *, alpha: floa
         one of ``sim`` is used.
     trajectories : mapping or None
         ``(target, cost) -> trajectory DataFrame`` for the four strategies and
-        ``'jerk'`` (used by C7; ``None`` or missing entries make C7 NA).
+        the reference motion ``'min-jerk'`` (used by C7; ``None`` or missing entries make C7 NA).
     alpha : float
         Significance level for C5 (``p_adj >= alpha`` is "not significant").
 

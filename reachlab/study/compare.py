@@ -30,6 +30,7 @@ from reachlab.ingest.layout import REACH, check_processed, reaches
 from reachlab.io.atomic import write_text
 from reachlab.settings import CompareSettings, SimulationSettings, SubjectSettings
 from reachlab.settings.simulate import FORMULATIONS
+from reachlab.simulation.costspec import MIN_JERK_MOTION, CostSpec, reference_motions
 from reachlab.simulation.runner import (
     RunSpec,
     load_cached,
@@ -44,7 +45,7 @@ from reachlab.stats.ground import force_plate_summary
 from reachlab.study import reproduction
 from reachlab.study.workspace import SIMULATIONS_DIR, TABLES_DIR
 from reachlab.trajectory.curves import available, experiment_summary, simulation_curve
-from reachlab.vocabulary import JERK, PAPER_METRICS, PAPER_STRATEGIES, TARGET_PLANES, TARGETS
+from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, REFERENCE_MOTIONS, TARGET_PLANES, TARGETS
 
 #: the paper's mean subject: the declared [simulate] mass_kg, height_m and sex
 PAPER_SUBJECT = Subject(**SubjectSettings().to_dict())
@@ -137,7 +138,7 @@ def strategies(extra=()) -> tuple:
     """The paper's four strategies followed by the extra costs (duplicates dropped)."""
     out = list(PAPER_STRATEGIES)
     for c in extra:
-        if c not in out and c != JERK:
+        if c not in out:
             out.append(c)
     return tuple(out)
 
@@ -160,9 +161,10 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
     return {t: tuple(float(v) for v in inside_limits(q)) for t, q in means.items()}
 
 
-def _specs(spec: ComparisonSpec, sim: SimulationSettings, costs, q0) -> list[RunSpec]:
+def _specs(spec: ComparisonSpec, sim: SimulationSettings, costs, q0, motions) -> list[RunSpec]:
     s = spec.subject
-    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, JERK)]
+    strategies = [*(CostSpec.parse(c, lambda0=sim.lambda0) for c in costs), *motions]   # each cost parsed once
+    return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in strategies]
 
 
 def _postures(spec: ComparisonSpec) -> dict:
@@ -170,21 +172,23 @@ def _postures(spec: ComparisonSpec) -> dict:
 
 
 def comparison_specs(spec: ComparisonSpec, *, postures=None) -> list[RunSpec]:
-    """Start-0 run specs: every target × (paper strategies + extra costs), plus min jerk (for figures).
+    """Start-0 run specs: every target × (paper strategies + extra costs), plus the reference motions
+    (``[compare] reference_motions``, min jerk by default: for the figures).
 
     ``postures``: the per-target start postures, if already read (see :func:`initial_postures`).
     """
     q0 = _postures(spec) if postures is None else postures
-    return _specs(spec, spec.simulation, strategies(spec.compare.costs), q0)
+    return _specs(spec, spec.simulation, strategies(spec.compare.costs), q0,
+                  reference_motions(spec.compare.reference_motions, where="[compare] reference_motions"))
 
 
 def claim_specs(spec: ComparisonSpec, *, postures=None) -> dict[tuple, list[RunSpec]]:
-    """Per claim variant (formulation, target plane): the paper's strategies + min jerk at start 0."""
+    """Per claim variant (formulation, target plane): the paper's strategies + min jerk (claim C7) at start 0."""
     q0 = _postures(spec) if postures is None else postures
     out = {}
     for formulation, plane in spec.claim_variants:
         sim = dataclasses.replace(spec.simulation, formulation=formulation, target_plane=plane)
-        out[(formulation, plane)] = _specs(spec, sim, PAPER_STRATEGIES, q0)
+        out[(formulation, plane)] = _specs(spec, sim, PAPER_STRATEGIES, q0, (MIN_JERK_MOTION,))
     return out
 
 
@@ -346,7 +350,7 @@ def run_comparison(spec: ComparisonSpec = ComparisonSpec(), /, *, out_dir="repor
     if len(bad) == len(own_all):
         raise ParameterError("compare: every simulation failed: " + "; ".join(bad["error"].unique()))
     records = own_all[own_all["start"].fillna(0).astype(int) == 0].reset_index(drop=True)
-    ok = records[succeeded(records) & (records["cost"] != JERK)]
+    ok = records[succeeded(records) & ~records["cost"].isin(REFERENCE_MOTIONS)]
     sim = metrics_table(ok, extra=spec.compare.metrics)
     comparisons = stats.compare_to_reference(sim, reference, metrics=tuple(spec.compare.metrics),
                                              correction=spec.compare.correction, alpha=spec.compare.alpha,

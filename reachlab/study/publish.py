@@ -45,7 +45,7 @@ from reachlab.study.fit import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.synth.weights import WEIGHTS_FILE
-from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
+from reachlab.vocabulary import PAPER_STRATEGIES, REFERENCE_MOTIONS, TARGETS
 
 
 def paper_tables(result, spec) -> dict[str, pd.DataFrame]:
@@ -76,7 +76,7 @@ def flagged_styles(records: pd.DataFrame):
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
-    bad = ok[(ok["cost"] != JERK) & ~ok["converged"].fillna(False).astype(bool)]
+    bad = ok[~ok["cost"].isin(REFERENCE_MOTIONS) & ~ok["converged"].fillna(False).astype(bool)]
     for cost, g in bad.groupby("cost", sort=False):
         style = styles.style(cost)
         styles.register(cost, replace(style, label=f"{style.label} (not converged: {', '.join(g['target'])})"))
@@ -140,7 +140,7 @@ def methods_config(spec, result, processed, body) -> dict:
                        "dynamics": "Pinocchio RNEA + K q + B qdot (Table 1)"},
         "anthropometrics": {"tables": "de Leva (1996) Table 4", "ankle_height_per_stature": ANKLE_HEIGHT_PER_STATURE,
                             "shoulder_width_per_stature": SHOULDER_WIDTH_PER_STATURE},
-        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, JERK],
+        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, *spec.compare.reference_motions],
         "lambda0_used": lam or "none (no physiological cost term)",
         "optimiser": {"method": _method_text(o), "initial_posture": _posture_text(o.initial_posture, spec)},
         "targets": {t: {"position_m": [round(float(v), 4) for v in target_position(body, t, plane=o.target_plane)],

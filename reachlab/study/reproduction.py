@@ -25,12 +25,11 @@ import pandas as pd
 from reachlab import stats
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.simulation.controller import PolynomialController
-from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.runner import metrics_table, read_run_trajectory, starts_table, succeeded
 from reachlab.stats.claims import paper_claims
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
-from reachlab.vocabulary import JERK, TABLE_METRICS, TARGETS
+from reachlab.vocabulary import REFERENCE_MOTIONS, TABLE_METRICS, TARGETS
 
 #: trajectory columns the claims need (C7: hand speed profile and path)
 CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
@@ -39,8 +38,8 @@ CLAIM_COLUMNS = ["time_s", "hand_speed_m_s", "hand_x_m", "hand_y_m", "hand_z_m"]
 def _terms_by_name(costs) -> dict:
     out = {}
     for cost in costs:
-        if cost != JERK:
-            for term in resolve_cost(cost)[1]:
+        if not cost.closed_form:
+            for term in cost.objects():
                 out.setdefault(term.name, term)
     return out
 
@@ -52,7 +51,7 @@ def lambda0_table(specs, records: pd.DataFrame, body) -> pd.DataFrame:
     terms = _terms_by_name(s.cost for s in specs)
     rows = []
     for target in TARGETS:
-        err = next((s for s in specs if s.target == target and s.cost == "error" and s.start == 0
+        err = next((s for s in specs if s.target == target and s.cost.text == "error" and s.start == 0
                     and s.key() in by_key), None)
         if err is None or not terms:
             continue
@@ -136,7 +135,7 @@ def claims_table(spec, all_records: pd.DataFrame, variants: dict, reference, sim
     parts = []
     for (formulation, plane), idx in variants.items():
         recs = all_records.iloc[idx].reset_index(drop=True)
-        ok = recs[succeeded(recs) & (recs["cost"] != JERK)]
+        ok = recs[succeeded(recs) & ~recs["cost"].isin(REFERENCE_MOTIONS)]
         sim = metrics_table(ok, extra=spec.compare.metrics)
         metrics = tuple(m for m in ("com_ap_mm", "com_ml_mm") if m in set(reference["metric"]))
         comp = (stats.compare_to_reference(sim, reference, metrics=metrics, correction=spec.compare.correction,
@@ -158,7 +157,7 @@ def robustness_tables(spec, own_all: pd.DataFrame) -> dict[str, pd.DataFrame]:
     """``starts`` (one row per start) and ``robustness`` (spread over starts), if starts > 1."""
     if spec.simulation.starts <= 1:
         return {}
-    runs = own_all[succeeded(own_all) & (own_all["cost"] != JERK)]
+    runs = own_all[succeeded(own_all) & ~own_all["cost"].isin(REFERENCE_MOTIONS)]
     starts = starts_table(runs, extra=spec.compare.metrics)
     spread = start_spread(starts, metrics=TABLE_METRICS)
     if spec.simulation.formulation == "constrained":

@@ -27,9 +27,9 @@ import pandas as pd
 from reachlab.errors import ParameterError
 from reachlab.io.atomic import write_parquet
 from reachlab.settings import SimulationSettings
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.costspec import CostSpec
 from reachlab.simulation.runner import RunSpec, run_specs, with_starts
-from reachlab.simulation.simulate import METRICS_COLUMNS
+from reachlab.simulation.outcome import METRICS_COLUMNS
 from reachlab.study.cluster import dask_map
 from reachlab.study.compare import initial_postures
 
@@ -55,9 +55,9 @@ def parse_grid(text: str | None, /, *, where: str = "--lambda0-grid") -> dict[st
     return grid
 
 
-def _grid_points(cost: str, grid, default):
+def _grid_points(cost: CostSpec, grid, default):
     """λ₀ settings of one cost: a dict per grid point, or the default alone."""
-    names = [t.name for t in resolve_cost(cost)[1]]
+    names = cost.term_names
     swept = [n for n in names if n in grid]
     if not swept:
         return [default]
@@ -100,9 +100,11 @@ def sweep_specs(subjects: pd.DataFrame, targets, costs, *, grid=None,
     terms without a grid is ``settings.lambda0``.
     """
     grid = grid or {}
-    unused = set(grid) - {t.name for c in costs for t in resolve_cost(c)[1]}
+    costs = [CostSpec.parse(c) if isinstance(c, str) else c for c in costs]
+    unused = set(grid) - {n for c in costs for n in c.term_names}
     if unused:
-        raise ParameterError(f"--lambda0-grid: terms {sorted(unused)} are not in any cost of {list(costs)}")
+        raise ParameterError(f"--lambda0-grid: terms {sorted(unused)} are not in any cost of "
+                             f"{[c.text for c in costs]}")
     postures = postures or (lambda subject, target: None)
     specs = []
     for row in subjects.itertuples(index=False):
@@ -121,11 +123,11 @@ def tidy(specs, records: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for spec, rec in zip(specs, records.to_dict("records")):
         row = {"subject": spec.label, "sex": spec.sex, "mass_kg": spec.mass_kg, "height_m": spec.height_m,
-               "target": spec.target, "cost_spec": spec.cost, "start": spec.start,
+               "target": spec.target, "cost_spec": spec.cost.text, "start": spec.start,
                "jacobian": spec.settings.jacobian, "damping": spec.settings.damping,
                "target_plane": spec.settings.target_plane}
         row.update({c: rec.get(c, np.nan) for c in METRICS_COLUMNS if c != "target"})
-        row["cost"] = rec.get("cost", spec.cost)
+        row["cost"] = rec.get("cost", spec.cost.text)
         row["formulation"] = rec.get("formulation", spec.formulation)
         used = rec.get("lambda0") if isinstance(rec.get("lambda0"), dict) else {}
         for k, v in used.items():

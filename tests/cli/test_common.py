@@ -64,7 +64,7 @@ def test_every_setting_reaches_every_command(tmp_path, captured):
             captured.clear()
             r = runner.invoke(app, [*args, "--config", str(cfg)])
             assert r.exit_code == 2 and "captured" in r.output, (name, command, r.output)
-            runs = [s for s in captured if s.cost != "jerk"]
+            runs = [s for s in captured if not s.cost.closed_form]
             assert runs, (name, command)
             if command == "compare" and name in ("formulation", "target_plane"):
                 # the claims are also checked under the other formulation and plane, by design

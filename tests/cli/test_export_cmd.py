@@ -14,6 +14,7 @@ from reachlab.io import read_mot
 from reachlab.simulation.runner import RunSpec, run_specs
 from reachlab.synth import synth_cohort
 from reachlab.vocabulary import DOF_NAMES
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 runner = CliRunner()
 
@@ -29,7 +30,7 @@ def processed(tmp_path_factory):
 @pytest.fixture(scope="module")
 def sims(tmp_path_factory):
     out = tmp_path_factory.mktemp("cli_export_sims")
-    run_specs([RunSpec(68.59, 1.6912, "mixed", "low", c) for c in ("error", "jerk")], out)
+    run_specs([RunSpec(68.59, 1.6912, "mixed", "low", c) for c in ("error", MIN_JERK_MOTION)], out)
     return out
 
 
@@ -60,7 +61,7 @@ def test_export_a_simulations_folder_as_csv(sims, tmp_path):
     assert r.exit_code == 0, r.output
     rows = _table(r.output)
     assert rows[0] == ["run", "files"] and len(rows) == 3
-    jerk = next(row for row in rows if "__jerk__" in row[0])
+    jerk = next(row for row in rows if "__min-jerk__" in row[0])
     assert jerk[1] == f"{jerk[0]}_hand.csv"  # min jerk: hand path only
     assert f"warning: skipped {jerk[0]}_angles: every value is NaN" in r.output
     assert "wrote 5 files (format csv) for 2 runs (simulations folder)" in " ".join(r.output.split())

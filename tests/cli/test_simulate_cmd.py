@@ -1,10 +1,11 @@
 from pathlib import Path
 
 import pandas as pd
+import pytest
 from typer.testing import CliRunner
 
 from reachlab.cli.main import app
-from reachlab.simulation.simulate import METRICS_COLUMNS
+from reachlab.simulation.outcome import METRICS_COLUMNS
 
 runner = CliRunner()
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "costs"
@@ -13,15 +14,15 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "costs"
 def test_simulate_writes_metrics_and_trajectories(tmp_path):
     out = tmp_path / "sim"
     r = runner.invoke(app, ["simulate", "--target", "high", "--cost", "error", "--cost", "power+com",
-                            "--cost", "jerk", "--out", str(out)])
+                            "--reference-motion", "min-jerk", "--out", str(out)])
     assert r.exit_code == 0, r.output
     m = pd.read_csv(out / "metrics.csv")
     assert tuple(m.columns) == METRICS_COLUMNS
-    assert list(m["cost"]) == ["error", "power+com", "jerk"] and m["converged"].all()
+    assert list(m["cost"]) == ["error", "power+com", "min-jerk"] and m["converged"].all()
     assert len(list((out / "runs").glob("*.parquet"))) == 3
     assert "power+com" in r.output and "3 new trajectories (0 reused)" in " ".join(r.output.split())
     again = runner.invoke(app, ["simulate", "--target", "high", "--cost", "error", "--cost", "power+com",
-                                "--cost", "jerk", "--out", str(out)])
+                                "--reference-motion", "min-jerk", "--out", str(out)])
     assert again.exit_code == 0 and "0 new trajectories (3 reused)" in " ".join(again.output.split())
     pd.testing.assert_frame_equal(pd.read_csv(out / "metrics.csv"), m)
 
@@ -38,12 +39,38 @@ def test_example_plugins_end_to_end(tmp_path):
     assert m["converged"].all()
 
 
-def test_failed_run_listed_and_exit_1(tmp_path):
+def test_an_unknown_cost_is_a_bad_option_before_anything_runs(tmp_path):
+    """Each --cost is parsed once, before the batch: an unknown term names itself and nothing is written."""
     r = runner.invoke(app, ["simulate", "--target", "low", "--cost", "error", "--cost", "power+warp",
                             "--out", str(tmp_path)])
-    assert r.exit_code == 1
-    assert "FAILED" in r.output and "warp" in r.output
-    assert len(pd.read_csv(tmp_path / "metrics.csv")) == 1
+    assert r.exit_code == 2
+    assert "unknown term 'warp'" in " ".join(r.output.split())
+    assert not (tmp_path / "metrics.csv").exists()
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--cost", "jerk"], "--reference-motion min-jerk"), (["--cost", "min-jerk"], "--reference-motion min-jerk"),
+    (["--cost", "error", "--reference-motion", "max-jerk"], "expected one of ['min-jerk', 'none']"),
+])
+def test_old_spellings_say_the_new_one(tmp_path, args, says):
+    r = runner.invoke(app, ["simulate", "--target", "low", *args, "--out", str(tmp_path)])
+    text = " ".join(r.output.split())
+    assert r.exit_code == 2 and says in text, r.output
+    assert not (tmp_path / "metrics.csv").exists()
+
+
+def test_cost_all_runs_the_four_strategies_and_min_jerk_unless_told_otherwise(monkeypatch, tmp_path):
+    from reachlab.simulation import runner as run_module
+
+    seen = []
+    monkeypatch.setattr(run_module, "run_specs", lambda specs, *a, **k: seen.append(specs) or (_ for _ in ()).throw(
+        KeyboardInterrupt))
+    for args, want in [([], ["error", "power", "com", "power+com", "min-jerk"]),
+                       (["--reference-motion", "none"], ["error", "power", "com", "power+com"]),
+                       (["--cost", "error+jerk"], ["error+jerk"]),
+                       (["--cost", "error", "--reference-motion", "min-jerk"], ["error", "min-jerk"])]:
+        runner.invoke(app, ["simulate", "--target", "low", *args, "--out", str(tmp_path)])
+        assert [s.cost.name for s in seen.pop()] == want, args
 
 
 def test_bad_options(tmp_path):
@@ -54,12 +81,16 @@ def test_bad_options(tmp_path):
 
 
 def test_every_run_failing_is_reported_not_a_traceback(tmp_path):
-    r = runner.invoke(app, ["simulate", "--target", "high", "--cost", "teleport", "--out", str(tmp_path)])
+    boom = tmp_path / "boom.py"
+    boom.write_text("class Boom:\n    name, kind = 'boom', 'integral'\n    def u(self, ev):\n"
+                    "        raise RuntimeError('kaput')\n")
+    r = runner.invoke(app, ["simulate", "--target", "high", "--cost", f"error+{boom}:Boom", "--out",
+                            str(tmp_path / "out")])
     assert r.exit_code == 1, r.output
     text = " ".join(r.output.split())
-    assert "unknown term 'teleport'" in text and "Traceback" not in text
+    assert "FAILED" in text and "kaput" in text and "Traceback" not in text
     assert "0 new trajectories (0 reused)" in text
-    assert pd.read_csv(tmp_path / "metrics.csv").empty
+    assert pd.read_csv(tmp_path / "out" / "metrics.csv").empty
 
 
 def test_simulate_from_ingested_initial_posture(small_study, tmp_path):

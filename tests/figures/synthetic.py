@@ -97,7 +97,7 @@ def build_study(body, *, n_trials=4, seed=3, targets=("high", "middle", "low")):
             rows.append(dict(target=target, cost=cost, formulation="synthetic", converged=cost != "com" or
                              target != "low", iterations=12, cpu_s=1.5, p6_norm=0.0, message="synthetic", **m))
         start = vector(sims[(target, "error")], "hand")[0]
-        sims[(target, "jerk")] = jerk_table(start, pos, duration, nan_columns=target == "middle")
+        sims[(target, "min-jerk")] = jerk_table(start, pos, duration, nan_columns=target == "middle")
         experiment[target] = [
             motion_table(body, target, final_posture(body, target, "power+com", jitter=0.08, rng=rng),
                          duration * rng.uniform(0.9, 1.1), n=int(rng.integers(60, 80)), t0=float(rng.uniform(1, 3)))

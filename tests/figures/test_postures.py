@@ -14,7 +14,7 @@ from tests.figures.synthetic import COSTS
 
 def test_figure5_panels_one_per_target_and_strategy(study):
     fig = figure5(study)
-    targets, strategies = study.targets, [c for c in DEFAULT_STYLES.order(study.costs) if c != "jerk"]
+    targets, strategies = study.targets, [c for c in DEFAULT_STYLES.order(study.costs) if c != "min-jerk"]
     assert len(strategies) == len(COSTS)
     assert len(fig.axes) == len(targets) * len(strategies) + len(targets)
     upper = fig.axes[:len(targets) * len(strategies)]

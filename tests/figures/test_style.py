@@ -12,9 +12,9 @@ from reachlab.figures.style import BAND_EDGE_WIDTH_PT, DEFAULT_STYLES, band_kwar
 
 def test_style_registry_labels_and_distinct_plugin_colours():
     reg = StyleRegistry()
-    assert [reg.label(n) for n in ("error", "power", "com", "power+com", "jerk", "experiment")] == \
+    assert [reg.label(n) for n in ("error", "power", "com", "power+com", "min-jerk", "experiment")] == \
         ["min Error", "min Power", "min COM", "min Power+COM", "min Jerk", "Experiment"]
-    names = ["error", "power", "com", "power+com", "jerk", "experiment"] + [f"plug{i}" for i in range(12)]
+    names = ["error", "power", "com", "power+com", "min-jerk", "experiment"] + [f"plug{i}" for i in range(12)]
     styles = reg.resolve(names)
     builtin_colours = {styles[n].color for n in names[:6]}
     plugins = [n for n in reg.order(names) if n.startswith("plug")]  # resolved in this (sorted) order
@@ -25,7 +25,7 @@ def test_style_registry_labels_and_distinct_plugin_colours():
     assert reg.resolve(names) == styles, "deterministic"
     assert reg.style("my_cost") == StyleRegistry().style("my_cost")
     assert reg.label("my_cost") == "my_cost"
-    assert reg.order(["jerk", "zz", "power", "experiment", "aa"]) == ["experiment", "power", "aa", "zz", "jerk"]
+    assert reg.order(["min-jerk", "zz", "power", "experiment", "aa"]) == ["experiment", "power", "aa", "zz", "min-jerk"]
     with pytest.raises(ReachlabError, match="StrategyStyle"):
         reg.register("x", "red")
 

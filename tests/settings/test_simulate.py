@@ -8,6 +8,7 @@ import reachlab as rl
 from reachlab.settings import SimulationSettings, SubjectSettings
 from reachlab.simulation.runner import RunSpec
 from tests.conftest import CHANGES
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 
 @pytest.mark.parametrize("kwargs, word", [
@@ -48,8 +49,10 @@ def test_run_keys_are_those_of_existing_caches():
     keys = [RunSpec(68.59, 1.6912, "mixed", "high", "power", s, None, start).key()[:16]
             for s in (SimulationSettings(), changed) for start in (0, 1)]
     assert keys == ["712abecf332bf412", "461df85eced78588", "e2c02e350228a642", "188325318abf0495"]
-    jerk = RunSpec(70, 1.7, "male", "low", "jerk", changed, (0.1,) * 36, 0).key()[:16]
-    assert jerk == "fdf75769e3362b84"
+    jerk = RunSpec(70, 1.7, "male", "low", MIN_JERK_MOTION, changed, (0.1,) * 36, 0).key()[:16]
+    # deliberately changed with issue 25 (min jerk is the reference motion 'min-jerk', no longer the cost 'jerk':
+    # the key hashes the new name; it was fdf75769e3362b84); a closed-form run costs milliseconds to recompute
+    assert jerk == "a6687a3815494816"
 
 
 def test_run_fields_follow_the_declared_cache():

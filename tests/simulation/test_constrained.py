@@ -14,7 +14,7 @@ from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.simulation.kkt import LinearRows, kkt_residual
-from reachlab.simulation.plugins import resolve_cost
+from reachlab.simulation.costspec import CostSpec
 from reachlab.simulation.problem import Problem, constrained_callables, evaluate_terms, range_rows
 from reachlab.simulation.quadrature import gauss_legendre, uniform
 
@@ -145,7 +145,7 @@ def reaching_problem(body, target, cost):
     """The paper's problem as simulate builds it: order 6, 30 Gauss nodes, λ₀ presets, 1 ms ranges."""
     duration = movement_duration_s(target)
     ctrl = PolynomialController(duration, np.zeros(36), 6)
-    _, terms = resolve_cost(cost)
+    terms = CostSpec.parse(cost).objects()
     lam = [PAPER_LAMBDA0[term.name][target] for term in terms]
     problem = Problem.create(body, ctrl, target_position(body, target), terms, lam, gauss_legendre(duration, 30))
     return problem, RangeProjector(ctrl, body.lower, body.upper, uniform(duration, 1e-3).t)

@@ -4,6 +4,7 @@ import re
 import numpy as np
 
 import reachlab as rl
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 
 def test_repr_shows_status_effort_and_metrics_not_arrays(body):
@@ -31,7 +32,7 @@ def test_repr_of_a_failed_and_of_a_closed_form_run(body):
     assert not stuck.converged
     assert "NOT converged after 1 iterations" in repr(stuck).splitlines()[0]
     assert "not converged:" in repr(stuck).splitlines()[3]
-    jerk = rl.simulate(body, "middle", "jerk")
+    jerk = rl.simulate(body, "middle", MIN_JERK_MOTION)
     text = repr(jerk)
     assert "converged without optimisation" in text and "0 parameters" in text
     assert f"movement time {rl.movement_duration_s('middle'):.4g} s" in text and "COM AP nan mm" in text

@@ -5,6 +5,7 @@ import pytest
 
 import reachlab as rl
 from reachlab.simulation import plugins
+from reachlab.simulation.costspec import CostSpec
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.problem import Problem, residual
 from reachlab.simulation.quadrature import gauss_legendre
@@ -17,7 +18,7 @@ SPECS = [f"{EXAMPLES}/torque_change.py:MinTorqueChange", f"{EXAMPLES}/discomfort
 
 @pytest.mark.parametrize("spec", SPECS)
 def test_example_plugins_jacobians(body, spec):
-    _, (term,) = plugins.resolve_cost(f"error+{spec}")
+    (term,) = CostSpec.parse(f"error+{spec}").objects()
     ctrl = PolynomialController(0.56, np.zeros(36))
     pb = Problem.create(body, ctrl, rl.target_position(body, "high"), [term], [0.1], gauss_legendre(0.56, 20))
     x = np.random.default_rng(0).normal(scale=0.2, size=72)
@@ -75,10 +76,11 @@ def test_entry_point_and_module_resolution(monkeypatch):
             return _NoPartials
 
     monkeypatch.setattr(plugins, "entry_points", lambda group: [EP()] if group == "reachlab.costs" else [])
-    name, terms = plugins.resolve_cost("error+mine")
-    assert name == "error+mine" and terms[0].name == "hand_height"
-    name, terms = plugins.resolve_cost("reachlab.simulation.costs:JointTorque")
-    assert name == "torque" and terms[0].name == "torque"
+    cost = CostSpec.parse("error+mine")
+    assert cost.name == "error+mine" and cost.objects()[0].name == "hand_height"
+    assert cost.terms[0].source == "entry point"
+    cost = CostSpec.parse("reachlab.simulation.costs:JointTorque")
+    assert cost.name == "torque" and cost.objects()[0].name == "torque" and cost.terms[0].source == "module"
 
 
 @pytest.mark.parametrize("spec, word", [
@@ -88,7 +90,7 @@ def test_entry_point_and_module_resolution(monkeypatch):
 ])
 def test_bad_specs(spec, word):
     with pytest.raises(rl.ReachlabError, match=word):
-        plugins.resolve_cost(spec)
+        CostSpec.parse(spec)
 
 
 PLUGINS = {

@@ -6,6 +6,7 @@ import pytest
 
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.runner import RunSpec, with_starts
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 
 def _spec(**settings):
@@ -57,7 +58,7 @@ def test_a_run_with_a_hand_load_simulates_the_body_holding_it():
 
 def test_with_starts_expands_each_spec():
     spec = _spec(starts=3)
-    jerk = dataclasses.replace(spec, cost="jerk")
+    jerk = dataclasses.replace(spec, cost=MIN_JERK_MOTION)
     got = with_starts([spec, jerk])
     assert [s.start for s in got] == [0, 1, 2, 0]
     assert len({s.key() for s in got}) == 4

@@ -7,8 +7,10 @@ from reachlab.simulation.constraints import FEAS_TOL, RangeProjector
 from reachlab.simulation.costs import PAPER_LAMBDA0
 from reachlab.simulation.problem import Problem, evaluate_terms
 from reachlab.simulation.quadrature import uniform
-from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
+from reachlab.simulation.outcome import METRICS_COLUMNS
+from reachlab.simulation.simulate import simulate
 from reachlab.trajectory.schema import columns
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 
 def test_min_error_reaches_every_target(paper_runs):
@@ -92,7 +94,7 @@ def test_lambda0_readings(body, paper_runs):
 
 
 def test_min_jerk_is_flash_hogan(body):
-    res = simulate(body, "middle", "jerk")
+    res = simulate(body, "middle", MIN_JERK_MOTION)
     tr = res.trajectory
     hand = tr[["hand_x_m", "hand_y_m", "hand_z_m"]].to_numpy()
     target = rl.target_position(body, "middle")

@@ -66,7 +66,7 @@ def trajectory(duration, *, curved=False, double_peak=False, n=561):
 
 def paper_trajectories():
     trajs = {(t, c): trajectory(DURATION[t], curved=True) for t in TARGETS for c in COSTS}
-    trajs.update({(t, "jerk"): trajectory(DURATION[t]) for t in TARGETS})
+    trajs.update({(t, "min-jerk"): trajectory(DURATION[t]) for t in TARGETS})
     return trajs
 
 
@@ -146,7 +146,7 @@ def test_c7_double_peaked_speed_flips(inputs):
 def test_c7_curved_min_jerk_path_flips(inputs):
     sim, comp, trajs = inputs
     trajs = dict(trajs)
-    trajs[("low", "jerk")] = trajectory(DURATION["low"], curved=True)
+    trajs[("low", "min-jerk")] = trajectory(DURATION["low"], curved=True)
     out = paper_claims(sim, comp, trajs)
     assert not held(out, "C7") and "low" in evidence(out, "C7")
     ok = paper_claims(sim, comp, paper_trajectories())
@@ -155,10 +155,10 @@ def test_c7_curved_min_jerk_path_flips(inputs):
 
 def test_not_evaluable_claims_are_na_with_reasons(inputs):
     sim, comp, trajs = inputs
-    trajs = {k: v for k, v in trajs.items() if k != ("high", "jerk")}
+    trajs = {k: v for k, v in trajs.items() if k != ("high", "min-jerk")}
     out = paper_claims(sim.drop(columns="p6_norm"), None, trajs)
     for claim, reason in (("C5", "no comparisons given"), ("C6", "no column 'p6_norm'"),
-                          ("C7", "missing trajectories for high/jerk")):
+                          ("C7", "missing trajectories for high/min-jerk")):
         assert held(out, claim) is pd.NA and reason in evidence(out, claim)
     assert claims_summary(out) == "5 of 8 claims held; not evaluable: C5, C6, C7"
     assert held(paper_claims(sim, comp, None), "C7") is pd.NA
@@ -187,7 +187,7 @@ def test_non_converged_runs_are_flagged_but_evaluated(inputs):
 
 def test_other_costs_are_ignored(inputs):
     sim, comp, trajs = inputs
-    extra = pd.DataFrame([dict(target="high", cost="jerk", formulation="paper", converged=True,
+    extra = pd.DataFrame([dict(target="high", cost="min-jerk", formulation="paper", converged=True,
                                total_power_sq_J2=np.nan, total_energy_J=1.0)])
     out = paper_claims(pd.concat([sim, extra], ignore_index=True), comp, trajs)
     assert out["held"].tolist() == [True] * 8

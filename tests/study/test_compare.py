@@ -100,8 +100,8 @@ def test_raw_route_uses_subject_means(raw_result):
 def test_curve_agreement_table(raw_result):
     res, _, out = raw_result
     curves = pd.read_csv(out / "tables" / "curves.csv", comment="#")  # synthetic data: a '# SYNTHETIC DATA' line
-    assert set(curves["cost"]) == {"error", "power", "com", "power+com", "jerk"}
-    jerk = curves[curves["cost"] == "jerk"]
+    assert set(curves["cost"]) == {"error", "power", "com", "power+com", "min-jerk"}
+    jerk = curves[curves["cost"] == "min-jerk"]
     assert not jerk["curve"].str.startswith("com_disp").any()  # min jerk has no COM
     assert np.isfinite(curves["rmse"]).all() and (curves["rmse"] >= 0).all()
     assert "mean_nrmse" in res.tables["ranking"].columns
@@ -123,7 +123,7 @@ def test_report_rereads_the_recorded_settings(tmp_path):
     path = save_spec(spec, tmp_path / "compare.json", sim_dir=tmp_path / "x")
     assert load_spec(path) == spec
     saved = json.loads(path.read_text())   # the [compare] settings at the top level, as before
-    assert {"costs", "reference", "correction", "alpha", "metrics", "equivalence_margins", "subject", "simulation",
+    assert {"costs", "reference_motions", "reference", "correction", "alpha", "metrics", "equivalence_margins", "subject", "simulation",
             "claim_variants", "sim_dir"} == set(saved)
     assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"
 
@@ -145,7 +145,7 @@ def test_result_and_settings_repr(result):
     lines = repr(res).splitlines()
     n_conv = int(res.records["converged"].sum())
     assert lines[0] == (f"ComparisonResult: {len(res.records)} simulations (error, power, com, power+com, "
-                        f"error+angular_jerk, jerk) at 3 targets, {n_conv} converged")
+                        f"error+angular_jerk, min-jerk) at 3 targets, {n_conv} converged")
     n_ns = int((res.comparisons["marker"] == "ns").sum())
     assert lines[1].endswith(f"(n = 15); {len(res.comparisons)} t-tests, {n_ns} not significant (ns)")
     rank = res.tables["ranking"]

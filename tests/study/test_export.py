@@ -18,6 +18,7 @@ from reachlab.simulation.runner import RUNS_DIR, RunSpec, read_run_trajectory, r
 from reachlab.study.export import PROCESSED, SIMULATIONS, detect_kind, export, exported_angles, tables, write_tables
 from reachlab.synth import synth_cohort
 from reachlab.vocabulary import DOF_NAMES
+from reachlab.simulation.costspec import MIN_JERK_MOTION
 
 DEG = np.pi / 180
 PRINTED = 0.5e-8 * 1.0001  # half the last of 8 printed decimals
@@ -37,7 +38,7 @@ def processed(tmp_path_factory):
 def sims(tmp_path_factory):
     """A simulations folder: one error run (joint angles, moments, COM, hand) and one min-jerk run (hand only)."""
     out = tmp_path_factory.mktemp("export_sims")
-    records = run_specs([RunSpec(68.59, 1.6912, "mixed", "high", c) for c in ("error", "jerk")], out)
+    records = run_specs([RunSpec(68.59, 1.6912, "mixed", "high", c) for c in ("error", MIN_JERK_MOTION)], out)
     assert (records["error"] == "").all()
     return out
 
@@ -118,7 +119,7 @@ def test_a_simulations_folder_every_succeeded_run(sims, tmp_path):
     res = export(sims_copy, out_dir=tmp_path / "out")
     assert res.kind == SIMULATIONS and len(res.items) == 2
     error_run = next(i for i in res.items if "__error__" in i)
-    jerk_run = next(i for i in res.items if "__jerk__" in i)
+    jerk_run = next(i for i in res.items if "__min-jerk__" in i)
     files = _by_table(dict(res.written)[error_run], error_run)
     _check_against(read_run_trajectory(sims / RUNS_DIR / f"{error_run}.parquet"), files, angles_ext="mot")
     assert _read(files["angles.mot"]).time_s[1] == 0.001  # the 1 ms grid
