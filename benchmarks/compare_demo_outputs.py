@@ -7,15 +7,19 @@ is matched with the same relative path under B and printed side by side as ``ide
 
 ``--rename OLD=NEW`` (repeatable) states a name deliberately changed between A and B: it is
 applied to A's paths and text before comparing.  Run files carry a content hash in their name
-(``runs/<target>__<cost>__<formulation>__<key12>``); a hash is compared as ``<key>`` so that a
-deliberately renamed run still meets its counterpart (its content is compared in full).
-``--ignore FIELD`` (repeatable) skips a JSON field or table column, e.g. CPU times.
+(``runs/<target>__<cost>__<formulation>__<key12>``); a run is matched by the spec its record
+states (renamed), so that a deliberately renamed run still meets its counterpart, and hashes
+inside files are compared as ``<key>`` (the contents are compared in full).
+``--ignore FIELD`` (repeatable) skips a JSON field or table column, e.g. ``cpu_s`` (CPU times
+differ between any two runs); the Markdown and LaTeX renderings of a CSV table are then not
+compared (their CSV is).
 
 Exit status 0 when every file is identical (after the stated renames), 1 otherwise.
 """
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import math
 import re
@@ -32,18 +36,27 @@ KEY = re.compile(r"\b[0-9a-f]{64}\b|(?<=__)[0-9a-f]{12}(?=(__s\d+)?(\.|$|\b))")
 
 def canonical(text: str, renames) -> str:
     """``text`` with the stated renames applied and content hashes replaced by ``<key>``."""
-    for old, new in renames:
-        text = re.sub(rf"(?<![A-Za-z0-9_+-]){re.escape(old)}(?![A-Za-z0-9_+])", new, text)
+    text = str(text)
+    for old, new in renames:   # whole names only: 'jerk' but not 'error+jerk', 'hand_jerk' or 'min-jerk'
+        text = re.sub(rf"(?:(?<=__)|(?<![A-Za-z0-9_+-])){re.escape(old)}(?:(?=__)|(?![A-Za-z0-9_+-]))", new, text)
     return KEY.sub("<key>", text)
 
 
 def _frame(path: Path) -> pd.DataFrame:
-    return pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(path, keep_default_na=False)
+    if path.suffix == ".parquet":
+        return pd.read_parquet(path)
+    lines = path.read_text().splitlines()
+    comments = next((i for i, line in enumerate(lines) if not line.startswith("#")), len(lines))
+    df = pd.read_csv(path, skiprows=comments)
+    df.attrs["comments"] = lines[:comments]
+    return df
 
 
 def compare_tables(a: pd.DataFrame, b: pd.DataFrame, renames, ignore) -> tuple[bool, str]:
     a = a.rename(columns=lambda c: canonical(str(c), renames)).drop(columns=list(ignore), errors="ignore")
     b = b.rename(columns=lambda c: canonical(str(c), renames)).drop(columns=list(ignore), errors="ignore")
+    if [canonical(c, renames) for c in a.attrs.get("comments", [])] != b.attrs.get("comments", []):
+        return False, "comment lines differ"
     if list(a.columns) != list(b.columns):
         return False, f"columns differ: {sorted(set(a.columns) ^ set(b.columns))}"
     if len(a) != len(b):
@@ -109,7 +122,9 @@ def compare_text(a: Path, b: Path, renames) -> tuple[bool, str]:
     return len(xa) == len(xb), "" if len(xa) == len(xb) else f"{len(xa)} vs {len(xb)} lines"
 
 
-def compare_file(a: Path, b: Path, renames, ignore) -> tuple[bool, str]:
+def compare_file(a: Path, b: Path, renames, ignore) -> tuple[bool | None, str]:
+    if a.suffix in (".md", ".tex") and a.with_suffix(".csv").is_file() and ignore:
+        return None, f"rendering of {a.with_suffix('.csv').name} (compared there, without {', '.join(ignore)})"
     if a.suffix in TABLES:
         return compare_tables(_frame(a), _frame(b), renames, ignore)
     if a.suffix == ".json":
@@ -117,10 +132,24 @@ def compare_file(a: Path, b: Path, renames, ignore) -> tuple[bool, str]:
     return compare_text(a, b, renames)
 
 
+def _name(root: Path, p: Path, renames) -> str:
+    """The compared name: the relative path, renamed, its hash replaced by a digest of the run's spec (if any)."""
+    name = canonical(str(p.relative_to(root)), renames)
+    record = p.with_suffix(".json")
+    if "<key>" in name and record.is_file():   # several runs may share a stem but for the hash
+        try:
+            spec = json.loads(record.read_text()).get("spec")
+        except (ValueError, AttributeError):
+            spec = None
+        if spec is not None:
+            digest = hashlib.sha256(canonical(json.dumps(spec, sort_keys=True), renames).encode()).hexdigest()
+            name = name.replace("<key>", f"<spec {digest[:8]}>")
+    return name
+
+
 def files(root: Path, renames) -> dict[str, Path]:
     keep = (*TABLES, ".json", *TEXTS)
-    return {canonical(str(p.relative_to(root)), renames): p for p in sorted(root.rglob("*"))
-            if p.is_file() and p.suffix in keep}
+    return {_name(root, p, renames): p for p in sorted(root.rglob("*")) if p.is_file() and p.suffix in keep}
 
 
 def main(argv=None) -> int:
@@ -133,19 +162,19 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     renames = [tuple(r.split("=", 1)) for r in args.rename]
     fa, fb = files(args.a, renames), files(args.b, [])
-    counts = {"identical": 0, "differs": 0, "only in A": 0, "only in B": 0}
+    counts = {"identical": 0, "differs": 0, "only in A": 0, "only in B": 0, "not compared": 0}
     print(f"{'file':70s}  {'A vs B':10s}  detail")
     for name in sorted(set(fa) | set(fb)):
         if name not in fb or name not in fa:
             status, detail = ("only in A" if name in fa else "only in B"), ""
         else:
             same, detail = compare_file(fa[name], fb[name], renames, args.ignore)
-            status = "identical" if same else "differs"
+            status = "not compared" if same is None else "identical" if same else "differs"
         counts[status] += 1
         if status != "identical" or not args.quiet:
             print(f"{name[:70]:70s}  {status:10s}  {detail}")
     print(f"\n{len(set(fa) | set(fb))} files: " + ", ".join(f"{n} {k}" for k, n in counts.items()))
-    return 0 if counts["identical"] == len(set(fa) | set(fb)) else 1
+    return 0 if counts["differs"] + counts["only in A"] + counts["only in B"] == 0 else 1
 
 
 if __name__ == "__main__":

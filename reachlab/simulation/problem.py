@@ -6,9 +6,8 @@ r = e_f ⊗ s, with s = [1, √(λ₀ₖ wᵢ) uₖ(tᵢ) …].
 ``constrained``: minimise f = Σₖ λ₀ₖ Jₖ subject to ‖e_f‖ ≤ 2 mm and the joint ranges at
 every sample.  :func:`constrained_callables` hands f (with ∇f = 2Sᵀs, a value-only f and the
 Gauss-Newton matrix 2SᵀS), e_f with ∂e_f/∂x and the ranges as linear rows (:func:`range_rows`)
-to :func:`reachlab.simulation.constrained.solve_constrained`.  ``residual`` and
-``normal_equations`` with ``formulation="constrained"`` still give the quadratic-penalty
-residual ‖[√ρ e_f ; s₁ …]‖² (no longer needed by the constrained solver).
+to :func:`reachlab.simulation.constrained.solve_constrained`; ``residual`` and
+``normal_equations`` are the paper form's.
 
 Jacobians are analytic (chained through Pinocchio's derivatives, see
 :mod:`~reachlab.simulation.evaluate`) or, with ``jacobian="fd"``, forward finite differences of
@@ -174,24 +173,19 @@ def _pieces(problem, x, grid, jacobian: bool):
     return e, E, rows, jacs
 
 
-def residual(problem, x, *, formulation: str = "paper", rho: float = 1.0, jacobian: bool = True, grid=None):
-    """Residual vector r (and Jacobian J, or None) with ‖r‖² the formulation's objective."""
+def residual(problem, x, *, jacobian: bool = True, grid=None):
+    """Residual vector r = e ⊗ s (and Jacobian J, or None) with ‖r‖² the paper's objective (Eq. 2)."""
     e, E, rows, jacs = _pieces(problem, x, grid, jacobian)
-    if formulation == "paper":
-        s = np.concatenate([[1.0], *rows])
-        r = np.outer(e, s).ravel()
-        if not jacobian:
-            return r, None
-        S = np.vstack([np.zeros((1, x.size)), *jacs])
-        Jr = E[:, None, :] * s[None, :, None] + e[:, None, None] * S[None, :, :]
-        return r, Jr.reshape(-1, x.size)
-    r = np.concatenate([np.sqrt(rho) * e, *rows])
+    s = np.concatenate([[1.0], *rows])
+    r = np.outer(e, s).ravel()
     if not jacobian:
         return r, None
-    return r, np.vstack([np.sqrt(rho) * E, *jacs])
+    S = np.vstack([np.zeros((1, x.size)), *jacs])
+    Jr = E[:, None, :] * s[None, :, None] + e[:, None, None] * S[None, :, :]
+    return r, Jr.reshape(-1, x.size)
 
 
-def normal_equations(problem, x, *, formulation: str, rho: float = 1.0):
+def normal_equations(problem, x):
     """(C, Jᵀr, JᵀJ) with the analytic Jacobian, exploiting the product structure r = e ⊗ s.
 
     For the paper's form JᵀJ = (EᵀE)(sᵀs) + (eᵀe)(SᵀS) + (Eᵀe)(Sᵀs)ᵀ + (Sᵀs)(Eᵀe)ᵀ and
@@ -202,30 +196,28 @@ def normal_equations(problem, x, *, formulation: str, rho: float = 1.0):
     S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
     ee, ss = float(e @ e), float(s @ s)
     Ee, Ss = E.T @ e, S.T @ s
-    if formulation == "paper":
-        ss1 = 1.0 + ss  # the leading 1 of s
-        A = (E.T @ E) * ss1 + ee * (S.T @ S) + np.outer(Ee, Ss) + np.outer(Ss, Ee)
-        return ee * ss1, Ee * ss1 + ee * Ss, A
-    return rho * ee + ss, rho * Ee + Ss, rho * (E.T @ E) + S.T @ S
+    ss1 = 1.0 + ss  # the leading 1 of s
+    A = (E.T @ E) * ss1 + ee * (S.T @ S) + np.outer(Ee, Ss) + np.outer(Ss, Ee)
+    return ee * ss1, Ee * ss1 + ee * Ss, A
 
 
-def fd_model(problem, *, formulation: str, rho: float = 1.0, grid=None):
+def fd_model(problem, *, grid=None):
     """``model(x) -> (C, g, A)`` with a forward-difference Jacobian (the paper's perturbation)."""
     def model(x):
-        r0, _ = residual(problem, x, formulation=formulation, rho=rho, jacobian=False, grid=grid)
+        r0, _ = residual(problem, x, jacobian=False, grid=grid)
         J = np.empty((r0.size, x.size))
         for i in range(x.size):
             h = 1.5e-8 * max(1.0, abs(x[i]))
             xp = x.copy()
             xp[i] += h
-            J[:, i] = (residual(problem, xp, formulation=formulation, rho=rho, jacobian=False, grid=grid)[0] - r0) / h
+            J[:, i] = (residual(problem, xp, jacobian=False, grid=grid)[0] - r0) / h
         return float(r0 @ r0), J.T @ r0, J.T @ J
     return model
 
 
-def analytic_model(problem, *, formulation: str, rho: float = 1.0):
+def analytic_model(problem):
     """``model(x) -> (C, g, A)`` with the analytic Jacobian."""
-    return lambda x: normal_equations(problem, x, formulation=formulation, rho=rho)
+    return lambda x: normal_equations(problem, x)
 
 
 # --- the constrained formulation as callables for solve_constrained --------------------------

@@ -84,9 +84,9 @@ def _solve_lm(problem, projector, x0, settings) -> SolverOutcome:
     tol = settings.error_tol_m
     done = lambda x: np.linalg.norm(hand_error(problem, x)[0]) <= tol  # noqa: E731
     if settings.jacobian == "fd":
-        model = fd_model(problem, formulation="paper", grid=uniform(problem.controller.duration_s, settings.dt_s))
+        model = fd_model(problem, grid=uniform(problem.controller.duration_s, settings.dt_s))
     else:
-        model = analytic_model(problem, formulation="paper")
+        model = analytic_model(problem)
     res = levenberg_marquardt(model, x0, project=projector.project, bounds=projector.bounds, done=done,
                               options=opts)
     return SolverOutcome(res.x, res.iterations, res.n_evals, res.stop_reason, res.reason)

@@ -16,26 +16,25 @@ def _problem(body, terms, order=6):
                           gauss_legendre(0.575, 20))
 
 
-def _fd_jacobian(pb, x, formulation, h):
+def _fd_jacobian(pb, x, h):
     cols = []
     for i in range(x.size):
         step = h * max(1.0, abs(x[i]))
         xp, xm = x.copy(), x.copy()
         xp[i] += step
         xm[i] -= step
-        rp = residual(pb, xp, formulation=formulation, rho=7.0, jacobian=False)[0]
-        rm = residual(pb, xm, formulation=formulation, rho=7.0, jacobian=False)[0]
+        rp = residual(pb, xp, jacobian=False)[0]
+        rm = residual(pb, xm, jacobian=False)[0]
         cols.append((rp - rm) / (2 * step))
     return np.stack(cols, axis=1)
 
 
 @pytest.mark.parametrize("name", sorted(REGISTRY))
-@pytest.mark.parametrize("formulation", ["paper", "constrained"])
-def test_analytic_jacobian_matches_finite_differences(body, name, formulation):
+def test_analytic_jacobian_matches_finite_differences(body, name):
     pb = _problem(body, [REGISTRY[name]()])
     x = np.random.default_rng(len(name)).normal(scale=0.2, size=pb.controller.n_params)
-    r, J = residual(pb, x, formulation=formulation, rho=7.0)
-    Jn = _fd_jacobian(pb, x, formulation, 1e-4 if name == "jerk" else 1e-6)
+    r, J = residual(pb, x)
+    Jn = _fd_jacobian(pb, x, 1e-4 if name == "jerk" else 1e-6)
     rel = np.abs(J - Jn).max() / np.abs(Jn).max()
     assert rel < 1e-5, rel
 
@@ -43,12 +42,11 @@ def test_analytic_jacobian_matches_finite_differences(body, name, formulation):
 def test_normal_equations_equal_explicit_products(body):
     pb = _problem(body, [REGISTRY["power"](), REGISTRY["com"]()])
     x = np.random.default_rng(3).normal(scale=0.2, size=pb.controller.n_params)
-    for form in ("paper", "constrained"):
-        r, J = residual(pb, x, formulation=form, rho=5.0)
-        C, g, A = normal_equations(pb, x, formulation=form, rho=5.0)
-        assert C == pytest.approx(r @ r, rel=1e-12)
-        np.testing.assert_allclose(g, J.T @ r, rtol=1e-10, atol=1e-12 * np.abs(g).max())
-        np.testing.assert_allclose(A, J.T @ J, rtol=1e-10, atol=1e-12 * np.abs(A).max())
+    r, J = residual(pb, x)
+    C, g, A = normal_equations(pb, x)
+    assert C == pytest.approx(r @ r, rel=1e-12)
+    np.testing.assert_allclose(g, J.T @ r, rtol=1e-10, atol=1e-12 * np.abs(g).max())
+    np.testing.assert_allclose(A, J.T @ J, rtol=1e-10, atol=1e-12 * np.abs(A).max())
 
 
 def test_paper_cost_is_product_form(body):
