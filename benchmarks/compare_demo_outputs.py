@@ -5,8 +5,8 @@ is matched with the same relative path under B and printed side by side as ``ide
 ``differs`` with the largest numeric difference and the first differing cell.  PDFs and PNGs
 (timestamps) are not compared.
 
-``--rename OLD=NEW`` (repeatable) states a name deliberately changed between A and B: it is
-applied to A's paths and text before comparing.  Run files carry a content hash in their name
+``--rename OLD=NEW`` (repeatable) states a name deliberately changed between A and B: A's
+values equal to OLD (a table cell, a JSON string, a ``__`` part of a run's file name) read as NEW.  Run files carry a content hash in their name
 (``runs/<target>__<cost>__<formulation>__<key12>``); a run is matched by the spec its record
 states (renamed), so that a deliberately renamed run still meets its counterpart, and hashes
 inside files are compared as ``<key>`` (the contents are compared in full).
@@ -37,8 +37,8 @@ KEY = re.compile(r"\b[0-9a-f]{64}\b|(?<=__)[0-9a-f]{12}(?=(__s\d+)?(\.|$|\b))")
 def canonical(text: str, renames) -> str:
     """``text`` with the stated renames applied and content hashes replaced by ``<key>``."""
     text = str(text)
-    for old, new in renames:   # whole names only: 'jerk' but not 'error+jerk', 'hand_jerk' or 'min-jerk'
-        text = re.sub(rf"(?:(?<=__)|(?<![A-Za-z0-9_+-])){re.escape(old)}(?:(?=__)|(?![A-Za-z0-9_+-]))", new, text)
+    for old, new in renames:   # a whole value or a '__' part of a run stem: not 'error+jerk', 'min jerk', 'hand_jerk'
+        text = re.sub(rf"(?:(?<=__)|^){re.escape(old)}(?:(?=__)|$)", new, text)
     return KEY.sub("<key>", text)
 
 
@@ -54,7 +54,7 @@ def _frame(path: Path) -> pd.DataFrame:
 
 def compare_tables(a: pd.DataFrame, b: pd.DataFrame, renames, ignore) -> tuple[bool, str]:
     a = a.rename(columns=lambda c: canonical(str(c), renames)).drop(columns=list(ignore), errors="ignore")
-    b = b.rename(columns=lambda c: canonical(str(c), renames)).drop(columns=list(ignore), errors="ignore")
+    b = b.rename(columns=lambda c: canonical(str(c), ())).drop(columns=list(ignore), errors="ignore")
     if [canonical(c, renames) for c in a.attrs.get("comments", [])] != b.attrs.get("comments", []):
         return False, "comment lines differ"
     if list(a.columns) != list(b.columns):
@@ -76,7 +76,7 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, renames, ignore) -> tuple[b
                 first = first or f"{col}[{int(np.nanargmax(d))}]"
         else:
             xs = x.astype(str).map(lambda s: canonical(s, renames))
-            ys = y.astype(str).map(lambda s: canonical(s, renames))
+            ys = y.astype(str).map(lambda s: canonical(s, ()))
             bad = np.flatnonzero(xs.to_numpy() != ys.to_numpy())
             if bad.size:
                 return False, f"text cell {col}[{bad[0]}]: {xs.iloc[bad[0]]!r} vs {ys.iloc[bad[0]]!r}"
@@ -86,7 +86,7 @@ def compare_tables(a: pd.DataFrame, b: pd.DataFrame, renames, ignore) -> tuple[b
 def _walk(x, y, where, renames, ignore, out):
     if isinstance(x, dict) and isinstance(y, dict):
         xk = {canonical(k, renames): v for k, v in x.items() if k not in ignore}
-        yk = {canonical(k, renames): v for k, v in y.items() if k not in ignore}
+        yk = {canonical(k, ()): v for k, v in y.items() if k not in ignore}
         if set(xk) != set(yk):
             out["text"] = out["text"] or f"{where}: keys {sorted(set(xk) ^ set(yk))}"
         for k in set(xk) & set(yk):
@@ -101,7 +101,7 @@ def _walk(x, y, where, renames, ignore, out):
             else abs(float(x) - float(y))
         if d > out["num"]:
             out["num"], out["where"] = d, where
-    elif canonical(str(x), renames) != canonical(str(y), renames):
+    elif canonical(str(x), renames) != canonical(str(y), ()):
         out["text"] = out["text"] or f"{where}: {str(x)[:60]!r} vs {str(y)[:60]!r}"
 
 
@@ -115,7 +115,7 @@ def compare_json(a: Path, b: Path, renames, ignore) -> tuple[bool, str]:
 
 def compare_text(a: Path, b: Path, renames) -> tuple[bool, str]:
     xa = canonical(a.read_text(errors="replace"), renames).splitlines()
-    xb = canonical(b.read_text(errors="replace"), renames).splitlines()
+    xb = canonical(b.read_text(errors="replace"), ()).splitlines()
     for i, (u, v) in enumerate(zip(xa, xb)):
         if u != v:
             return False, f"line {i + 1}: {u[:70]!r} vs {v[:70]!r}"
@@ -132,6 +132,14 @@ def compare_file(a: Path, b: Path, renames, ignore) -> tuple[bool | None, str]:
     return compare_text(a, b, renames)
 
 
+def _renamed(obj, renames):
+    if isinstance(obj, dict):
+        return {canonical(k, renames): _renamed(v, renames) for k, v in obj.items()}
+    if isinstance(obj, list):
+        return [_renamed(v, renames) for v in obj]
+    return canonical(obj, renames) if isinstance(obj, str) else obj
+
+
 def _name(root: Path, p: Path, renames) -> str:
     """The compared name: the relative path, renamed, its hash replaced by a digest of the run's spec (if any)."""
     name = canonical(str(p.relative_to(root)), renames)
@@ -142,7 +150,7 @@ def _name(root: Path, p: Path, renames) -> str:
         except (ValueError, AttributeError):
             spec = None
         if spec is not None:
-            digest = hashlib.sha256(canonical(json.dumps(spec, sort_keys=True), renames).encode()).hexdigest()
+            digest = hashlib.sha256(json.dumps(_renamed(spec, renames), sort_keys=True).encode()).hexdigest()
             name = name.replace("<key>", f"<spec {digest[:8]}>")
     return name
 
