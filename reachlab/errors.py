@@ -37,10 +37,6 @@ class FileFormatError(ReachlabError):
         self.path, self.row, self.column = path, row, column
 
 
-class ConvergenceError(ReachlabError):
-    """An optimisation could not be set up (non-convergence itself is reported, not raised)."""
-
-
 def check_finite_array(name: str, arr, *, shape: tuple | None = None, ndim: int | None = None):
     """Return ``arr`` as a float ndarray, raising :class:`InputShapeError` if it is malformed.
 

@@ -110,10 +110,6 @@ class StyleRegistry:
             raise ParameterError(f"style of {name!r}: expected a StrategyStyle, got {type(style).__name__}")
         self._fixed[name] = style
 
-    def is_builtin(self, name: str) -> bool:
-        """Whether ``name`` has a fixed (built-in or registered) style."""
-        return name in self._fixed
-
     def label(self, name: str) -> str:
         """Human legend label: "min Power+COM", "Experiment", a plug-in by its name."""
         return self._fixed[name].label if name in self._fixed else str(name)

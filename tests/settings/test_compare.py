@@ -37,3 +37,19 @@ def test_margins_from_the_command_line_and_from_a_table():
 def test_bad_values(kwargs, match):
     with pytest.raises(ReachlabError, match=match):
         CompareSettings(**kwargs)
+
+
+def test_min_jerk_is_a_reference_motion_not_a_cost(tmp_path):
+    from reachlab.settings import load_config
+
+    assert CompareSettings().reference_motions == ("min-jerk",)
+    cfg = tmp_path / "reachlab.toml"
+    cfg.write_text('[compare]\nreference_motions = ["none"]\n')
+    assert load_config(cfg).compare.reference_motions == ("none",)
+    cfg.write_text('[compare]\ncosts = ["jerk", "error+jerk"]\n')
+    with pytest.raises(ReachlabError, match=r"compare\.costs: expected costs to optimise: minimum jerk is a reference "
+                                            r"motion now \(reference_motions = \[\"min-jerk\"\]"):
+        load_config(cfg)
+    assert CompareSettings(costs=("error+jerk",)).costs == ("error+jerk",)   # the hand-jerk term
+    with pytest.raises(ReachlabError, match=r"compare\.reference_motions: expected reference motions among"):
+        CompareSettings(reference_motions=("jerk",))

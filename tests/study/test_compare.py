@@ -190,3 +190,17 @@ def test_trials_the_tables_leave_out_are_named():
     left = left_out_trials(trials)
     assert list(left["trial_id"]) == ["S1_stoop_1", "S1_static_0", "S1_low_1"]
     assert list(left["reason"]) == ["a task other than high, middle, low"] * 2 + ["no reach (movement none)"]
+
+
+def test_the_reference_motions_are_those_of_the_settings_and_claim_c7_keeps_min_jerk():
+    from reachlab.study.compare import claim_specs, comparison_specs
+
+    def names(specs):
+        return sorted({s.cost.name for s in specs})
+
+    default = comparison_specs(ComparisonSpec())
+    assert names(default) == ["com", "error", "min-jerk", "power", "power+com"]
+    assert [s.formulation for s in default if s.cost.closed_form] == ["closed-form"] * 3
+    none = ComparisonSpec(CompareSettings(reference_motions=("none",), costs=("error+jerk",)))
+    assert names(comparison_specs(none)) == ["com", "error", "error+jerk", "power", "power+com"]
+    assert all("min-jerk" in names(v) for v in claim_specs(none).values())   # C7 tests the min-jerk path

@@ -115,7 +115,7 @@ def test_a_simulations_folder_every_succeeded_run(sims, tmp_path):
     (sims_copy := tmp_path / "sims").mkdir()
     shutil.copytree(sims / RUNS_DIR, sims_copy / RUNS_DIR)
     failed = sims_copy / RUNS_DIR / "low__power__paper__000000000000.json"
-    failed.write_text(json.dumps({"error": "ConvergenceError: boom", "trajectory": ""}))
+    failed.write_text(json.dumps({"error": "RuntimeError: boom", "trajectory": ""}))
     res = export(sims_copy, out_dir=tmp_path / "out")
     assert res.kind == SIMULATIONS and len(res.items) == 2
     error_run = next(i for i in res.items if "__error__" in i)
@@ -127,7 +127,7 @@ def test_a_simulations_folder_every_succeeded_run(sims, tmp_path):
     assert [p.name for p in dict(res.written)[jerk_run]] == [f"{jerk_run}_hand.sto"]
     reasons = dict(res.skipped)
     assert {f"{jerk_run}_{t}" for t in ("angles", "moments", "com")} <= set(reasons)
-    assert reasons["low__power__paper__000000000000"] == "failed run: ConvergenceError: boom"
+    assert reasons["low__power__paper__000000000000"] == "failed run: RuntimeError: boom"
 
 
 def test_exports_are_deterministic(sims, tmp_path):
