@@ -19,7 +19,7 @@ import numpy as np
 import reachlab as rl
 from reachlab.body.targets import movement_duration_s
 from reachlab.inverse.discrepancy import DiscrepancyModel
-from reachlab.inverse.fit import fit_weights
+from reachlab.inverse.weight_fit import fit_weights
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_simulation
 

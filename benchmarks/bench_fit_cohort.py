@@ -19,7 +19,7 @@ from pathlib import Path
 
 from reachlab.ingest.batch import ingest
 from reachlab.settings import FitSettings
-from reachlab.study.fit import run_fit, weight_column
+from reachlab.study.fit_subjects import run_fit, weight_column
 from reachlab.synth import WEIGHTS_FILE, read_weights, synth_cohort
 
 TERMS = ("power", "com", "jerk")

@@ -31,7 +31,7 @@ def __getattr__(name):  # rl.stats, rl.ingest … imported on first use (keeps `
     if name in _LAZY:
         return importlib.import_module(f".{name}", __name__)
     if name == "fit":  # rl.fit(processed, subjects_csv, terms=…, out_dir=…) → FitResult, loaded on first use
-        return importlib.import_module(".study.fit", __name__).run_fit
+        return importlib.import_module(".study.fit_subjects", __name__).run_fit
     raise AttributeError(f"module 'reachlab' has no attribute {name!r}")
 
 __all__ = [

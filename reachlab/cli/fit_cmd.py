@@ -30,7 +30,7 @@ def _fmt(v) -> str:
 
 
 def _print(result) -> None:
-    from reachlab.study.fit import FIT_FILE, weight_column
+    from reachlab.study.fit_subjects import FIT_FILE, weight_column
 
     ok = result.table[result.table["error"] == ""]
     cols = ["subject", "target", *(weight_column(t) for t in result.terms), "discrepancy", "heldout_fitted",
@@ -62,7 +62,7 @@ def command(
     Exit 0 when every subject × target was fitted, 1 when some failed (listed), 2 on bad input.
     Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
     """
-    from reachlab.study.fit import check_fit_terms, run_fit
+    from reachlab.study.fit_subjects import check_fit_terms, run_fit
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")

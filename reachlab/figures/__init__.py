@@ -21,7 +21,7 @@ from reachlab.figures.layout import legend_labels
 from reachlab.figures.output import DEFAULT_DIR, FIGURES, draw_figure, make_all_figures, save_figure
 from reachlab.figures.paths import figure3, figure4
 from reachlab.figures.postures import draw_stick, figure5
-from reachlab.figures.style import DEFAULT_STYLES, PLUGIN_PALETTE, StrategyStyle, StyleRegistry, strategy_label
+from reachlab.figures.strategy_style import DEFAULT_STYLES, PLUGIN_PALETTE, StrategyStyle, StyleRegistry, strategy_label
 from reachlab.figures.timeseries import figure2, figure6
 from reachlab.trajectory.curves import (
                      QUANTITIES,

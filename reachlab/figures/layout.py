@@ -23,7 +23,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from reachlab.errors import ParameterError
-from reachlab.figures.style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry, band_kwargs
+from reachlab.figures.strategy_style import DEFAULT_STYLES, RC_PARAMS, StyleRegistry, band_kwargs
 from reachlab.stats.textfmt import SYNTHETIC_LABEL
 from reachlab.vocabulary import EXPERIMENT
 
@@ -35,7 +35,7 @@ SYNTHETIC_COLOR = "#B22222"
 
 @contextlib.contextmanager
 def figure_rc():
-    """Context with the reachlab rc settings (:data:`reachlab.figures.style.RC_PARAMS`)."""
+    """Context with the reachlab rc settings (:data:`reachlab.figures.strategy_style.RC_PARAMS`)."""
     with matplotlib.rc_context(dict(RC_PARAMS)):
         yield
 
@@ -84,7 +84,7 @@ class LegendEntries:
 
 
 def band(ax, x, mean, se, *, style, zorder: float = 1.0):
-    """Experimental mean line with a ± SE band (:func:`~reachlab.figures.style.band_kwargs` in the
+    """Experimental mean line with a ± SE band (:func:`~reachlab.figures.strategy_style.band_kwargs` in the
     strategy's colour); returns a legend handle ``(patch, line)``, or the line when SE is all NaN."""
     line, = ax.plot(x, mean, **style.line_kwargs())
     se = np.asarray(se, dtype=float)

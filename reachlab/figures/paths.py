@@ -16,7 +16,7 @@ from matplotlib.patches import Ellipse
 from reachlab.errors import ParameterError
 from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import LegendEntries, band_patch, figure_rc, mark_synthetic, new_figure, note, target_title
-from reachlab.figures.style import band_kwargs
+from reachlab.figures.strategy_style import band_kwargs
 from reachlab.figures.timeseries import _check_study
 from reachlab.trajectory.curves import available, quantity
 from reachlab.units import m_to_mm
@@ -101,7 +101,7 @@ def figure3(study: StudyCurves, /, *, fig=None, styles=None, n_points: int = 101
 
 
 def _se_ellipses(ax, mean_mm, se_mm, pct, every: float, color) -> int:
-    """SE ellipses (:func:`~reachlab.figures.style.band_kwargs` in ``color``); returns how many."""
+    """SE ellipses (:func:`~reachlab.figures.strategy_style.band_kwargs` in ``color``); returns how many."""
     wanted = np.arange(0.0, 100.0 + 1e-9, every)
     drawn = 0
     for k in np.unique(np.abs(pct[None, :] - wanted[:, None]).argmin(axis=1)):

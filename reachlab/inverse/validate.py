@@ -23,7 +23,7 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
-from reachlab.inverse.fit import check_terms, fit_weights
+from reachlab.inverse.weight_fit import check_terms, fit_weights
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.settings import SimulationSettings

@@ -19,7 +19,7 @@ from pathlib import Path
 from reachlab.errors import ParameterError
 from reachlab.io.atomic import atomic_path
 from reachlab.report.captions import Numbering
-from reachlab.report.fit import fit_section
+from reachlab.report.fit_section import fit_section
 from reachlab.report.inputs import (
     OPTIONAL_TABLE_SECTIONS,
     PAPER_REFERENCE_NOTICE,

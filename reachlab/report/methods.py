@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from reachlab.body.geometry import SEGMENTS
 from reachlab.errors import ParameterError
-from reachlab.figures.style import strategy_label
+from reachlab.figures.strategy_style import strategy_label
 from reachlab.report.provenance import flatten
 from reachlab.settings import STAGES
 from reachlab.vocabulary import N_DOF

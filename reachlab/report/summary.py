@@ -12,7 +12,7 @@ import pandas as pd
 
 from reachlab.report.captions import statistics_text, table_caption
 from reachlab.report.cells import NO, YES, display_table, format_value
-from reachlab.report.fit import fit_summary_line
+from reachlab.report.fit_section import fit_summary_line
 from reachlab.report.inputs import FIT_SECTION, TABLE_SECTIONS, ReportInputs
 from reachlab.report.typeset import ALERT, heading, link, s, table_markup, text_block
 from reachlab.stats.claims import held_text

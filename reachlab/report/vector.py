@@ -14,7 +14,7 @@ from pathlib import Path
 from matplotlib.figure import Figure
 
 from reachlab.errors import FileFormatError
-from reachlab.figures.fit import FIT_FIGURES
+from reachlab.figures.fitted_weights import FIT_FIGURES
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import draw_figure
 from reachlab.report.inputs import FIGURE_SECTIONS, FIT_FIGURE_SECTIONS, ReportInputs

@@ -1,4 +1,4 @@
-"""The tables of ``reachlab fit``, built from ``fit.parquet`` (:func:`reachlab.study.fit.fit_columns`).
+"""The tables of ``reachlab fit``, built from ``fit.parquet`` (:func:`reachlab.study.fit_subjects.fit_columns`).
 
 ``fit_weights``  per subject × target: the fitted weights (with their bootstrap CIs), D, held-out D;
 ``fit_summary``  per target: mean ± SD across subjects of each weight (and of D);

@@ -44,7 +44,7 @@ from reachlab.errors import ParameterError
 from reachlab.ingest.layout import trajectory_path
 from reachlab.inverse import validate
 from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
-from reachlab.inverse.fit import fit_weights, grid_start
+from reachlab.inverse.weight_fit import fit_weights, grid_start
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.atomic import remove_stale_temporaries, write_text
@@ -167,7 +167,7 @@ def _reference(unit: FitUnit, target: str, ids):
 
 
 def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
-    """:func:`~reachlab.inverse.fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
+    """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
     return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
                       weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
 

@@ -27,7 +27,7 @@ from reachlab.body.model import build_body
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.figures import DEFAULT_STYLES, StudyCurves, make_all_figures
-from reachlab.figures.fit import make_fit_figures
+from reachlab.figures.fitted_weights import make_fit_figures
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import FIT_TABLE_SECTIONS, SETTINGS_KEY, ReportInputs, build_report, make_provenance
@@ -41,7 +41,7 @@ from reachlab.study.compare import (
     recorded_sim_dir,
     run_comparison,
 )
-from reachlab.study.fit import FIT_FILE, read_fit_table
+from reachlab.study.fit_subjects import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.synth.weights import WEIGHTS_FILE

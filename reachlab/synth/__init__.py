@@ -14,7 +14,7 @@ from reachlab.synth.cohort import (
 from reachlab.synth.motion import Timing, embed_reach, min_jerk, trial_motion
 from reachlab.synth.posture import reach_posture
 from reachlab.synth.sensors import Mounting, draw_mounting, random_rotation, sensor_fields
-from reachlab.synth.style import SubjectStyle, draw_styles
+from reachlab.synth.subject_style import SubjectStyle, draw_styles
 from reachlab.synth.truth import Truth, read_truth, true_hand_speed
 from reachlab.synth.weights import WEIGHTS_FILE, WeightedReach, draw_weights, parse_weights, read_weights
 

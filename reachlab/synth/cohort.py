@@ -5,7 +5,7 @@ Subjects are drawn like the paper's sample (7 men : 8 women; age 22.93 ± 1.79 y
 n ≥ 3 has exactly these means and SDs before rounding).  Each subject does ``trials`` reaches
 to each target (high, middle, low — the paper's order), 5 s at 120 Hz: quiet standing ≥ 1 s, a
 min-jerk reach of about 0.6 s to the target (posture from :func:`~reachlab.synth.posture.reach_posture`
-with the subject's style, :mod:`reachlab.synth.style`), a 1 s pause, the return, standing.  With
+with the subject's style, :mod:`reachlab.synth.subject_style`), a 1 s pause, the return, standing.  With
 ``weights`` (``reachlab synth --from-weights``) the reach is instead a constrained simulation with
 the subject's known cost weights (:mod:`reachlab.synth.weights`).  Everything derives from one seed
 through :class:`numpy.random.SeedSequence` (child 0: demographics and styles, child k: subject k),
@@ -36,7 +36,7 @@ from reachlab.synth.marker_cohort import write_trial as write_markers
 from reachlab.synth.motion import Timing, draw_timing, embed_reach, trial_motion
 from reachlab.synth.posture import reach_posture
 from reachlab.synth.sensors import draw_mounting, sensor_fields
-from reachlab.synth.style import SubjectStyle, draw_styles
+from reachlab.synth.subject_style import SubjectStyle, draw_styles
 from reachlab.synth.truth import true_events, true_hand_speed, truth_table, write_truth
 from reachlab.synth.weights import WEIGHTS_FILE, WeightedReach, check_mix, draw_weights, simulate_reach, write_weights
 from reachlab.units import deg_to_rad

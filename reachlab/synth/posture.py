@@ -7,7 +7,7 @@ chain (ankle, hip, lumbar abduction), trunk rotation (lumbar, thoracic) and the 
 1. fingertip − ``target_position(body, target)`` (1 mm scale);
 2. horizontal (AP and ML) COM displacement − a desired displacement (10 mm scale) — the
    COM-keeping tendency that makes subjects push the hips back (knee/ankle) instead of toppling
-   forward, and their sideways lean (the subject's style, :mod:`reachlab.synth.style`);
+   forward, and their sideways lean (the subject's style, :mod:`reachlab.synth.subject_style`);
 3. the angles − a preferred posture (a trial-specific "style": how trunk flexion is shared
    among hip, lumbar and thoracic joints, plus knee bend, scaled by the subject's depth), 15° scale.
 
@@ -24,14 +24,14 @@ from scipy.optimize import least_squares
 
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
 from reachlab.body.targets import TRUNK_FLEXION_DEG, target_position
-from reachlab.synth.style import SubjectStyle
+from reachlab.synth.subject_style import SubjectStyle
 from reachlab.units import deg_to_rad
 
 IK_DOFS = ("ankle_flex", "knee_flex", "hip_flex", "lumbar_flex", "thoracic_flex", "lumbar_rot",
            "thoracic_rot", "r_shoulder_flex", "r_shoulder_abd", "r_shoulder_rot", "r_elbow_flex",
            "ankle_abd", "hip_abd", "lumbar_abd")
 #: preferred right-shoulder flexion, deg (negative = arm forward-up): a forward reach with the arm below
-#: the horizontal, calibrated with :mod:`reachlab.synth.style` (the shoulder sets the floor of Table 4's energy)
+#: the horizontal, calibrated with :mod:`reachlab.synth.subject_style` (the shoulder sets the floor of Table 4's energy)
 SHOULDER_FLEX_DEG = -45.0
 HAND_SCALE_M = 0.001
 COM_SCALE_M = 0.010

@@ -1,4 +1,4 @@
-"""Small synthetic ``reachlab fit`` outputs in the fit.parquet schema (``reachlab.study.fit.fit_columns``),
+"""Small synthetic ``reachlab fit`` outputs in the fit.parquet schema (``reachlab.study.fit_subjects.fit_columns``),
 drawn from a seeded Generator, for the fit-figure and fit-report tests (never by running a fit); the
 tables come from the real builders (``reachlab.study.fit_tables``)."""
 from __future__ import annotations
@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from reachlab.study.fit import fit_columns
+from reachlab.study.fit_subjects import fit_columns
 from reachlab.study.fit_tables import fit_tables
 from reachlab.study.fit_units import comparators
 from reachlab.vocabulary import TARGETS

@@ -12,7 +12,7 @@ from matplotlib.patches import Ellipse
 
 from reachlab.figures import FIGURES, StudyCurves, draw_figure, figure2, figure4, figure6
 from reachlab.figures.layout import SYNTHETIC_GID, is_marked_synthetic
-from reachlab.figures.style import BAND_EDGE_ALPHA, BAND_EDGE_WIDTH_PT, BAND_FACE_ALPHA, DEFAULT_STYLES
+from reachlab.figures.strategy_style import BAND_EDGE_ALPHA, BAND_EDGE_WIDTH_PT, BAND_FACE_ALPHA, DEFAULT_STYLES
 from reachlab.units import m_to_mm
 from reachlab.vocabulary import EXPERIMENT
 

@@ -8,7 +8,7 @@ from matplotlib.patches import Circle
 from reachlab.errors import ReachlabError
 from reachlab.figures import figure5, legend_labels
 from reachlab.figures.postures import JOINT_LANDMARKS, SEGMENT_WIDTHS, simulated_posture
-from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.figures.strategy_style import DEFAULT_STYLES
 from tests.figures.synthetic import COSTS
 
 

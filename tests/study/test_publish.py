@@ -3,7 +3,7 @@ import pandas as pd
 
 import reachlab as rl
 from reachlab.stats import write_table
-from reachlab.study.fit import FIT_FILE, write_fit_table
+from reachlab.study.fit_subjects import FIT_FILE, write_fit_table
 from reachlab.study.publish import _fit_parts, fit_outputs, flagged_styles
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, TABLES_DIR
 from tests.figures.fit_frames import TERMS3, fit_frame, tables, truth_frame

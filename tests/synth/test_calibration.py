@@ -45,7 +45,7 @@ def test_energy_means_within_one_paper_sem(table):
 @pytest.mark.xfail(strict=True, reason="known gap: the paper's energy SEMs (12.4/21.5/61.3 J, i.e. subject SDs of "
                    "48/83/238 J for means of 28/51/99 J) need a few subjects at several times the mean; the cohort's "
                    "true energies stay within a factor ~2.6 of each other (high target 23.8-61.9 J; SEM ratio "
-                   "~0.2-0.3); what was tried: reachlab.synth.style")
+                   "~0.2-0.3); what was tried: reachlab.synth.subject_style")
 def test_energy_sems_within_the_factor(table):
     ratio = table.xs("total_energy_J", level="metric")["sem"] / table.xs("total_energy_J", level="metric")["sem_paper"]
     assert ((ratio >= 1 / SEM_FACTOR) & (ratio <= SEM_FACTOR)).all(), ratio

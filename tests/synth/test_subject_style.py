@@ -1,4 +1,4 @@
-"""reachlab.synth.style: subjects' styles (standardised scores) and their desired COM displacements."""
+"""reachlab.synth.subject_style: subjects' styles (standardised scores) and their desired COM displacements."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reachlab.synth import SubjectStyle, draw_styles
-from reachlab.synth.style import AP_GAIN, COM_AP_MM, COM_ML_MM, DEPTH_SD, TRIAL_COM_SD_MM, standardised_scores
+from reachlab.synth.subject_style import AP_GAIN, COM_AP_MM, COM_ML_MM, DEPTH_SD, TRIAL_COM_SD_MM, standardised_scores
 
 
 @settings(max_examples=30, deadline=None)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from reachlab.figures.fit import FIT_FIGURES, SCHEMES, comparator_label, term_label, weight_terms
+from reachlab.figures.fitted_weights import FIT_FIGURES, SCHEMES, comparator_label, term_label, weight_terms
 from reachlab.report.captions import Numbering
 from reachlab.report.cells import display_table
 from reachlab.report.inputs import FIT_FIGURE_SECTIONS, FIT_SECTION, FIT_TABLE_SECTIONS, ReportInputs

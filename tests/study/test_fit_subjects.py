@@ -1,4 +1,4 @@
-"""reachlab.study.fit (+ fit_units, fit_tables): the per-subject inverse-optimal-control study.
+"""reachlab.study.fit_subjects (+ fit_units, fit_tables): the per-subject inverse-optimal-control study.
 
 Ground truth: ``synth_cohort(..., weights=..., weight_sd=...)`` (constrained simulations with known
 weights per subject, ``truth/weights.csv``) → ``ingest`` → :func:`run_fit` → compare.  The cohorts
@@ -22,7 +22,7 @@ from reachlab.errors import ParameterError
 from reachlab.ingest.batch import ingest
 from reachlab.io.subjects import read_subjects
 from reachlab.settings import FitSettings
-from reachlab.study.fit import (
+from reachlab.study.fit_subjects import (
     FIT_COLUMNS,
     FIT_FILE,
     assemble,
@@ -259,7 +259,7 @@ def test_slug_is_file_safe():
 
 def test_fit_table_records_the_tests_settings(tmp_path):
     """fit.parquet's metadata carries alpha and the correction of the held-out tests (the report reads them)."""
-    from reachlab.study.fit import read_fit_table, write_fit_table
+    from reachlab.study.fit_subjects import read_fit_table, write_fit_table
     df = pd.DataFrame({"subject": ["S1"], "target": ["high"], "w_power": [0.5], "w_com": [0.5]})
     path = write_fit_table(df, tmp_path / "fit.parquet", terms=("power", "com"), synthetic=True, alpha=0.01,
                            correction="fdr")

@@ -3,7 +3,7 @@ import pytest
 
 from reachlab.body.targets import movement_duration_s
 from reachlab.errors import ParameterError
-from reachlab.inverse.fit import check_terms, fit_weights, project_simplex, simplex_grid
+from reachlab.inverse.weight_fit import check_terms, fit_weights, project_simplex, simplex_grid
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_simulation
 from tests.inverse.conftest import TRUE_WEIGHTS

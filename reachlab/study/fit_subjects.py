@@ -1,7 +1,7 @@
 """``reachlab fit``: which mix of cost terms explains each subject's reaches (inverse optimal control).
 
 For each subject (their own body from ``subjects.csv``) × target, :func:`run_fit` fits the weights
-of the terms to the mean of the subject's trials (:func:`reachlab.inverse.fit.fit_weights`), and,
+of the terms to the mean of the subject's trials (:func:`reachlab.inverse.weight_fit.fit_weights`), and,
 with ``cross_validation``, predicts held-out data: leave-one-target-out (fitted jointly on the
 subject's other targets, D at this target), leave-one-trial-out (fitted on the other trials at
 this target, D against the trial left out, averaged over folds), against every single term and
@@ -42,7 +42,7 @@ from reachlab._version import __version__
 from reachlab.body.targets import check_target
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import TRIALS_FILE, load_trials, reaches
-from reachlab.inverse.fit import check_terms
+from reachlab.inverse.weight_fit import check_terms
 from reachlab.io.atomic import atomic_path
 from reachlab.io.subjects import read_subjects
 from reachlab.settings import FitSettings, SimulationSettings

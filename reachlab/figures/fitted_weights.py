@@ -5,7 +5,7 @@ Both take the ``fit.parquet`` table (one row per subject × target: ``subject, t
 ``w_<term>`` per fitted term, ``w_<term>_lo`` / ``w_<term>_hi`` bootstrap bounds (NaN when not
 run), ``discrepancy``, ``heldout_fitted`` and ``heldout_<comparator>``).  Rows whose weights are
 not finite (a failed fit) are left out.  Terms keep one colour in every figure (the strategy
-styles of :mod:`reachlab.figures.style`: ``power`` as min Power, ``com`` as min COM, plug-ins
+styles of :mod:`reachlab.figures.strategy_style`: ``power`` as min Power, ``com`` as min COM, plug-ins
 from the palette); their labels are :data:`reachlab.vocabulary.TERM_LABELS`.
 
 * :func:`fit_weights_figure`: for three terms a ternary plot per target (corners = the terms,
@@ -33,7 +33,7 @@ from matplotlib.lines import Line2D
 from reachlab.errors import InputShapeError, ParameterError
 from reachlab.figures.layout import figure_rc, mark_synthetic, new_figure, note, target_title
 from reachlab.figures.output import FORMATS, save_figure
-from reachlab.figures.style import DEFAULT_STYLES, StyleRegistry
+from reachlab.figures.strategy_style import DEFAULT_STYLES, StyleRegistry
 from reachlab.vocabulary import PAPER_STRATEGIES, STRATEGY_LABELS, TARGETS, TERM_LABELS
 
 #: the fitted mix in the held-out figure: its comparator key, label and colour

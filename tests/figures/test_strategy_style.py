@@ -1,4 +1,4 @@
-"""reachlab.figures.style: strategy labels and colours, plug-in styles, the default registry."""
+"""reachlab.figures.strategy_style: strategy labels and colours, plug-in styles, the default registry."""
 from __future__ import annotations
 
 import pytest
@@ -7,7 +7,7 @@ from matplotlib.lines import Line2D
 
 from reachlab.errors import ReachlabError
 from reachlab.figures import FIGURES, PLUGIN_PALETTE, StyleRegistry, draw_figure
-from reachlab.figures.style import BAND_EDGE_WIDTH_PT, DEFAULT_STYLES, band_kwargs
+from reachlab.figures.strategy_style import BAND_EDGE_WIDTH_PT, DEFAULT_STYLES, band_kwargs
 
 
 def test_style_registry_labels_and_distinct_plugin_colours():

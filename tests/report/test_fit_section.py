@@ -1,4 +1,4 @@
-"""reachlab.report.fit: the section "Which cost explains the data" — present with a fit, absent without;
+"""reachlab.report.fit_section: the section "Which cost explains the data" — present with a fit, absent without;
 figures embedded as vectors; table numbers equal the CSVs; the page-1 line."""
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import pypdf
 import pytest
 
 from reachlab.report import FIT_SECTION, build_report
-from reachlab.report.fit import beats_best_single, fit_summary_line, mean_weights
+from reachlab.report.fit_section import beats_best_single, fit_summary_line, mean_weights
 from reachlab.stats import write_table
 from reachlab.stats.tables import read_table_csv
 from tests.figures.fit_frames import fit_frame, tables, truth_frame

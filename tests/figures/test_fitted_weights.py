@@ -1,4 +1,4 @@
-"""reachlab.figures.fit: ternary coordinates, every subject drawn, bars on the simplex, CIs only when finite,
+"""reachlab.figures.fitted_weights: ternary coordinates, every subject drawn, bars on the simplex, CIs only when finite,
 the synthetic label, the held-out figure."""
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from pypdf import PdfReader
 
 from reachlab.errors import InputShapeError, ReachlabError
 from reachlab.figures import DEFAULT_STYLES
-from reachlab.figures.fit import (
+from reachlab.figures.fitted_weights import (
     CORNERS,
     FITTED_COLOR,
     comparator_kind,
