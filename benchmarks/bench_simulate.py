@@ -106,7 +106,7 @@ def spreads(starts: pd.DataFrame, what: str):
 def main():
     body = rl.build_body(rl.Subject(68.59, 1.6912, "mixed"))
     simulate(body, "high", "power")  # warm-up (imports, caches)
-    paper = load_paper_simulations().set_index(["target", "strategy", "metric"])["value"]
+    paper = load_paper_simulations().set_index(["target", "cost", "metric"])["value"]
     walls = paper_formulation(body, paper)
     constrained(body)
     st = starts_run(SimulationSettings(starts=8, start_noise_rad=1e-4), "--starts 8, paper formulation, 1e-4 rad")

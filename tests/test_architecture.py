@@ -3,6 +3,7 @@ between layers, no import cycles, no hidden function-level imports, one definiti
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -168,3 +169,14 @@ def test_target_and_strategy_literals_only_in_the_vocabulary():
             if isinstance(node, ast.Tuple) and all(isinstance(e, ast.Constant) for e in node.elts)
             and tuple(e.value for e in node.elts) in literals]
     assert not seen
+
+
+def test_names_say_one_thing():
+    """Issue 25: one ``fit.py`` (the ``[fit]`` settings section, named like its siblings), no ``style.py`` meaning two
+    things, claims named by what they state (their ids C1…C8 live in the outputs only)."""
+    fits = sorted(m for m in MODULES if m.rpartition(".")[2] == "fit")
+    assert fits == ["settings.fit"], fits
+    assert not [m for m in MODULES if m.rpartition(".")[2] == "style"]
+    numbered = [node.name for node in ast.walk(MODULES["stats.claims"])
+                if isinstance(node, ast.FunctionDef) and re.fullmatch(r"_?c\d+(_\w+)?", node.name)]
+    assert not numbered, numbered

@@ -140,15 +140,15 @@ def _smallest(ctx, metric: str, winner: str, unit: str):
     return held, "; ".join(parts) + f" {unit}", _SIM_KEYS
 
 
-def _c1(ctx):
+def _least_power_under_power_com(ctx):
     return _smallest(ctx, "total_power_sq_J2", "power+com", "J²")
 
 
-def _c2(ctx):
+def _least_com_under_com(ctx):
     return _smallest(ctx, "final_com_sq_m2", "com", "m²")
 
 
-def _c3(ctx):
+def _min_power_below_min_error(ctx):
     keys = [(t, c) for t in TARGETS for c in ("power", "error")]
     vals, why = _values(ctx, "total_power_sq_J2", keys)
     if why:
@@ -170,7 +170,7 @@ def _rising(values) -> tuple[bool, str]:
     return ok, text
 
 
-def _c4(ctx):
+def _min_error_largest_ap_com_growing_downwards(ctx):
     vals, why = _values(ctx, "com_ap_mm", _SIM_KEYS)
     if why:
         return pd.NA, why, _SIM_KEYS
@@ -204,7 +204,7 @@ def _comparison_rows(ctx):
     return {(str(r["target"]), r["metric"]): float(r["p_adj"]) for r in sel.to_dict("records")}
 
 
-def _c5(ctx):
+def _power_com_com_matches_experiment(ctx):
     used = [(t, "power+com") for t in TARGETS]
     if ctx["comparisons"] is None:
         return pd.NA, "no comparisons given", used
@@ -227,7 +227,7 @@ def _c5(ctx):
     return held, f"P+C p_adj ({how}alpha {alpha:g}) " + "; ".join(parts) + tail, used
 
 
-def _c6(ctx):
+def _p6_tiny_for_error_large_for_power_com(ctx):
     keys = [(t, c) for t in TARGETS for c in ("error", "power+com")]
     vals, why = _values(ctx, "p6_norm", keys)
     if why:
@@ -243,7 +243,7 @@ def _c6(ctx):
     return held, "‖p6‖ " + "; ".join(parts), keys
 
 
-def _c8(ctx):
+def _energy_rises_high_to_low(ctx):
     vals, why = _values(ctx, "total_energy_J", _SIM_KEYS)
     if why:
         return pd.NA, why, _SIM_KEYS
@@ -265,7 +265,7 @@ def _trajectory_column(traj, key, cols) -> np.ndarray | None:
     return a if a.size and np.all(np.isfinite(a)) else None
 
 
-def _c7_peaks(trajs) -> tuple[dict, list]:
+def _speed_peaks(trajs) -> tuple[dict, list]:
     counts, bad = {}, []
     for k in _SIM_KEYS:
         v = _trajectory_column(trajs[k], k, ["hand_speed_m_s"])
@@ -276,14 +276,14 @@ def _c7_peaks(trajs) -> tuple[dict, list]:
     return counts, bad
 
 
-def _c7(ctx):
+def _speed_single_peaked_min_jerk_straight(ctx):
     trajs, jerks = ctx["trajectories"], [(t, MIN_JERK) for t in TARGETS]
     if trajs is None:
         return pd.NA, "no trajectories given", _SIM_KEYS
     absent = [k for k in (*_SIM_KEYS, *jerks) if k not in trajs]
     if absent:
         return pd.NA, f"missing trajectories for {_keys_text(absent)}", _SIM_KEYS
-    counts, bad = _c7_peaks(trajs)
+    counts, bad = _speed_peaks(trajs)
     paths = {k: _trajectory_column(trajs[k], k, ["hand_x_m", "hand_y_m", "hand_z_m"]) for k in jerks}
     bad += [k for k, p in paths.items() if p is None]
     if bad:
@@ -302,7 +302,11 @@ def _c7(ctx):
     return held, f"{speed}; {path}", _SIM_KEYS
 
 
-_CHECKS = {"C1": _c1, "C2": _c2, "C3": _c3, "C4": _c4, "C5": _c5, "C6": _c6, "C7": _c7, "C8": _c8}
+#: claim id → the check of what it states (the ids C1…C8 are the outputs' names)
+_CHECKS = {"C1": _least_power_under_power_com, "C2": _least_com_under_com, "C3": _min_power_below_min_error,
+           "C4": _min_error_largest_ap_com_growing_downwards, "C5": _power_com_com_matches_experiment,
+           "C6": _p6_tiny_for_error_large_for_power_com, "C7": _speed_single_peaked_min_jerk_straight,
+           "C8": _energy_rises_high_to_low}
 
 
 def _not_converged_note(ctx, used) -> str:

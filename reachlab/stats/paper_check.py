@@ -54,7 +54,7 @@ def paper_marker_check(*, alpha: float = 0.05) -> pd.DataFrame:
         r = ref[(s["target"], s["metric"])]
         res = one_sample_ttest(s["value"], mean=r["mean"], sem=r["sem"], n=r["n"], alpha=alpha)
         alt = one_sample_ttest(s["value"], mean=r["mean"], sd=r["sem"], n=r["n"], alpha=alpha)
-        rows.append(dict(table=int(s["table"]), target=s["target"], cost=s["strategy"], metric=s["metric"],
+        rows.append(dict(table=int(s["table"]), target=s["target"], cost=s["cost"], metric=s["metric"],
                          value=float(s["value"]), ref_mean=r["mean"], ref_sem=r["sem"], n=int(r["n"]),
                          t=res.t, df=res.df, p=res.p, recomputed_marker=res.marker,
                          printed_marker=s["marker"], agrees=_agree(s["marker"], res.marker),

@@ -68,8 +68,8 @@ def load_paper_simulations() -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        Columns ``table, target, strategy, metric, value, unit, marker, note,
-        source``; ``strategy`` in ``error, power, com, power+com``; ``marker``
+        Columns ``table, target, cost, metric, value, unit, marker, note,
+        source``; ``cost`` (the strategy, named as in every table) in ``error, power, com, power+com``; ``marker``
         is the printed ``'*'``/``'ns'`` or ``''`` where none was printed.
 
     Notes
@@ -78,7 +78,7 @@ def load_paper_simulations() -> pd.DataFrame:
     paper's CPU hours × 3600), ``com_ap_mm``/``com_ml_mm`` mm,
     ``total_energy_J`` J (column ``unit``).
     """
-    cols = ("table", "target", "strategy", "metric", "value", "unit", "marker", "note", "source")
+    cols = ("table", "target", "cost", "metric", "value", "unit", "marker", "note", "source")
     df = _read_package_csv("paper_simulations.csv", cols)
     df["marker"] = df["marker"].fillna("").astype(str)
     df["note"] = df["note"].fillna("").astype(str)

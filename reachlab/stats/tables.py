@@ -183,8 +183,8 @@ def table2(sim: pd.DataFrame, *, with_paper: bool = False) -> pd.DataFrame:
     out["target"], out["cost"] = out["target"].astype(str), out["cost"].astype(str)
     if with_paper:
         paper = load_paper_simulations()
-        paper = paper[paper["table"] == 2].pivot(index=["target", "strategy"], columns="metric", values="value")
-        paper = paper.add_prefix("paper_").reset_index().rename(columns={"strategy": "cost"})
+        paper = paper[paper["table"] == 2].pivot(index=["target", "cost"], columns="metric", values="value")
+        paper = paper.add_prefix("paper_").reset_index()
         out = out.merge(paper[["target", "cost", "paper_total_power_sq_J2", "paper_final_com_sq_m2",
                                "paper_cpu_s"]], on=["target", "cost"], how="left")
     order_t = {t: i for i, t in enumerate(ordered(out["target"], TARGETS))}

@@ -114,3 +114,20 @@ def test_bad_settings_are_one_line_errors(tmp_path, command, args, word):
     assert r.exit_code == 2, r.output
     lines = [ln for ln in r.output.strip().splitlines() if ln.strip()]
     assert len(lines) == 1 and word in lines[0] and "Traceback" not in r.output, r.output
+
+
+def test_compare_reference_motions_from_the_option_and_the_file(tmp_path, captured):
+    """--reference-motion / [compare] reference_motions choose the closed-form rows; --cost jerk says the new spelling."""
+    def own(args, n):   # this configuration's n runs come first (3 targets × strategies), then the claims' variants
+        captured.clear()
+        r = runner.invoke(app, ["compare", "--out", str(tmp_path / "c"), *args])
+        assert r.exit_code == 2 and "captured" in r.output, r.output
+        return sorted({s.cost.name for s in captured[:n]})
+
+    assert own([], 15) == ["com", "error", "min-jerk", "power", "power+com"]
+    assert own(["--reference-motion", "none"], 12) == ["com", "error", "power", "power+com"]
+    cfg = tmp_path / "c.toml"
+    cfg.write_text('[compare]\nreference_motions = ["none"]\ncosts = ["error+jerk"]\n')
+    assert own(["--config", str(cfg)], 15) == ["com", "error", "error+jerk", "power", "power+com"]
+    r = runner.invoke(app, ["compare", "--out", str(tmp_path / "c"), "--cost", "jerk"])
+    assert r.exit_code == 2 and "--reference-motion min-jerk" in " ".join(r.output.split()), r.output

@@ -13,9 +13,8 @@ def paper_sim() -> pd.DataFrame:
 
     p = load_paper_simulations()
     p = p[p["table"].isin([3, 4])]
-    wide = p.pivot(index=["target", "strategy"], columns="metric", values="value").reset_index()
+    wide = p.pivot(index=["target", "cost"], columns="metric", values="value").reset_index()
     wide.columns.name = None
-    wide = wide.rename(columns={"strategy": "cost"})
     wide["formulation"] = "paper"
     wide["converged"] = True
     wide["iterations"] = 10

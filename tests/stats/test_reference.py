@@ -28,12 +28,12 @@ def test_paper_reference_rows():
 def test_paper_simulations_file():
     sims = load_paper_simulations()
     assert len(sims) == 72
-    assert set(sims["strategy"]) == {"error", "power", "com", "power+com"}
-    cpu = sims[(sims.metric == "cpu_s") & (sims.target == "high") & (sims.strategy == "power+com")]
+    assert set(sims["cost"]) == {"error", "power", "com", "power+com"}
+    cpu = sims[(sims.metric == "cpu_s") & (sims.target == "high") & (sims.cost == "power+com")]
     assert cpu["value"].iloc[0] == pytest.approx(5.43 * 3600)
     t3 = sims[sims.table == 3]
     assert (t3["marker"] == "").sum() == 1  # min Error / ML / low printed without marker
-    row = sims[(sims.table == 4) & (sims.strategy == "error") & (sims.target == "middle")].iloc[0]
+    row = sims[(sims.table == 4) & (sims.cost == "error") & (sims.target == "middle")].iloc[0]
     assert (row["value"], row["marker"]) == (61.64, "ns")
     assert set(sims[sims.table == 2]["metric"]) == {"total_power_sq_J2", "final_com_sq_m2", "cpu_s"}
 

@@ -37,7 +37,7 @@ def test_reproduces_paper_table3_markers(paper_sim):
 
     out = compare_to_reference(paper_sim, "paper", metrics=("com_ap_mm", "com_ml_mm"))
     printed = load_paper_simulations().query("table == 3 and marker != ''")
-    merged = out.merge(printed, left_on=["target", "cost", "metric"], right_on=["target", "strategy", "metric"])
+    merged = out.merge(printed, left_on=["target", "cost", "metric"], right_on=["target", "cost", "metric"])
     assert len(merged) == 23
     assert (merged["marker_x"] == merged["marker_y"]).all()
 
