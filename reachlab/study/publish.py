@@ -31,6 +31,7 @@ from reachlab.figures.fitted_weights import make_fit_figures
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import FIT_TABLE_SECTIONS, SETTINGS_KEY, ReportInputs, build_report, make_provenance
+from reachlab.simulation.costspec import reference_motions
 from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.stats.tables import read_table_csv
 from reachlab.study.compare import (
@@ -140,7 +141,7 @@ def methods_config(spec, result, processed, body) -> dict:
                        "dynamics": "Pinocchio RNEA + K q + B qdot (Table 1)"},
         "anthropometrics": {"tables": "de Leva (1996) Table 4", "ankle_height_per_stature": ANKLE_HEIGHT_PER_STATURE,
                             "shoulder_width_per_stature": SHOULDER_WIDTH_PER_STATURE},
-        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, *spec.compare.reference_motions],
+        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, *(m.name for m in reference_motions(spec.compare.reference_motions))],
         "lambda0_used": lam or "none (no physiological cost term)",
         "optimiser": {"method": _method_text(o), "initial_posture": _posture_text(o.initial_posture, spec)},
         "targets": {t: {"position_m": [round(float(v), 4) for v in target_position(body, t, plane=o.target_plane)],
