@@ -260,13 +260,11 @@ def _marker_table(comparisons, reference, metrics, *, formulation, digits, capti
     return out
 
 
-def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 1) -> pd.DataFrame:
+def table3(comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 1) -> pd.DataFrame:
     """Final COM displacement vs experiment (paper Table 3), AP and ML per target.
 
     Parameters
     ----------
-    sim : pandas.DataFrame or None
-        Simulation metrics (unused beyond ``comparisons``; kept for symmetry).
     comparisons : pandas.DataFrame
         :func:`reachlab.stats.sim_vs_reference.compare_to_reference` output.
     reference : optional
@@ -288,13 +286,12 @@ def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     -----
     Units: mm.
     """
-    del sim
     return _marker_table(comparisons, reference, ("com_ap_mm", "com_ml_mm"), formulation=formulation, digits=digits,
                          caption="Table 3 - Final COM displacement (mm): simulation vs experiment (mean ± SEM); "
                                  "* p < alpha, ns not significant; \u2020 not converged.")
 
 
-def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 2) -> pd.DataFrame:
+def table4(comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 2) -> pd.DataFrame:
     """Total energy vs experiment (paper Table 4), per target.
 
     Parameters and returned columns as :func:`table3`, for ``total_energy_J``.
@@ -303,7 +300,6 @@ def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     -----
     Units: J.
     """
-    del sim
     return _marker_table(comparisons, reference, ("total_energy_J",), formulation=formulation, digits=digits,
                          caption="Table 4 - Total energy (J): simulation vs experiment (mean ± SEM); "
                                  "* p < alpha, ns not significant; \u2020 not converged.")

@@ -243,8 +243,8 @@ def build_tables(sim, records, comparisons, reference, curves, alpha) -> dict[st
                         how="left")
     tables = {
         "table2": stats.table2(sim, with_paper=True),
-        "table3": stats.table3(sim, comparisons, reference),
-        "table4": stats.table4(sim, comparisons, reference),
+        "table3": stats.table3(comparisons, reference),
+        "table4": stats.table4(comparisons, reference),
         "ranking": stats.ranking_table(comparisons, curves=curves if curves is not None and len(curves) else None),
         "diagnostics": stats.diagnostics_table(diag_in, alpha=alpha),
     }

@@ -53,7 +53,7 @@ def paper_tables(result, spec) -> dict[str, pd.DataFrame]:
     """Tables 3–4 and the ranking of the same simulations against the paper's published summary."""
     ref = stats.load_reference("paper", targets=TARGETS)
     comp = stats.compare_to_reference(result.sim, ref, correction=spec.compare.correction, alpha=spec.compare.alpha)
-    return {"table3_paper": stats.table3(result.sim, comp, ref), "table4_paper": stats.table4(result.sim, comp, ref),
+    return {"table3_paper": stats.table3(comp, ref), "table4_paper": stats.table4(comp, ref),
             "ranking_paper": stats.ranking_table(comp)}
 
 

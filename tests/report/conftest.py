@@ -23,7 +23,7 @@ def tables(study_bundle):
     """Tables 2–4, ranking and diagnostics from the synthetic metrics vs the paper's reference."""
     _, metrics = study_bundle
     comp = compare_to_reference(metrics, "paper")
-    return dict(table2=table2(metrics), table3=table3(metrics, comp), table4=table4(metrics, comp),
+    return dict(table2=table2(metrics), table3=table3(comp), table4=table4(comp),
                 ranking=ranking_table(comp), diagnostics=diagnostics_table(metrics), claims=claims(metrics, comp),
                 _comparisons=comp)
 

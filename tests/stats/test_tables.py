@@ -39,7 +39,7 @@ def test_table2_columns_and_paper(paper_sim):
 
 
 def test_table3_paper_format(paper_sim, comparisons):
-    t3 = table3(paper_sim, comparisons)
+    t3 = table3(comparisons)
     ap = t3[(t3.cost == "power+com") & (t3.metric == "com_ap_mm")].iloc[0]
     assert ap["high"] == 49.1 and ap["high_display"] == "49.1 (ns)" and ap["high_marker"] == "ns"
     err = t3[(t3.cost == "error") & (t3.metric == "com_ap_mm")].iloc[0]
@@ -52,7 +52,7 @@ def test_table3_paper_format(paper_sim, comparisons):
 def test_table4_and_nonconverged_dagger(paper_sim):
     sim = paper_sim.copy()
     sim.loc[(sim.cost == "com") & (sim.target == "low"), "converged"] = False
-    t4 = table4(sim, compare_to_reference(sim, "paper"))
+    t4 = table4(compare_to_reference(sim, "paper"))
     row = t4[t4.cost == "com"].iloc[0]
     assert row["low_display"].endswith("\u2020") and not row["high_display"].endswith("\u2020")
     assert t4[t4.strategy == "Experiment"]["middle_display"].iloc[0] == "50.86±21.47"
@@ -60,7 +60,7 @@ def test_table4_and_nonconverged_dagger(paper_sim):
 
 
 def test_write_table_round_trip(tmp_path, paper_sim, comparisons):
-    t3 = table3(paper_sim, comparisons)
+    t3 = table3(comparisons)
     paths = write_table(t3, tmp_path, "table3")
     assert set(paths) == {"csv", "md", "tex"} and all(p.exists() for p in paths.values())
     back = pd.read_csv(paths["csv"], keep_default_na=False, na_values=[""])
@@ -145,10 +145,10 @@ def test_table3_needs_formulation_when_several(paper_sim):
     other = paper_sim.assign(formulation="direct", com_ap_mm=paper_sim["com_ap_mm"] + 1.0)
     comp = compare_to_reference(pd.concat([paper_sim, other], ignore_index=True), "paper")
     with pytest.raises(ParameterError, match="formulation"):
-        table3(None, comp)
-    t3 = table3(None, comp, formulation="direct")
+        table3(comp)
+    t3 = table3(comp, formulation="direct")
     assert t3[(t3.cost == "power+com") & (t3.metric == "com_ap_mm")]["high"].iloc[0] == pytest.approx(50.1)
-    t3p = table3(None, comp, reference="paper", formulation="paper")
+    t3p = table3(comp, reference="paper", formulation="paper")
     assert t3p[t3p.strategy == "Experiment"]["low_sem"].iloc[0] == 21.2
 
 
@@ -160,7 +160,7 @@ def test_p_exactly_alpha_is_ns_in_the_tables(paper_sim):
     comp = compare_to_reference(paper_sim, "paper", alpha=alpha)
     row = comp[pick].iloc[0]
     assert row["p_adj"] == alpha and row["marker"] == "ns"
-    t3 = table3(paper_sim, comp)
+    t3 = table3(comp)
     ap = t3[(t3.cost == "power+com") & (t3.metric == "com_ap_mm")].iloc[0]
     assert (ap["high_marker"], ap["high_display"]) == ("ns", "49.1 (ns)")
     # just above the p value it is significant
@@ -168,7 +168,7 @@ def test_p_exactly_alpha_is_ns_in_the_tables(paper_sim):
     assert above[pick]["marker"].iloc[0] == "*"
     e_pick = (base.target == "middle") & (base.cost == "error") & (base.metric == "total_energy_J")
     alpha4 = float(base.loc[e_pick, "p"].iloc[0])  # ≈ 0.62
-    t4 = table4(paper_sim, compare_to_reference(paper_sim, "paper", alpha=alpha4))
+    t4 = table4(compare_to_reference(paper_sim, "paper", alpha=alpha4))
     assert t4[t4.cost == "error"]["middle_display"].iloc[0] == "61.64 (ns)"
 
 
@@ -188,20 +188,20 @@ def test_tables_3_4_sem_from_sd_only_reference(paper_sim, explicit):
     comp = compare_to_reference(paper_sim, ref)
     assert comp["ref_sem"].isna().all() and (comp["dispersion_given"] == "sd").all()
     kw = dict(reference=ref) if explicit else {}
-    t3 = table3(paper_sim, comp, **kw)
+    t3 = table3(comp, **kw)
     exp = t3[(t3.strategy == "Experiment") & (t3.metric == "com_ap_mm")].iloc[0]
     assert exp["high_sem"] == pytest.approx(17.9, rel=1e-12)
     assert exp["high_display"] == "58.7±17.9"
     ml = t3[(t3.strategy == "Experiment") & (t3.metric == "com_ml_mm")].iloc[0]
     assert ml["low_sem"] == pytest.approx(ref.query("target == 'low' and metric == 'com_ml_mm'")["sd"].iloc[0]
                                           / np.sqrt(15), rel=1e-12)
-    t4 = table4(paper_sim, comp, **kw)
+    t4 = table4(comp, **kw)
     exp4 = t4[t4.strategy == "Experiment"].iloc[0]
     assert exp4["middle_sem"] == pytest.approx(21.47, rel=1e-12) and exp4["middle_display"] == "50.86±21.47"
 
 
 def test_synthetic_table_files_say_so_and_read_back(tmp_path, paper_sim, comparisons):
-    t3 = table3(paper_sim, comparisons)
+    t3 = table3(comparisons)
     t3.loc[0, "strategy"] = "min Error #1, ok"  # a '#' and a comma in a text cell survive comment="#"
     paths = write_table(t3, tmp_path / "syn", "table3", synthetic=True)
     csv_lines = paths["csv"].read_text().splitlines()
@@ -220,7 +220,7 @@ def test_synthetic_table_files_say_so_and_read_back(tmp_path, paper_sim, compari
 
 
 def test_real_table_files_carry_no_mark(tmp_path, paper_sim, comparisons):
-    t3 = table3(paper_sim, comparisons)
+    t3 = table3(comparisons)
     paths = write_table(t3, tmp_path, "table3")
     text = {k: p.read_text() for k, p in paths.items()}
     assert all("SYNTHETIC" not in t and "synthetic" not in t.lower() for t in text.values())
