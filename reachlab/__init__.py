@@ -26,7 +26,7 @@ _API = {
     "movement_duration_s": "reachlab.body.targets", "target_position": "reachlab.body.targets",
     "InverseDynamicsResult": "reachlab.dynamics.inverse", "inverse_dynamics": "reachlab.dynamics.inverse",
     "ReachlabError": "reachlab.errors", "SimulationSettings": "reachlab.settings",
-    "differentiate": "reachlab.signals.smoothing", "SimulationResult": "reachlab.simulation.simulate",
+    "differentiate": "reachlab.signals.smoothing", "SimulationResult": "reachlab.simulation.outcome",
     "simulate": "reachlab.simulation.simulate", "DOF_NAMES": "reachlab.vocabulary", "JOINTS": "reachlab.vocabulary",
     "TARGETS": "reachlab.vocabulary",
 }
@@ -42,7 +42,8 @@ if typing.TYPE_CHECKING:  # for type checkers and the architecture test: what th
     from reachlab.errors import ReachlabError
     from reachlab.settings import SimulationSettings
     from reachlab.signals.smoothing import differentiate
-    from reachlab.simulation.simulate import SimulationResult, simulate
+    from reachlab.simulation.outcome import SimulationResult
+    from reachlab.simulation.simulate import simulate
     from reachlab.vocabulary import DOF_NAMES, JOINTS, TARGETS
 
 
@@ -52,7 +53,7 @@ def __getattr__(name):
     elif name in _SUBPACKAGES:
         value = importlib.import_module(f".{name}", __name__)
     elif name == "fit":  # rl.fit(processed, subjects_csv, terms=…, out_dir=…) → FitResult
-        value = importlib.import_module(".study.fit", __name__).run_fit
+        value = importlib.import_module(".study.fit_subjects", __name__).run_fit
     else:
         raise AttributeError(f"module 'reachlab' has no attribute {name!r}")
     globals()[name] = value

@@ -3,6 +3,7 @@ between layers, no import cycles, no hidden function-level imports, one definiti
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import pytest
@@ -40,7 +41,7 @@ PUBLIC_API = FOUNDATION | {"body", "dynamics", "signals", "simulation"}
 PURE_NUMERICS = ("simulation.optimiser", "simulation.constrained", "simulation.kkt")
 #: names of the shared vocabulary: assigned in reachlab/vocabulary.py and nowhere else
 VOCABULARY = ("TARGETS", "TARGET_PLANES", "END_EFFECTORS", "SEXES", "JOINTS", "AXES", "DOF_NAMES", "N_DOF", "STRATEGY_TERMS", "PAPER_STRATEGIES",
-              "PAPER_COSTS", "JERK", "EXPERIMENT", "STRATEGY_LABELS", "STRATEGY_ABBREVIATIONS", "METRIC_NAMES",
+              "MIN_JERK", "REFERENCE_MOTIONS", "EXPERIMENT", "STRATEGY_LABELS", "STRATEGY_ABBREVIATIONS", "METRIC_NAMES",
               "PAPER_METRICS", "TABLE_METRICS", "METRIC_LABELS", "MEASURE_LABELS", "FORCE_PLATE_METRICS",
               "FORCE_PLATE_LABELS")
 #: function-level imports outside cli/ (module, imported name): each buys start-up time or guards an extra
@@ -367,3 +368,14 @@ def test_planted_workspace_literal_is_caught(tmp_path):
                             "study/workspace.py": "REPORTS = 'reports'\n", "io/c.py": "X = Path('reports')\n"})
     assert workspace_literals(module_trees(root)) == [("cli.a", 2, "reports"), ("study.b", 1, "data/processed"),
                                                       ("study.b", 2, "tables")]
+
+
+def test_names_say_one_thing():
+    """Issue 25: one ``fit.py`` (the ``[fit]`` settings section, named like its siblings), no ``style.py`` meaning two
+    things, claims named by what they state (their ids C1…C8 live in the outputs only)."""
+    fits = sorted(m for m in MODULES if m.rpartition(".")[2] == "fit")
+    assert fits == ["settings.fit"], fits
+    assert not [m for m in MODULES if m.rpartition(".")[2] == "style"]
+    numbered = [node.name for node in ast.walk(MODULES["stats.claims"])
+                if isinstance(node, ast.FunctionDef) and re.fullmatch(r"_?c\d+(_\w+)?", node.name)]
+    assert not numbered, numbered

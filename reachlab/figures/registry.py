@@ -2,7 +2,7 @@
 
 Each figure module registers its figures (:func:`register`): :mod:`reachlab.figures.output` the
 paper's Figures 2–6 (drawn from a :class:`~reachlab.figures.inputs.StudyCurves`, group
-``"study"``), :mod:`reachlab.figures.fit` Figures 7–8 (from the ``fit.parquet`` table, group
+``"study"``), :mod:`reachlab.figures.fitted_weights` Figures 7–8 (from the ``fit.parquet`` table, group
 ``"fit"``).  Everything else — the files written, the report's sections, titles and captions —
 is read from here (:func:`figures_of`).
 

@@ -182,8 +182,8 @@ def table2(sim: pd.DataFrame, *, with_paper: bool = False) -> pd.DataFrame:
     out["target"], out["cost"] = out["target"].astype(str), out["cost"].astype(str)
     if with_paper:
         paper = load_paper_simulations()
-        paper = paper[paper["table"] == 2].pivot(index=["target", "strategy"], columns="metric", values="value")
-        paper = paper.add_prefix("paper_").reset_index().rename(columns={"strategy": "cost"})
+        paper = paper[paper["table"] == 2].pivot(index=["target", "cost"], columns="metric", values="value")
+        paper = paper.add_prefix("paper_").reset_index()
         out = out.merge(paper[["target", "cost", "paper_total_power_sq_J2", "paper_final_com_sq_m2",
                                "paper_cpu_s"]], on=["target", "cost"], how="left")
     order_t = {t: i for i, t in enumerate(ordered(out["target"], TARGETS))}
@@ -259,13 +259,11 @@ def _marker_table(comparisons, reference, metrics, *, formulation, digits, capti
     return out
 
 
-def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 1) -> pd.DataFrame:
+def table3(comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 1) -> pd.DataFrame:
     """Final COM displacement vs experiment (paper Table 3), AP and ML per target.
 
     Parameters
     ----------
-    sim : pandas.DataFrame or None
-        Simulation metrics (unused beyond ``comparisons``; kept for symmetry).
     comparisons : pandas.DataFrame
         :func:`reachlab.stats.sim_vs_reference.compare_to_reference` output.
     reference : optional
@@ -287,13 +285,12 @@ def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     -----
     Units: mm.
     """
-    del sim
     return _marker_table(comparisons, reference, ("com_ap_mm", "com_ml_mm"), formulation=formulation, digits=digits,
                          caption="Table 3 - Final COM displacement (mm): simulation vs experiment (mean ± SEM); "
                                  "* p < alpha, ns not significant; \u2020 not converged.")
 
 
-def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 2) -> pd.DataFrame:
+def table4(comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 2) -> pd.DataFrame:
     """Total energy vs experiment (paper Table 4), per target.
 
     Parameters and returned columns as :func:`table3`, for ``total_energy_J``.
@@ -302,7 +299,6 @@ def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     -----
     Units: J.
     """
-    del sim
     return _marker_table(comparisons, reference, ("total_energy_J",), formulation=formulation, digits=digits,
                          caption="Table 4 - Total energy (J): simulation vs experiment (mean ± SEM); "
                                  "* p < alpha, ns not significant; \u2020 not converged.")

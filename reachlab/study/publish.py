@@ -27,10 +27,11 @@ from reachlab.body.model import build_body
 from reachlab.body.targets import movement_duration_s, target_position
 from reachlab.errors import FileFormatError, ParameterError
 from reachlab.figures import DEFAULT_STYLES, StudyCurves, make_all_figures
-from reachlab.figures.fit import make_fit_figures
+from reachlab.figures.fitted_weights import make_fit_figures
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import MANIFEST_FILE, TRIALS_FILE
 from reachlab.report import FIT_TABLE_SECTIONS, SETTINGS_KEY, ReportInputs, build_report, make_provenance
+from reachlab.simulation.costspec import reference_motions
 from reachlab.simulation.runner import read_run_trajectory, succeeded
 from reachlab.stats.tables import read_table_csv
 from reachlab.study.compare import (
@@ -41,18 +42,18 @@ from reachlab.study.compare import (
     recorded_sim_dir,
     run_comparison,
 )
-from reachlab.study.fit import FIT_FILE, read_fit_table
+from reachlab.study.fit_subjects import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, REPORTS_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.synth.weights import WEIGHTS_FILE
-from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
+from reachlab.vocabulary import PAPER_STRATEGIES, REFERENCE_MOTIONS, TARGETS
 
 
 def paper_tables(result, spec) -> dict[str, pd.DataFrame]:
     """Tables 3–4 and the ranking of the same simulations against the paper's published summary."""
     ref = stats.load_reference("paper", targets=TARGETS)
     comp = stats.compare_to_reference(result.sim, ref, correction=spec.compare.correction, alpha=spec.compare.alpha)
-    return {"table3_paper": stats.table3(result.sim, comp, ref), "table4_paper": stats.table4(result.sim, comp, ref),
+    return {"table3_paper": stats.table3(comp, ref), "table4_paper": stats.table4(comp, ref),
             "ranking_paper": stats.ranking_table(comp)}
 
 
@@ -76,7 +77,7 @@ def flagged_styles(records: pd.DataFrame):
 
     styles = DEFAULT_STYLES.copy()
     ok = records[succeeded(records)]
-    bad = ok[(ok["cost"] != JERK) & ~ok["converged"].fillna(False).astype(bool)]
+    bad = ok[~ok["cost"].isin(REFERENCE_MOTIONS) & ~ok["converged"].fillna(False).astype(bool)]
     for cost, g in bad.groupby("cost", sort=False):
         style = styles.style(cost)
         styles.register(cost, replace(style, label=f"{style.label} (not converged: {', '.join(g['target'])})"))
@@ -140,7 +141,7 @@ def methods_config(spec, result, processed, body) -> dict:
                        "dynamics": "Pinocchio RNEA + K q + B qdot (Table 1)"},
         "anthropometrics": {"tables": "de Leva (1996) Table 4", "ankle_height_per_stature": ANKLE_HEIGHT_PER_STATURE,
                             "shoulder_width_per_stature": SHOULDER_WIDTH_PER_STATURE},
-        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, JERK],
+        "costs": [*PAPER_STRATEGIES, *spec.compare.costs, *(m.name for m in reference_motions(spec.compare.reference_motions))],
         "lambda0_used": lam or "none (no physiological cost term)",
         "optimiser": {"method": _method_text(o), "initial_posture": _posture_text(o.initial_posture, spec)},
         "targets": {t: {"position_m": [round(float(v), 4) for v in target_position(body, t, plane=o.target_plane)],

@@ -8,13 +8,13 @@ from matplotlib.patches import Circle
 from reachlab.errors import ReachlabError
 from reachlab.figures import figure5, legend_labels
 from reachlab.figures.postures import JOINT_LANDMARKS, SEGMENT_WIDTHS, simulated_posture
-from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.figures.strategy_style import DEFAULT_STYLES
 from tests.figures.synthetic import COSTS
 
 
 def test_figure5_panels_one_per_target_and_strategy(study):
     fig = figure5(study)
-    targets, strategies = study.targets, [c for c in DEFAULT_STYLES.order(study.costs) if c != "jerk"]
+    targets, strategies = study.targets, [c for c in DEFAULT_STYLES.order(study.costs) if c != "min-jerk"]
     assert len(strategies) == len(COSTS)
     assert len(fig.axes) == len(targets) * len(strategies) + len(targets)
     upper = fig.axes[:len(targets) * len(strategies)]
