@@ -16,7 +16,7 @@ Units
 -----
 SI inputs; mm on position/distance axes, m/s, m/s², m/s³, W, s.
 """
-from reachlab.figures import fit as _fit  # registers Figures 7-8 (the registry is complete once figures is imported)
+from reachlab.figures import fitted_weights as _fitted_weights  # registers Figures 7-8 (the registry is complete once figures is imported)
 from reachlab.figures.inputs import StudyCurves
 from reachlab.figures.layout import legend_labels
 from reachlab.figures.output import DEFAULT_DIR, FIGURES, draw_figure, make_all_figures, save_figure

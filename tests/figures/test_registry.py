@@ -5,7 +5,7 @@ import pytest
 
 from reachlab.errors import ParameterError
 from reachlab.figures import FIGURES, REGISTRY, FigureEntry, figures_of
-from reachlab.figures import fit as fit_figures
+from reachlab.figures import fitted_weights as fit_figures
 from reachlab.figures.registry import register
 from reachlab.report.inputs import FIGURE_SECTIONS, FIT_FIGURE_SECTIONS, SECTIONS
 
