@@ -59,11 +59,31 @@ def remove_stale_temporaries(folder, /) -> list[Path]:
     return removed
 
 
+#: the mode of a new file before the umask, as ``open(path, "w")`` creates it
+FILE_MODE = 0o666
+
+
+def current_umask() -> int:
+    """The process's umask, read without changing it where the system says it (Linux ``/proc``)."""
+    try:
+        with open("/proc/self/status", encoding="ascii") as fh:
+            for line in fh:
+                if line.startswith("Umask:"):
+                    return int(line.split()[1], 8)
+    except OSError:
+        pass
+    mask = os.umask(0o022)   # elsewhere: read by setting it back at once
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path, *, suffix: str | None = None):
     """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
 
-    On any exception the temporary file is removed and ``path`` is untouched.
+    On any exception the temporary file is removed and ``path`` is untouched.  The file gets the
+    permissions a plain ``open(path, "w")`` would give it (``0o666`` less the umask: 0644 under
+    umask 022), not ``mkstemp``'s private 0600.
 
     Parameters
     ----------
@@ -73,7 +93,10 @@ def atomic_path(path, *, suffix: str | None = None):
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{os.getpid()}.{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
-    os.close(fd)
+    try:
+        os.fchmod(fd, FILE_MODE & ~current_umask())   # mkstemp's 0600 → what open() would give (0644 under 022)
+    finally:
+        os.close(fd)
     tmp = Path(tmp)
     try:
         yield tmp

@@ -94,3 +94,28 @@ def test_the_temporary_of_a_killed_writer_is_removed(tmp_path):
     os.kill(writer.pid, signal.SIGKILL)
     writer.join(10)
     assert atomic.remove_stale_temporaries(tmp_path) == [tmp] and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o002, 0o664), (0o077, 0o600), (0o000, 0o666)])
+def test_written_files_get_the_umasks_permissions(tmp_path, umask, mode):
+    """A colleague or a web server can read what reachlab writes: the umask decides, as for open()."""
+    import pandas as pd
+
+    old = os.umask(umask)
+    try:
+        paths = [atomic.write_text(tmp_path / "a.json", "{}"),
+                 atomic.write_csv(pd.DataFrame({"x": [1]}), tmp_path / "b.csv"),
+                 atomic.write_parquet(pd.DataFrame({"x": [1]}), tmp_path / "c.parquet")]
+        (tmp_path / "plain.txt").write_text("x")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "plain.txt").stat().st_mode & 0o777 == mode
+    assert [oct(p.stat().st_mode & 0o777) for p in paths] == [oct(mode)] * 3
+
+
+def test_current_umask_reads_without_changing_it():
+    old = os.umask(0o027)
+    try:
+        assert atomic.current_umask() == 0o027 and atomic.current_umask() == 0o027
+    finally:
+        os.umask(old)
