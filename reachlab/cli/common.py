@@ -47,6 +47,35 @@ def user_errors():
         raise typer.Exit(2) from None
 
 
+#: exit code of an output fault (and of bad input): apart from 1, "some trials, runs or units failed"
+EXIT_FAULT = 2
+
+
+@contextlib.contextmanager
+def output_faults():
+    """An :class:`OSError` (read-only folder, full disk, ``--out`` an existing file) → one line naming the path
+    and the cause, exit code 2 — never a traceback."""
+    from reachlab.io.atomic import fault_line
+
+    try:
+        yield
+    except OSError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(fault_line(exc))}")
+        raise typer.Exit(EXIT_FAULT) from None
+
+
+def guarded(command):
+    """``command`` run inside :func:`output_faults` (applied to every command by ``reachlab/cli/main.py``)."""
+    import functools
+
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        with output_faults():
+            return command(*args, **kwargs)
+
+    return run
+
+
 @contextlib.contextmanager
 def interruptible(what: str, again: str = "run it again to finish"):
     """Ctrl-C or SIGTERM inside: workers stopped, one line ``interrupted: <what> stopped; <again>``, exit 130/143."""

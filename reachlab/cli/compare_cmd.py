@@ -89,9 +89,11 @@ def command(
     config: Config = settings_options("simulate", "subject", "compare"),
 ):
     """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
+    from reachlab.io.atomic import check_writable
     from reachlab.simulation.runner import succeeded
     from reachlab.study.compare import ComparisonSpec, run_comparison
 
+    check_writable(out)
     with user_errors():
         spec = ComparisonSpec(config.compare, subject=subject_of(config.subject), simulation=config.simulate)
         if personalised and (spec.compare.reference == "paper" or subjects is None):

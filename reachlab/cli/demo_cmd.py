@@ -16,8 +16,10 @@ def command(
     jobs: int = jobs_option(2, "Worker processes."),
 ):
     """Run the whole study on built-in synthetic data and write the PDF report."""
+    from reachlab.io.atomic import check_writable
     from reachlab.study.demo import STAGES, run_demo
 
+    check_writable(workspace)
     console.print(f"[bold]reachlab demo[/] → {escape(str(workspace))}")
     with user_errors():
         result = run_demo(workspace, subjects=subjects, seed=seed, jobs=jobs,

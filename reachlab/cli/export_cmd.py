@@ -17,7 +17,10 @@ def command(
     out: Path = typer.Option(..., "--out", help="Output directory (created; files of the same names are replaced)."),
 ):
     """Export joint angles (.mot, degrees), net joint moments, COM and hand trajectories (.sto) or CSV for OpenSim."""
+    from reachlab.io.atomic import check_writable
     from reachlab.study.export import export
+
+    check_writable(out)
 
     with user_errors():
         res = export(folder, out_dir=out, fmt=fmt)

@@ -62,7 +62,10 @@ def command(
     Exit 0 when every subject × target was fitted, 1 when some failed (listed), 2 on bad input.
     Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
     """
+    from reachlab.io.atomic import check_writable
     from reachlab.study.fit import check_fit_terms, run_fit
+
+    check_writable(out)
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")

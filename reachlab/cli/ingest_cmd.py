@@ -55,6 +55,9 @@ def command(
     folder is still in use after 10 minutes).  Ctrl-C or SIGTERM stops the workers, removes the
     temporaries and exits with 130 or 143; a rerun completes the folder.
     """
+    from reachlab.io.atomic import check_writable
+
+    check_writable(out)
     with interruptible(f"ingest into {out}"):
         report = _run(raw_dir, out, jobs, force, config.ingest)
     print_summary(report)

@@ -6,13 +6,15 @@ import importlib
 import typer
 
 from reachlab._version import __version__
+from reachlab.cli.common import guarded
 from reachlab.cli.options import expand
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="reachlab: optimisation-based full-body reaching (Sha & Thomas) on Pinocchio.")
 
 #: command name → module under reachlab.cli exposing ``command`` (a plain function; its settings parameter,
-#: if any, becomes the generated options: reachlab.cli.options.expand)
+#: if any, becomes the generated options: reachlab.cli.options.expand; an OSError of any command is one line, exit
+#: code 2: reachlab.cli.common.guarded)
 COMMANDS = {
     "model": "model_cmd",
     "ingest": "ingest_cmd",
@@ -42,7 +44,7 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 for _name, _module in COMMANDS.items():
     _mod = importlib.import_module(f"reachlab.cli.{_module}")
-    app.command(_name, help=_mod.command.__doc__)(expand(_mod.command))
+    app.command(_name, help=_mod.command.__doc__)(guarded(expand(_mod.command)))
 
 
 def main():

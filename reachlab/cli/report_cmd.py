@@ -19,8 +19,10 @@ def command(
     jobs: int = jobs_option(1, "Worker processes drawing the figures."),
 ):
     """Build the figures (REPORTS/figures, PDF + PNG) and the PDF report of the last comparison."""
+    from reachlab.io.atomic import check_writable
     from reachlab.study.publish import build_study_report
 
+    check_writable(reports if out is None else out.parent)
     with user_errors():
         with status("building figures and report …"):
             path = build_study_report(reports, processed_dir=processed, out=out, sim_dir=sim_dir, jobs=jobs)

@@ -72,7 +72,7 @@ def command(
     config: Config = settings_options("simulate", "subject"),
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
-    from reachlab.io.atomic import write_csv
+    from reachlab.io.atomic import check_writable, write_csv
     from reachlab.simulation.runner import (
         METRICS_FILE,
         RUNS_DIR,
@@ -87,6 +87,7 @@ def command(
     from reachlab.study.compare import initial_postures
     from reachlab.vocabulary import TARGETS
 
+    check_writable(out)
     with user_errors():
         subj = subject_of(config.subject)
         targets = expand(target, TARGETS, "target")

@@ -29,12 +29,14 @@ def command(
 
     Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
     """
+    from reachlab.io.atomic import check_writable
     from reachlab.io.subjects import read_subjects
     from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
     from reachlab.vocabulary import PAPER_STRATEGIES, TARGETS
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")
+    check_writable(out)
     with user_errors():
         targets = expand(target, TARGETS, "target")
         bad = [t for t in targets if t not in TARGETS]

@@ -24,6 +24,9 @@ def command(
     from reachlab.synth import synth_cohort
     from reachlab.synth.weights import parse_weights
 
+    from reachlab.io.atomic import check_writable
+
+    check_writable(out)
     c = config.synth
     with user_errors():
         weights = None if c.from_weights is None else parse_weights(c.from_weights, where=c.where("from_weights"))

@@ -40,6 +40,7 @@ from reachlab.ingest.trial_warnings import (
     strict_error,
 )
 from reachlab.io import FileFormatWarning, lookup_subject, read_subjects
+from reachlab.io.atomic import OutputError
 from reachlab.io.hand_loads import read_hand_loads
 from reachlab.io.plate_table import read_plate_table
 from reachlab.kinematics import calibrate
@@ -231,6 +232,8 @@ class Worker:
             write_trajectory(res.table, out, subject=str(trial.subject), synthetic=bool(res.row["synthetic"]))
             return res.row, {"sha256": src.sha256, "trial_id": tid, "ok": True,
                              "output": out.relative_to(self.out).as_posix(), "error": ""}
+        except OutputError:   # an output that cannot be written stops the batch (one line, exit code 2)
+            raise
         except Exception as exc:  # the batch goes on; KeyboardInterrupt etc. still stop it
             msg = message(exc, src.path)
             who = dict(subject=trial.subject, target=trial.target, trial=trial.trial) if trial else \

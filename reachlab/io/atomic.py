@@ -9,6 +9,7 @@ target's name may itself contain dots and digits.
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import re
 import tempfile
@@ -59,6 +60,92 @@ def remove_stale_temporaries(folder, /) -> list[Path]:
     return removed
 
 
+class OutputError(OSError):
+    """Writing an output failed (read-only folder, full disk, a file where a folder is needed).
+
+    An :class:`OSError` whose ``filename`` is the output reachlab meant to write (not a temporary's
+    name); batches let it through instead of recording it against one trial or run, and the command
+    line prints it as one line (:func:`fault_line`) with exit code 2.
+    """
+
+
+#: errno → the cause as a user reads it
+_CAUSES = {errno.EROFS: "read-only file system", errno.EACCES: "permission denied (a read-only folder?)",
+           errno.EPERM: "operation not permitted", errno.ENOSPC: "no space left on the device",
+           errno.EDQUOT: "disk quota exceeded", errno.EFBIG: "file too large for the file system"}
+
+
+def _blocking_file(path: Path) -> Path | None:
+    """The first of ``path`` and its parents that exists and is not a folder (``None``: none)."""
+    for p in (path, *path.parents):
+        if p.exists():
+            return None if p.is_dir() else p
+    return None
+
+
+def fault_cause(exc: OSError) -> str:
+    """The cause of a failed write in words: ``read-only file system``, ``no space left on the device``,
+    ``<path> exists and is a file, not a folder``, … (the system's message otherwise)."""
+    path = Path(exc.filename) if exc.filename else None
+    if exc.errno in (errno.EEXIST, errno.ENOTDIR) and path is not None:
+        block = _blocking_file(path)
+        if block is not None:
+            return f"{block} exists and is a file, not a folder"
+    if exc.errno in _CAUSES:
+        return _CAUSES[exc.errno]
+    text = exc.strerror or str(exc) or type(exc).__name__
+    return text[:1].lower() + text[1:]
+
+
+def fault_line(exc: OSError) -> str:
+    """One line for the user: ``cannot write <path>: <cause>`` (``<path>`` omitted when unknown), then the
+    error's ``detail`` if it has one (e.g. which tables were not written)."""
+    where = f" {exc.filename}" if exc.filename else ""
+    detail = getattr(exc, "detail", "")
+    return f"cannot write{where}: {fault_cause(exc)}" + (f" ({detail})" if detail else "")
+
+
+def check_writable(folder) -> Path:
+    """Check, before any work, that files can be written in ``folder`` (or where it would be created).
+
+    Raises
+    ------
+    OutputError
+        ``folder`` or a parent is a file, or the nearest existing folder refuses a new file (read-only).
+    """
+    folder = Path(folder)
+    block = _blocking_file(folder)
+    if block is not None:
+        code = errno.EEXIST if block == folder else errno.ENOTDIR
+        raise OutputError(code, os.strerror(code), str(folder))
+    existing = next(p for p in (folder, *folder.parents) if p.exists())
+    try:
+        fd, probe = tempfile.mkstemp(prefix=f".{os.getpid()}.probe.", suffix=".tmp", dir=existing)
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        raise output_error(exc, folder) from None
+    return folder
+
+
+def output_error(exc: OSError, path) -> OutputError:
+    """``exc`` as an :class:`OutputError` naming ``path`` (the output, not its temporary)."""
+    if isinstance(exc, OutputError):
+        return exc
+    name = exc.filename if exc.filename and exc.errno in (errno.EEXIST, errno.ENOTDIR) else str(path)
+    return OutputError(exc.errno, exc.strerror or str(exc), name)
+
+
+def make_folder(folder) -> Path:
+    """``folder`` and its parents created (as ``mkdir -p``); a failure is an :class:`OutputError`."""
+    folder = Path(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise output_error(exc, folder) from None
+    return folder
+
+
 #: the mode of a new file before the umask, as ``open(path, "w")`` creates it
 FILE_MODE = 0o666
 
@@ -81,7 +168,9 @@ def current_umask() -> int:
 def atomic_path(path, *, suffix: str | None = None):
     """Yield a temporary path beside ``path``; rename it onto ``path`` on success.
 
-    On any exception the temporary file is removed and ``path`` is untouched.  The file gets the
+    On any exception the temporary file is removed and ``path`` is untouched; an :class:`OSError`
+    (read-only folder, full disk, a file in the way) becomes an :class:`OutputError` naming
+    ``path``.  The file gets the
     permissions a plain ``open(path, "w")`` would give it (``0o666`` less the umask: 0644 under
     umask 022), not ``mkstemp``'s private 0600.
 
@@ -91,8 +180,11 @@ def atomic_path(path, *, suffix: str | None = None):
     suffix : the temporary's suffix (default ``.tmp``; should end in ``.tmp``).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{os.getpid()}.{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
+    make_folder(path.parent)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{os.getpid()}.{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
+    except OSError as exc:
+        raise output_error(exc, path) from None
     try:
         os.fchmod(fd, FILE_MODE & ~current_umask())   # mkstemp's 0600 → what open() would give (0644 under 022)
     finally:
@@ -101,6 +193,8 @@ def atomic_path(path, *, suffix: str | None = None):
     try:
         yield tmp
         os.replace(tmp, path)
+    except OSError as exc:
+        raise output_error(exc, path) from None
     finally:
         tmp.unlink(missing_ok=True)
 

@@ -43,7 +43,7 @@ from reachlab.body.targets import check_target
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import TRIALS_FILE, load_trials, reaches
 from reachlab.inverse.fit import check_terms
-from reachlab.io.atomic import atomic_path
+from reachlab.io.atomic import OutputError, atomic_path
 from reachlab.io.subjects import read_subjects
 from reachlab.settings import FitSettings, SimulationSettings
 from reachlab.stats.tables import synthetic_reference, write_table
@@ -280,6 +280,28 @@ def read_fit_table(path, /) -> pd.DataFrame:
     return df
 
 
+def _write_all(writes: dict, out_dir: Path) -> None:
+    """Call every writer of ``writes`` (name → function), the later ones even when one fails.
+
+    Raises
+    ------
+    OutputError
+        The first failure's, its ``detail`` naming every output not written (``fit.parquet``,
+        ``tables/fit_heldout``, …); the units stay, so a rerun writes only the tables.
+    """
+    failed: dict[str, OutputError] = {}
+    for name, write in writes.items():
+        try:
+            write()
+        except OutputError as exc:
+            failed[name] = exc
+    if failed:
+        first = next(iter(failed.values()))
+        err = OutputError(first.errno, first.strerror, first.filename)
+        err.detail = f"not written: {', '.join(failed)} in {out_dir}; the fitted units are kept, rerun to write them"
+        raise err
+
+
 def run_fit(processed_dir, subjects_csv, /, *, terms, targets="all", out_dir, settings: FitSettings = FitSettings(),
             simulation: SimulationSettings | None = None, jobs: int = 1, scheduler=None, progress=None,
             on_plan=None) -> FitResult:
@@ -317,11 +339,13 @@ def run_fit(processed_dir, subjects_csv, /, *, terms, targets="all", out_dir, se
     records = run_units(units, out_dir, jobs=jobs, mapper=mapper, progress=progress)
     table = assemble(cells, units, records, terms, settings)
     synthetic = synthetic_reference(processed_dir)
-    write_fit_table(table, out_dir / FIT_FILE, terms=terms, synthetic=synthetic, alpha=settings.alpha,
-                    correction=settings.correction)
     tables = fit_tables(table, terms, alpha=settings.alpha, correction=settings.correction)
-    for name, df in tables.items():
-        write_table(df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"), synthetic=synthetic)
+    writes = {FIT_FILE: lambda: write_fit_table(table, out_dir / FIT_FILE, terms=terms, synthetic=synthetic,
+                                                alpha=settings.alpha, correction=settings.correction)}
+    writes.update({f"{TABLES_DIR}/{name}": (lambda name=name, df=df: write_table(
+        df, out_dir / TABLES_DIR, name, caption=df.attrs.get("caption"), synthetic=synthetic))
+        for name, df in tables.items()})
+    _write_all(writes, out_dir)
     cached = sum(bool(r.get("cached")) for r in records.values())
     return FitResult(table, tables, table.loc[table["error"] != "", ["subject", "target", "error"]].reset_index(
         drop=True), terms, out_dir, len(records) - cached, cached)
