@@ -70,6 +70,28 @@ class FolderBusyWarning(UserWarning):
     """A run waits for another process that holds the folder's lock."""
 
 
+class WorkerWarning(UserWarning):
+    """A warning raised while a run or fit unit was computed (perhaps in a worker process), raised again in the
+    process that collects the results, so the command's summary can show and count it
+    (:func:`recording_warnings`, :func:`replay_warnings`)."""
+
+
+def recording_warnings(fn, *args):
+    """``(fn(*args), [[category, message], …])``: the warnings ``fn`` raised, recorded (not shown) so they can travel
+    back from a worker with its result; each distinct one once."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        result = fn(*args)
+    seen = list(dict.fromkeys((type(w.message).__name__, str(w.message)) for w in caught))
+    return result, [list(w) for w in seen]
+
+
+def replay_warnings(caught) -> None:
+    """Raise again, here, the warnings :func:`recording_warnings` recorded (as :class:`WorkerWarning`)."""
+    for _, message in caught or ():
+        warnings.warn(str(message), WorkerWarning, stacklevel=2)
+
+
 def pid_alive(pid: int) -> bool:
     """Whether ``pid`` is a live process (of any user); zombies and pids ≤ 0 are not.
 

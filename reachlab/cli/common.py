@@ -64,13 +64,49 @@ def output_faults():
         raise typer.Exit(EXIT_FAULT) from None
 
 
+@contextlib.contextmanager
+def summarised_warnings():
+    """Every warning raised while a command runs (in this process, or in a worker and raised again here:
+    :class:`reachlab.processes.WorkerWarning`) is shown once, at the command's end: one line per distinct
+    message, ``(×n)`` when it came n times, after a line with the count.  A wait for a busy folder is also
+    shown at once."""
+    from reachlab.processes import FolderBusyWarning
+
+    counts: dict[str, int] = {}
+
+    def collect(message, category, filename, lineno, file=None, line=None):
+        text = " ".join(str(message).split())
+        if issubclass(category, FolderBusyWarning):
+            err_console.print(f"warning: {escape(text)}")
+        counts[text] = counts.get(text, 0) + 1
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = collect
+        try:
+            yield counts
+        finally:
+            print_warnings(counts)
+
+
+def print_warnings(counts: dict[str, int]) -> None:
+    """``warnings: N (k distinct)`` then ``warning: <message> (×n)``, one line each (nothing without warnings)."""
+    if not counts:
+        return
+    total = sum(counts.values())
+    err_console.print(f"warnings: {total} ({len(counts)} distinct)")
+    for text, n in counts.items():
+        err_console.print(f"warning: {escape(text)}" + (f" (×{n})" if n > 1 else ""))
+
+
 def guarded(command):
-    """``command`` run inside :func:`output_faults` (applied to every command by ``reachlab/cli/main.py``)."""
+    """``command`` run inside :func:`output_faults` and :func:`summarised_warnings` (applied to every command by
+    ``reachlab/cli/main.py``)."""
     import functools
 
     @functools.wraps(command)
     def run(*args, **kwargs):
-        with output_faults():
+        with output_faults(), summarised_warnings():
             return command(*args, **kwargs)
 
     return run

@@ -59,7 +59,9 @@ def command(
                   f"{len(not_conv)} not converged, {len(failed)} failed → {out / SWEEP_FILE}")
     for r in failed.itertuples(index=False):
         err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.error))}")
-    for r in not_conv.head(20).itertuples(index=False):
-        err_console.print(f"[yellow]NOT CONVERGED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.message))}")
+    for message, runs in not_conv.groupby("message", sort=False):   # every reason once, its runs counted
+        names = [f"{r.subject} {r.target} {r.cost}" for r in runs.itertuples(index=False)]
+        err_console.print(f"[yellow]NOT CONVERGED[/] {len(names)} run(s): {escape(str(message))}: "
+                          f"{escape(', '.join(names[:5]))}{' …' if len(names) > 5 else ''}")
     if len(failed):
         raise typer.Exit(1)

@@ -30,7 +30,7 @@ from reachlab.body.anthropometry import Subject
 from reachlab.body.model import build_body
 from reachlab.errors import FileFormatError
 from reachlab.io.atomic import atomic_path, remove_stale_temporaries, write_text
-from reachlab.processes import worker_pool
+from reachlab.processes import recording_warnings, replay_warnings, worker_pool
 from reachlab.settings import SimulationSettings
 from reachlab.signals.smoothing import LAZY_MODULES
 from reachlab.simulation.simulate import METRICS_COLUMNS, simulate
@@ -112,8 +112,15 @@ def _failure(spec: RunSpec, exc: Exception) -> dict:
 def compute(spec: RunSpec, keep_trajectory: bool = True):
     """Run one spec; returns ``(record, trajectory DataFrame or None)``. Never raises for a bad run.
 
-    Pure (writes nothing), so it can run on any worker — a local process or a Dask cluster.
+    Pure (writes nothing), so it can run on any worker — a local process or a Dask cluster.  The
+    warnings the run raised travel back in the record's ``warnings`` (``[[category, message], …]``);
+    :func:`run_specs` raises them again where the results are collected.
     """
+    (rec, traj), caught = recording_warnings(_compute, spec, keep_trajectory)
+    return {**rec, "warnings": caught}, traj
+
+
+def _compute(spec: RunSpec, keep_trajectory: bool):
     try:
         q0 = None if spec.initial_posture is None else np.asarray(spec.initial_posture)
         res = simulate(_body(spec), spec.target, spec.cost, settings=spec.settings, initial_posture=q0,
@@ -257,6 +264,7 @@ def run_specs(specs, out_dir, /, *, jobs: int = 1, mapper=None, progress=None,
     results = iter(mapper(_compute_star, [(specs[i], keep_trajectory) for i in todo]))
     try:
         for rec, traj in results:
+            replay_warnings(rec.pop("warnings", ()))
             i = by_key[rec["key"]]
             if not rec.get("error"):
                 store(specs[i], rec, traj, out_dir)

@@ -48,6 +48,7 @@ from reachlab.inverse.fit import fit_weights, grid_start
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.atomic import remove_stale_temporaries, write_text
+from reachlab.processes import recording_warnings, replay_warnings
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.runner import local_map
 from reachlab.simulation.simulate import simulate
@@ -243,7 +244,13 @@ def _compute(unit: FitUnit) -> dict:
 
 
 def compute_unit(unit: FitUnit) -> dict:
-    """The record of one unit (pure: writes nothing). Never raises for a bad unit: ``error`` says why."""
+    """The record of one unit (pure: writes nothing). Never raises for a bad unit: ``error`` says why.  The
+    warnings it raised travel back in ``warnings`` (raised again by :func:`run_units`)."""
+    rec, caught = recording_warnings(_compute_unit, unit)
+    return {**rec, "warnings": caught}
+
+
+def _compute_unit(unit: FitUnit) -> dict:
     t0 = time.perf_counter()
     head = {"key": unit.key(), "kind": unit.kind, "subject": unit.subject, "target": unit.target, "fold": unit.fold}
     try:
@@ -307,6 +314,7 @@ def run_units(units, out_dir, /, *, jobs: int = 1, mapper=None, progress=None) -
     results = iter((mapper or local_map(jobs))(compute_unit, todo))
     try:
         for rec in results:
+            replay_warnings(rec.pop("warnings", ()))
             if not rec.get("error"):
                 store_unit(unique[rec["key"]], rec, out_dir)
             out[rec["key"]] = {**rec, "cached": False}

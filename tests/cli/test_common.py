@@ -114,3 +114,38 @@ def test_bad_settings_are_one_line_errors(tmp_path, command, args, word):
     assert r.exit_code == 2, r.output
     lines = [ln for ln in r.output.strip().splitlines() if ln.strip()]
     assert len(lines) == 1 and word in lines[0] and "Traceback" not in r.output, r.output
+
+
+# --- every warning of a command once in its summary, grouped and counted (issue 24 item 3)
+NOISY = '''import warnings
+import numpy as np
+
+
+class Noisy:
+    """A term that warns each time it is evaluated."""
+    name = "noisy"
+    kind = "integral"
+
+    def u(self, ev):
+        warnings.warn("noisy: evaluated again")
+        return 1e-3 * ev.qd
+
+    def partials(self, ev):
+        return {"qd": np.full_like(ev.qd, 1e-3)}
+'''
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_the_warnings_of_runs_are_printed_once_grouped_and_counted(tmp_path, jobs):
+    (tmp_path / "noisy.py").write_text(NOISY)
+    (tmp_path / "fast.toml").write_text("[simulate]\nmax_iter = 2\n")
+    r = runner.invoke(app, ["simulate", "--target", "low,middle", "--cost", f"error+{tmp_path / 'noisy.py'}:Noisy",
+                            "--out", str(tmp_path / "sims"), "--jobs", jobs, "--config", str(tmp_path / "fast.toml")])
+    assert r.exit_code in (0, 1), r.output
+    lines = r.output.splitlines()
+    heads = [ln for ln in lines if ln.startswith("warnings: ")]
+    noisy = [ln for ln in lines if "noisy: evaluated again" in ln]
+    # once per run that raised it (2 runs; each run's repeats are one), on one line, in one counted summary
+    assert heads == ["warnings: 2 (1 distinct)"] and noisy == ["warning: noisy: evaluated again (×2)"], r.output
+    assert lines.index(heads[0]) > max(i for i, ln in enumerate(lines) if ln.startswith("wrote ")), \
+        "the warnings come in the summary, after the command's own lines"
