@@ -91,13 +91,14 @@ def command(
     """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
     from reachlab.io.atomic import check_writable
     from reachlab.simulation.runner import succeeded
-    from reachlab.study.compare import ComparisonSpec, run_comparison
+    from reachlab.study.compare import ComparisonSpec, run_comparison, start_posture_line
 
     check_writable(out)
     with user_errors():
         spec = ComparisonSpec(config.compare, subject=subject_of(config.subject), simulation=config.simulate)
         if personalised and (spec.compare.reference == "paper" or subjects is None):
             raise typer.BadParameter("--personalised needs --reference DIR (an ingest output) and --subjects CSV")
+        console.print(escape(start_posture_line(spec.simulation.initial_posture, reference=spec.compare.reference)))
         with interruptible(f"compare into {out}", "run it again to resume (finished runs are kept)"), \
                 status("simulating and testing …"):
             result = run_comparison(spec, out_dir=out, sim_dir=sim_dir, jobs=jobs)

@@ -141,14 +141,22 @@ def described(decl: Setting) -> str:
     return f"{decl.doc} [{decl.unit}]" if decl.unit else decl.doc
 
 
-def default_toml() -> str:
-    """A commented ``reachlab.toml`` with every setting of every section at its default."""
+def default_toml(overrides: dict | None = None) -> str:
+    """A commented ``reachlab.toml`` with every setting of every section at its default.
+
+    ``overrides``: ``{section: {name: (value, why)}}``, settings written with another value than their
+    default (a workspace's choices), each after a comment saying why.
+    """
+    overrides = overrides or {}
     lines = ["# reachlab configuration (TOML). Every setting is shown with its default value.", ""]
     for name, decls in sections().items():
         lines.append(f"[{name}]")
         for decl in decls.values():
             lines.append(f"# {described(decl)}")
-            if decl.default is None:
+            if decl.name in overrides.get(name, {}):
+                value, why = overrides[name][decl.name]
+                lines += [f"# default {toml_value(decl.default)}; {why}", f"{decl.name} = {toml_value(value)}"]
+            elif decl.default is None:
                 lines.append(f"# {decl.name} = {toml_value(decl.example if decl.example is not None else '')}")
             else:
                 lines.append(f"{decl.name} = {toml_value(decl.default)}")

@@ -160,6 +160,17 @@ def initial_postures(spec: str, targets, *, reference=None, subject=None) -> dic
     return {t: tuple(float(v) for v in inside_limits(q)) for t, q in means.items()}
 
 
+def start_posture_line(spec: str, *, reference=None) -> str:
+    """The start posture ``initial_posture = spec`` gives (with :func:`initial_postures`' ``reference``), in words:
+    ``start posture: the mean measured onset posture of data/processed (initial_posture = 'auto')``."""
+    used = spec
+    if spec == "auto":
+        used = str(reference) if reference is not None and str(reference) != "paper" else "zero"
+    what = "neutral standing (all joint angles 0)" if used == "zero" else \
+        f"the mean measured onset posture of {used} (per target, inside Table 1's ranges)"
+    return f"start posture: {what} (initial_posture = {spec!r})"
+
+
 def _specs(spec: ComparisonSpec, sim: SimulationSettings, costs, q0) -> list[RunSpec]:
     s = spec.subject
     return [RunSpec(s.mass_kg, s.height_m, s.sex, t, c, sim, q0[t]) for t in TARGETS for c in (*costs, JERK)]

@@ -18,6 +18,13 @@ SIMULATIONS_DIR, TABLES_DIR, FIGURES_DIR = "simulations", "tables", "figures"
 FIT_DIR = "fit"
 
 
+#: the workspace's own settings in its reachlab.toml: one start posture for ``simulate`` and ``compare`` alike
+#: (the measured one, as the paper), so ``compare`` reuses the runs ``simulate`` computed
+WORKSPACE_SETTINGS = {"simulate": {"initial_posture": (PROCESSED_DIR.as_posix(), (
+    "this workspace: every simulation (simulate, compare, sweep, fit) starts from the mean measured standing "
+    "posture of the ingested trials, so compare reuses simulate's runs"))}}
+
+
 def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
     """Create a study workspace; an existing ``reachlab.toml`` is never overwritten."""
     ws = Path(directory)
@@ -28,5 +35,5 @@ def init_workspace(directory, /, *, exist_ok: bool = False) -> Path:
     for sub in LAYOUT:
         (ws / sub).mkdir(parents=True, exist_ok=True)
     if not (ws / CONFIG_FILE).exists():
-        write_text(ws / CONFIG_FILE, default_toml())
+        write_text(ws / CONFIG_FILE, default_toml(WORKSPACE_SETTINGS))
     return ws

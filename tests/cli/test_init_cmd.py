@@ -21,3 +21,39 @@ def test_init_creates_workspace(tmp_path):
     load_config(ws / "reachlab.toml")
     again = runner.invoke(app, ["init", str(ws)])
     assert again.exit_code == 2 and "already exists" in again.output
+
+
+def _readme_block() -> list[list[str]]:
+    """The commands of the README's "A study by hand" block, as written (comments dropped)."""
+    import shlex
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    block = text.split("## A study by hand", 1)[1].split("```bash", 1)[1].split("```", 1)[0]
+    lines = [ln.split(" #", 1)[0].strip() for ln in block.splitlines()]
+    return [shlex.split(ln) for ln in lines if ln and not ln.startswith("#")]
+
+
+def test_the_readme_study_by_hand_reuses_every_simulation(tmp_path, monkeypatch):
+    """Copied as written (3 subjects instead of 15): compare reuses all the runs simulate computed, both commands
+    say the same start posture, and report builds from them."""
+    commands = _readme_block()
+    assert [c[:2] for c in commands] == [["reachlab", "init"], ["cd", "mystudy"], ["reachlab", "synth"],
+                                         ["reachlab", "ingest"], ["reachlab", "simulate"], ["reachlab", "compare"],
+                                         ["reachlab", "report"]]
+    monkeypatch.chdir(tmp_path)
+    out = {}
+    for argv in commands[:-1]:
+        if argv[0] == "cd":
+            monkeypatch.chdir(argv[1])
+            continue
+        argv = [("3" if k and a == "15" and argv[k - 1] == "--subjects" else a) for k, a in enumerate(argv)]
+        r = runner.invoke(app, argv[1:])
+        assert r.exit_code == 0, (argv, r.output)
+        out[argv[1]] = " ".join(r.output.split())
+    n_sim = int(out["simulate"].split(" new trajectories")[0].rsplit(" ", 1)[1])
+    assert n_sim == 15   # 3 targets × (the paper's four strategies + min jerk)
+    reused = int(out["compare"].split(" reused")[0].rsplit(" ", 1)[1])
+    assert reused >= n_sim, out["compare"]
+    posture = "start posture: the mean measured onset posture of data/processed"
+    assert posture in out["simulate"] and posture in out["compare"]
