@@ -144,9 +144,11 @@ def split_values(values) -> list[str]:
 
 def expand(values: list[str], all_values, what: str) -> list[str]:
     """``all`` → every value; otherwise the values as given (repeated or comma-separated; order kept,
-    duplicates dropped)."""
+    duplicates dropped); ``ALL``, ``High`` … name ``all``, ``high`` (letter case does not matter)."""
+    known = {str(a).casefold(): a for a in all_values}
     out: list[str] = []
     for v in split_values(values):
+        v = "all" if v.casefold() == "all" else known.get(v.casefold(), v)
         for item in (all_values if v == "all" else [v]):
             if item not in out:
                 out.append(item)

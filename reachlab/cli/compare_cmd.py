@@ -98,11 +98,11 @@ def command(
         spec = ComparisonSpec(config.compare, subject=subject_of(config.subject), simulation=config.simulate)
         if personalised and (spec.compare.reference == "paper" or subjects is None):
             raise typer.BadParameter("--personalised needs --reference DIR (an ingest output) and --subjects CSV")
-        console.print(escape(start_posture_line(spec.simulation.initial_posture, reference=spec.compare.reference)))
         with interruptible(f"compare into {out}", "run it again to resume (finished runs are kept)"), \
                 status("simulating and testing …"):
             result = run_comparison(spec, out_dir=out, sim_dir=sim_dir, jobs=jobs)
             extra = _personalised(spec, subjects, out, sim_dir, jobs) if personalised else {}
+    err_console.print(escape(start_posture_line(spec.simulation.initial_posture, reference=spec.compare.reference)))
     print_summary(result, out)
     print_reproduction(result)
     for name, df in extra.items():

@@ -52,9 +52,9 @@ def command(
     target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (those with data); "
                                      "repeatable or comma-separated."),
     out: Path = typer.Option(..., "--out", help="Output directory (fit.parquet, tables/, units/)."),
-    jobs: int = jobs_option(None, "Local worker processes. \\[default: 1]"),
+    jobs: int = jobs_option(None, "Local worker processes. [default: 1]"),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
-                                  "(needs reachlab\\[cluster])."),
+                                  "(needs reachlab[cluster])."),
     config: Config = settings_options("fit", also=("simulate",)),
 ):
     """Fit each subject's cost weights per target; cross-validate; tables; resumable (finished units are kept).

@@ -9,7 +9,7 @@ from reachlab._version import __version__
 from reachlab.cli.common import guarded
 from reachlab.cli.options import expand
 
-app = typer.Typer(add_completion=False, no_args_is_help=True,
+app = typer.Typer(add_completion=False, no_args_is_help=True, rich_markup_mode=None,
                   help="reachlab: optimisation-based full-body reaching (Sha & Thomas) on Pinocchio.")
 
 #: command name → module under reachlab.cli exposing ``command`` (a plain function; its settings parameter,

@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import typer
-from rich.markup import escape
 
 from reachlab.cli.common import split_values, user_errors
 from reachlab.settings import STAGES, Invalid, Setting, SettingError, load_config
@@ -53,11 +52,11 @@ def flagged(stages) -> list[tuple[str, Setting]]:
 
 
 def option_help(decl: Setting) -> str:
-    """``Doc [unit]. [default: value]`` (escaped for Typer's rich help)."""
+    """``Doc [unit]. [default: value]`` (plain text: the help is click's, wrapped, no markup)."""
     text = described(decl)
     shown = "" if decl.default is None else f" [default: {_shown(decl.default)}]"
     first = text[:1].upper() if text[:1].isascii() else text[:1]   # 'λ₀ of …' stays λ
-    return escape(first + text[1:] + "." + shown)
+    return first + text[1:] + "." + shown
 
 
 def _shown(v) -> str:
@@ -81,7 +80,7 @@ def _parameter(stage: str, decl: Setting) -> inspect.Parameter:
 
 def _config_parameter(marker: SettingsOptions) -> inspect.Parameter:
     tables = " and ".join(dict.fromkeys(f"[{STAGES[s].section}]" for s in (*marker.stages, *marker.also)))
-    opt = typer.Option(None, "--config", help=escape(f"reachlab.toml: its {tables} settings (options override)."))
+    opt = typer.Option(None, "--config", help=f"reachlab.toml: its {tables} settings (options override).")
     return inspect.Parameter("config_file", inspect.Parameter.KEYWORD_ONLY, default=opt, annotation=Path)
 
 

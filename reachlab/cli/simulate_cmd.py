@@ -96,7 +96,7 @@ def command(
                 raise typer.BadParameter(f"--target: expected one of {TARGETS} or all, got {t!r}")
         costs = expand(cost, PAPER_COSTS, "cost")
         q0 = initial_postures(config.simulate.initial_posture, targets)
-        console.print(escape(start_posture_line(config.simulate.initial_posture)))
+        err_console.print(escape(start_posture_line(config.simulate.initial_posture)))
         specs = with_starts([RunSpec(subj.mass_kg, subj.height_m, subj.sex, t, c, config.simulate, q0[t])
                              for t in targets for c in costs])
         with interruptible(f"simulate into {out}", "run it again to resume (finished runs are kept)"), \

@@ -21,7 +21,7 @@ def command(
                                    "subject starts from their own mean measured onset posture."),
     jobs: int = jobs_option(None, "Local worker processes (default: all cores)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
-                                  "(needs reachlab\\[cluster])."),
+                                  "(needs reachlab[cluster])."),
     out: Path = typer.Option(..., "--out", help="Output directory (sweep.parquet, runs/)."),
     config: Config = settings_options("simulate", "sweep"),
 ):

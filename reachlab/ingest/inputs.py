@@ -27,7 +27,7 @@ from reachlab.errors import FileFormatError, ParameterError
 from reachlab.ingest.sources import peek_subject as preamble_subject
 from reachlab.ingest.sources import sha256_file, static_regex
 from reachlab.io import FileFormatWarning, read_sensor_trial
-from reachlab.io.described import read_described_trial
+from reachlab.io.described import check_description, read_described_trial
 from reachlab.io.joint_angle_trial import (
     MAPPINGS,
     DofMapping,
@@ -124,6 +124,8 @@ def resolve_inputs(raw_dir, cfg: IngestSettings, /) -> Inputs:
             files[cfg.marker_set] = sha256_file(raw / cfg.marker_set) if (raw / cfg.marker_set).is_file() else ""
         marker_set = load_marker_set(cfg.marker_set if packaged else raw / cfg.marker_set)
         fmt = fmt or TrialFormat()
+    if cfg.kind == "sensors" and isinstance(fmt, TrialFormat):
+        check_description(fmt)   # once, before any trial: a configuration error (exit 2), not one per trial
     plates = None if cfg.plate_format is None else plate_format(cfg.plate_format, where=cfg.where("plate_format"))
     return Inputs(cfg.kind, fmt, mapping, files, marker_set, plates)
 

@@ -107,11 +107,25 @@ def _expand_packed(path, names, cells, lines, idx, delim):
     return expanded, lines[:idx + 1] + [s.replace(",", sep) for s in lines[idx + 1:]]
 
 
-def _sensor_indices(path, fmt: TrialFormat, index: dict, header_row: int) -> dict[str, tuple[list, list]]:
-    """``{sensor: (orientation column indices, position column indices)}``; packed names resolved."""
+def check_description(fmt: TrialFormat, /) -> TrialFormat:
+    """The checks of a sensor-trial description that need no file: one or more sensors, a rotation as
+    ``transmitter_to_world`` — run once before any trial is read (a configuration error, not one per trial).
+
+    Raises
+    ------
+    ParameterError
+        Naming the description and the key.
+    """
     if not fmt.sensors:
         raise ParameterError(f"format {fmt.name or 'description'}: sensors: expected one or more sensors (the "
                              f"paper's {', '.join(REQUIRED_SENSORS)}, optional {', '.join(OPTIONAL_SENSORS)}), got none")
+    _transmitter(fmt)
+    return fmt
+
+
+def _sensor_indices(path, fmt: TrialFormat, index: dict, header_row: int) -> dict[str, tuple[list, list]]:
+    """``{sensor: (orientation column indices, position column indices)}``; packed names resolved."""
+    check_description(fmt)
     out = {}
     for spec in fmt.sensors:
         names = list(spec.orientation)

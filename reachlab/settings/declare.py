@@ -122,10 +122,20 @@ class Setting:
             raise Invalid(self.expected())
         v = _typed(self.kind, v, self.expected())
         if self.choices and v not in self.choices:
-            raise Invalid(self.expected())
+            v = _choice(v, self.choices)
+            if v is None:
+                raise Invalid(self.expected())
         if self.kind in (int, float) and not _inside(self, v):
             raise Invalid(self.expected())
         return self.check(v) if self.check is not None else v
+
+
+def _choice(v, choices):
+    """The choice ``v`` names, whatever its letter case (``"MOT"`` → ``"mot"``); ``None``: none."""
+    if not isinstance(v, str):
+        return None
+    found = [c for c in choices if isinstance(c, str) and c.casefold() == v.casefold()]
+    return found[0] if len(found) == 1 else None
 
 
 def _typed(kind: type, v, expected: str):

@@ -177,7 +177,8 @@ def write_tables(trajectory: pd.DataFrame, out_dir, item: str, /, *, fmt: str = 
 
 
 def check_format(fmt: str, /) -> str:
-    """``fmt`` if it is one of :data:`FORMATS`, else :class:`ParameterError`."""
+    """The one of :data:`FORMATS` that ``fmt`` names, whatever its letter case; else :class:`ParameterError`."""
+    fmt = str(fmt).lower() if str(fmt).lower() in FORMATS else fmt
     if fmt not in FORMATS:
         raise ParameterError(f"format: expected one of {', '.join(FORMATS)}, got {fmt!r}")
     return fmt

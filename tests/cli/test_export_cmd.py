@@ -86,3 +86,17 @@ def test_bad_input_is_one_line_and_exit_code_2(processed, tmp_path, argv, messag
 def test_out_is_required(processed):
     r = runner.invoke(app, ["export", str(processed)])
     assert r.exit_code == 2 and "--out" in r.output
+
+
+@pytest.mark.parametrize("fmt, ext", [("MOT", ".mot"), ("Csv", ".csv")])
+def test_the_format_is_named_in_any_letter_case(sims, tmp_path, fmt, ext):
+    r = runner.invoke(app, ["export", str(sims), "--format", fmt, "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    assert any(p.suffix == ext for p in tmp_path.iterdir())
+
+
+def test_choices_of_the_settings_and_targets_in_any_letter_case(tmp_path):
+    r = runner.invoke(app, ["simulate", "--target", "LOW", "--cost", "ERROR", "--formulation", "Paper", "--out",
+                            str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    assert "low,error,paper," in r.stdout

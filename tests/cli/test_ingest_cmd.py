@@ -202,3 +202,44 @@ def test_repaired_gaps_and_spikes_are_printed_on_one_line(raw, tmp_path):
     assert len(out) == 1 and out[0].startswith(f"WARNING {victim.name}: column 'r_shank_azimuth': interpolated 1 ")
     assert "one-sample spike" in out[0] and str(raw) not in out[0]      # the trial named once, at the start
     assert "1 with warnings (1 warning(s))" in " ".join(r.output.split())
+
+
+# --- a configuration error of [ingest.format] is one error before any trial runs (issue 24 item 6)
+OPENSENSE_TOML = """[ingest]
+pattern = "*_orientations.sto"
+static_file = "{{subject}}_static.sto"
+window = 5
+min_samples = 6
+[ingest.format]
+name = "OpenSense quaternions"
+header_line = 0
+header_after = "endheader"
+delimiter = "tab"
+orientation = "quaternion"
+transmitter_to_world = {t2w}
+file_name = "{{subject}}_{{target}}_{{trial}}_orientations.sto"
+[ingest.format.sensors]
+{sensors}"""
+SENSORS = 'pelvis = { orientation = ["pelvis_imu"] }\nr_thigh = { orientation = ["femur_r_imu"] }\n'
+
+
+@pytest.mark.parametrize("t2w, sensors, word", [
+    ("[1, 0, 0, 0, 0, -1, 0, 1, 2]", SENSORS, "transmitter_to_world: expected a rotation matrix"),
+    ("[1, 0, 0, 0, 0, -1, 0, 1, 0]", "", "sensors: expected one or more sensors"),
+])
+def test_a_bad_format_description_is_one_configuration_error(tmp_path, t2w, sensors, word):
+    from pathlib import Path
+
+    data = Path(__file__).parents[1] / "data" / "orientation_quats.sto"
+    raw = tmp_path / "imu"
+    raw.mkdir()
+    for stem in ("subject01_middle_1_orientations", "subject01_high_1_orientations", "subject01_static"):
+        (raw / f"{stem}.sto").write_bytes(data.read_bytes())
+    (raw / "subjects.csv").write_text("subject,sex,age_yr,mass_kg,height_m\nsubject01,male,30,72.0,1.80\n")
+    (tmp_path / "reachlab.toml").write_text(OPENSENSE_TOML.format(t2w=t2w, sensors=sensors))
+    r = runner.invoke(app, ["ingest", str(raw), "--out", str(tmp_path / "out"), "--config",
+                            str(tmp_path / "reachlab.toml")])
+    assert r.exit_code == 2, r.output
+    errors = [ln for ln in r.output.splitlines() if ln.startswith("error:")]
+    assert len(errors) == 1 and word in errors[0] and "FAILED" not in r.output, r.output
+    assert not (tmp_path / "out" / "trials.parquet").exists()

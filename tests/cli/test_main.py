@@ -38,7 +38,7 @@ def test_boolean_flags_have_a_negative_form_and_no_placeholder(command, name):
 
 @pytest.mark.parametrize("command", PARALLEL)
 def test_every_parallel_command_takes_j(command):
-    assert re.search(r"--jobs\s+-j", _help(command))
+    assert re.search(r"-j, --jobs\b", _help(command))
 
 
 def test_cost_is_repeatable_and_comma_separated(tmp_path):
@@ -69,3 +69,21 @@ def test_a_terminal_gets_the_box_drawn_table(monkeypatch):
     monkeypatch.setattr(common, "console", Console(file=buf2, force_terminal=False, width=160))
     common.emit_table("t", ["a", "b"], [["1", "x,y"]])
     assert buf2.getvalue() == '# t\na,b\n1,"x,y"\n'
+
+
+@pytest.mark.parametrize("command", sorted(__import__("reachlab.cli.main", fromlist=["COMMANDS"]).COMMANDS))
+def test_help_fits_80_columns_without_losing_a_word(command):
+    """Wrapped, never cut with '…', no '<bool>' placeholder, no markup escapes: every option's whole help is there."""
+    import typer
+
+    r = runner.invoke(app, [command, "--help"], env={"COLUMNS": "80"})
+    assert r.exit_code == 0, r.output
+    lines = r.output.splitlines()
+    assert max(len(ln) for ln in lines) <= 80, max(lines, key=len)
+    assert "<bool>" not in r.output and "\\[" not in r.output
+    flat = "".join(r.output.split())
+    params = typer.main.get_command(app).commands[command].params
+    for p in params:
+        if getattr(p, "help", None):
+            assert "".join(p.help.split()) in flat, (p.name, p.help)
+        assert all(o in flat for o in (*p.opts, *p.secondary_opts) if o.startswith("--")), p.opts

@@ -173,7 +173,7 @@ def test_expand_hands_the_command_one_config(tmp_path):
     def command(n: int = typer.Option(1, "--n"), config: Config = settings_options("sweep", also=("simulate",))):
         seen.update(n=n, config=config)
 
-    one = typer.Typer()
+    one = typer.Typer(rich_markup_mode=None)   # as reachlab's app: plain help text, no markup
     one.command()(expand(command))
     p = tmp_path / "r.toml"
     p.write_text('[simulate]\nseed = 5\n[sweep]\ntrajectories = false\n')
@@ -181,5 +181,6 @@ def test_expand_hands_the_command_one_config(tmp_path):
     assert r.exit_code == 0, r.output
     assert seen["n"] == 2 and seen["config"].sweep.trajectories is True and seen["config"].simulate.seed == 5
     help_text = runner.invoke(one, ["--help"], env={"COLUMNS": "200"}).output
-    assert "[sweep] and [simulate] settings" in help_text and "--lambda0-grid" in help_text
+    flat = " ".join(help_text.split())
+    assert "[sweep] and [simulate] settings" in flat and "--lambda0-grid" in flat
     assert expand(len) is len

@@ -125,3 +125,9 @@ def test_a_setting_that_needs_another_keeps_its_default_without_it():
     with pytest.raises(SettingError, match=r"^n\.level: expected the default \(0\.0\) unless source is set, "
                                            r"got 2\.0$"):
         Needs(level=2.0)
+
+
+def test_a_choice_is_named_in_any_letter_case():
+    assert Demo(name="B").name == "b" and Demo(name="a").name == "a"
+    with pytest.raises(SettingError, match="expected one of a, b, got 'AB'"):
+        Demo(name="AB")
