@@ -151,7 +151,7 @@ def read_trial(path, inputs: Inputs, cfg: IngestSettings, /):
     if inputs.kind == "markers":
         fmt = inputs.fmt
         return read_marker_trial(path, file_name=fmt.file_name, subject=fmt.subject or None, target=fmt.target or None,
-                                 trial=fmt.trial, min_samples=cfg.min_samples)
+                                 trial=fmt.trial, min_samples=cfg.min_samples, allow_truncated=cfg.allow_truncated_c3d)
     if path.suffix.lower() in FOREIGN:
         raise FileFormatError(f"cannot ingest a {FOREIGN[path.suffix.lower()]}", path=path)
     kw = dict(min_samples=cfg.min_samples, max_gap_samples=cfg.max_gap_samples)
@@ -167,7 +167,8 @@ def read_trial(path, inputs: Inputs, cfg: IngestSettings, /):
 def read_static(path, subject: str, inputs: Inputs, cfg: IngestSettings, /):
     """A subject's static (calibration) trial: any length >= 2 samples; its name need not carry target or trial."""
     if inputs.kind == "markers":
-        return read_marker_trial(path, subject=subject, target="static", trial=0, min_samples=2)
+        return read_marker_trial(path, subject=subject, target="static", trial=0, min_samples=2,
+                                 allow_truncated=cfg.allow_truncated_c3d)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FileFormatWarning)
         if inputs.fmt is None:

@@ -106,8 +106,11 @@ def read_trial_plates(trial_path, /, *, pattern: str, reader: Callable) -> list[
     return plates
 
 
-def read_plate_file(path, /) -> tuple[ForcePlate, ...]:
+def read_plate_file(path, /, *, allow_truncated: bool = False) -> tuple[ForcePlate, ...]:
     """The force plates of one file: a C3D's force platforms (lab axes) or a GRF ``.mot`` (OpenSim axes → z up).
+
+    ``allow_truncated``: a C3D shorter than its header says is read as far as it goes, with a warning
+    (:func:`reachlab.io.read_c3d`).
 
     Raises
     ------
@@ -116,7 +119,7 @@ def read_plate_file(path, /) -> tuple[ForcePlate, ...]:
     """
     path = Path(path)
     if path.suffix.lower() == ".c3d":
-        plates = read_c3d(path).force_plates
+        plates = read_c3d(path, allow_truncated=allow_truncated).force_plates
         if not plates:
             raise FileFormatError("expected force platforms (FORCE_PLATFORM group), got none", path=path)
         return tuple(plates)

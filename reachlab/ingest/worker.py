@@ -148,7 +148,7 @@ class Worker:
         if self.inputs.plate_format is not None and path.suffix.lower() not in (".c3d", ".mot", ".sto"):
             plates, found = recorded(read_plate_table, path, self.inputs.plate_format)
         else:
-            plates, found = recorded(read_plate_file, path)
+            plates, found = recorded(lambda p: read_plate_file(p, allow_truncated=self.cfg.allow_truncated_c3d), path)
         row["warnings"] = join_warnings(row["warnings"], *found)
         return plates
 

@@ -8,6 +8,7 @@ computed by ezc3d's force-platform filter and converted to SI.  Axes are the fil
 from __future__ import annotations
 
 import re
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -16,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import FileFormatError, ParameterError
+from reachlab.io._text import FileFormatWarning
 from reachlab.io.force_plates import MIN_LOAD_N, ForcePlate, cop_where_loaded, plates_to_frame
 from reachlab.io.trc import markers_to_frame
 from reachlab.units import length_factor
@@ -88,7 +90,8 @@ class C3DFile:
         return table
 
 
-def read_c3d(path, /, *, force_plates: bool = True, min_load_N: float = MIN_LOAD_N) -> C3DFile:
+def read_c3d(path, /, *, force_plates: bool = True, min_load_N: float = MIN_LOAD_N,
+             allow_truncated: bool = False) -> C3DFile:
     """Read a C3D file: markers (m), analog channels and force platforms.
 
     Parameters
@@ -98,6 +101,10 @@ def read_c3d(path, /, *, force_plates: bool = True, min_load_N: float = MIN_LOAD
         Compute the force platforms (ezc3d's filter); ``False`` reads markers and analogs only.
     min_load_N : float, keyword-only
         Vertical force below which a plate's centre of pressure is NaN.
+    allow_truncated : bool, keyword-only
+        A file whose header declares more frames than it holds (an Optotrak-like export, a copy cut
+        short) is read as far as it goes, with a :class:`~reachlab.io.FileFormatWarning` stating both
+        frame counts; ``False`` (default) refuses it.
 
     Returns
     -------
@@ -107,7 +114,7 @@ def read_c3d(path, /, *, force_plates: bool = True, min_load_N: float = MIN_LOAD
     ------
     FileFormatError
         Missing file, bytes ezc3d cannot parse (not a C3D, corrupt parameters), fewer frames than the
-        header declares (truncated), unknown ``POINT:UNITS``, force-platform units other than N and
+        header declares (truncated; unless ``allow_truncated``), unknown ``POINT:UNITS``, force-platform units other than N and
         N·(length of ``POINT:UNITS``), or platforms ezc3d cannot compute (then ``force_plates=False``
         still reads the rest); every message names the file.
 
@@ -121,7 +128,7 @@ def read_c3d(path, /, *, force_plates: bool = True, min_load_N: float = MIN_LOAD
     path = Path(path)
     c = _open(path, force_plates)
     params, data = c["parameters"], c["data"]
-    _check_frames(path, data)
+    _check_frames(path, data, allow_truncated=allow_truncated)
     factor = _point_length_factor(path, params["POINT"])
     labels, rate, first, markers = _markers(path, params["POINT"], c["header"], data, factor)
     marker_time = (first + np.arange(markers.shape[0])) / rate
@@ -196,7 +203,7 @@ def _one_line(exc: BaseException) -> str:
     return text or type(exc).__name__
 
 
-def _check_frames(path: Path, data) -> None:
+def _check_frames(path: Path, data, *, allow_truncated: bool = False) -> None:
     """Fewer marker frames than the file's header declares → the file is truncated.
 
     ezc3d shortens its own header (and ``POINT:FRAMES``) to the frames it could read, so the declared
@@ -211,8 +218,11 @@ def _check_frames(path: Path, data) -> None:
     first, last = int.from_bytes(head[6:8], order), int.from_bytes(head[8:10], order)
     declared, n = last - first + 1, data["points"].shape[2]
     if 0 < declared and last < 0xFFFF and n < declared:  # 0xFFFF: count kept elsewhere (long recordings)
-        raise FileFormatError(f"truncated file: expected {declared} marker frames (header frames {first}-{last}), "
-                              f"got {n}", path=path)
+        if not allow_truncated:
+            raise FileFormatError(f"truncated file: expected {declared} marker frames (header frames "
+                                  f"{first}-{last}), got {n}; allow_truncated reads the {n} present", path=path)
+        warnings.warn(f"{path}: truncated file: its header declares {declared} marker frames (frames {first}-{last}), "
+                      f"{n} present; read the {n} (allow_truncated)", FileFormatWarning, stacklevel=3)
 
 
 def _strings(group, name: str) -> tuple[str, ...]:

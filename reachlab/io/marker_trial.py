@@ -103,7 +103,7 @@ def marker_identity(path, /, *, file_name: str = "{subject}_{target}_{trial}.*",
 
 def read_marker_trial(path, /, *, file_name: str = "{subject}_{target}_{trial}.*", subject: str | None = None,
                       target: str | None = None, trial: int | None = None, min_samples: int = 2,
-                      allow_plates: bool = True) -> MarkerTrial:
+                      allow_plates: bool = True, allow_truncated: bool = False) -> MarkerTrial:
     """Read a C3D or TRC marker trial (module docstring).
 
     Raises
@@ -126,7 +126,7 @@ def read_marker_trial(path, /, *, file_name: str = "{subject}_{target}_{trial}.*
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", FileFormatWarning)
         if suffix == ".c3d":
-            c = read_c3d(path, force_plates=allow_plates)
+            c = read_c3d(path, force_plates=allow_plates, allow_truncated=allow_truncated)
             time, rate, labels, markers, plates = (c.marker_time_s, c.marker_rate_hz, c.marker_labels, c.markers,
                                                    c.force_plates)
             file_meta = c.meta

@@ -136,6 +136,9 @@ class IngestSettings(Settings, section="ingest"):
     range_check: str = setting("warn", "joint_angles: mapped angles outside Table 1 by more than range_margin_rad: "
                                        "'warn', 'error' or 'off'", choices=RANGE_CHECKS)
     range_margin_rad: float = setting(0.1, "joint_angles: tolerance beyond the Table 1 ranges", unit="rad", ge=0.0)
+    allow_truncated_c3d: bool = setting(False, "C3D files (marker, static and plate files) whose header declares "
+                                               "more frames than they hold (e.g. Optotrak exports): read the frames "
+                                               "present, with a warning stating both counts; off = refused")
     strict: bool = setting(False, "make every warning a trial gets (feet that move, moments beyond physiological "
                                   "bounds, plates that disagree or cannot be used, angles in the wrong unit, repaired "
                                   "gaps, ...) an error that fails the trial (docs/formats.md, plausibility checks)",

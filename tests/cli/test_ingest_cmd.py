@@ -243,3 +243,21 @@ def test_a_bad_format_description_is_one_configuration_error(tmp_path, t2w, sens
     errors = [ln for ln in r.output.splitlines() if ln.startswith("error:")]
     assert len(errors) == 1 and word in errors[0] and "FAILED" not in r.output, r.output
     assert not (tmp_path / "out" / "trials.parquet").exists()
+
+
+def test_allow_truncated_c3d_reads_a_plate_file_shorter_than_its_header(raw, tmp_path):
+    """[ingest] allow_truncated_c3d (issue 24 item 7): the plate C3D whose header declares 1249 frames but holds 40
+    is read, and the trial's warning states both counts; without it the plates are refused, naming the setting."""
+    victim = sorted(raw.glob("*.txt"))[0]
+    (raw / f"{victim.stem}.c3d").write_bytes((DATA / "walking2_truncated_40_frames.c3d").read_bytes())
+    on = _config(tmp_path, '[ingest]\nforce_plates = "{stem}.c3d"\nallow_truncated_c3d = true\n')
+    r = runner.invoke(app, ["ingest", str(raw), "--out", str(tmp_path / "on"), "--config", on])
+    assert r.exit_code == 0, r.output
+    mine = [ln.strip() for ln in r.output.splitlines() if ln.strip().startswith(f"WARNING {victim.name}:")]
+    assert any("truncated file: its header declares 1249 marker frames (frames 1-1249), 40 present; read the 40"
+               in ln for ln in mine), r.output
+    off = _config(tmp_path, '[ingest]\nforce_plates = "{stem}.c3d"\n')
+    r = runner.invoke(app, ["ingest", str(raw), "--out", str(tmp_path / "off"), "--config", off])
+    mine = [ln.strip() for ln in r.output.splitlines() if ln.strip().startswith(f"WARNING {victim.name}:")]
+    assert r.exit_code == 0 and len(mine) == 1 and "force plates not used" in mine[0], r.output
+    assert "expected 1249 marker frames (header frames 1-1249), got 40; allow_truncated" in mine[0]

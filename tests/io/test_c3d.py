@@ -11,7 +11,7 @@ import ezc3d
 import numpy as np
 import pytest
 
-from reachlab.io import read_c3d
+from reachlab.io import FileFormatWarning, read_c3d
 from tests.io.helpers import raises_at
 
 SHARED = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "opensim-core"
@@ -228,3 +228,38 @@ def test_walking2_cop_lies_on_its_plate_and_the_free_moment_is_vertical(walking)
         assert on_plate.mean() > 0.95 and np.all((cop >= lo - 0.05) & (cop <= hi + 0.05)), p.name
         assert np.abs(p.free_moment_Nm[:, :2]).max() < 1e-9
         assert 0.5 < np.abs(p.free_moment_Nm[loaded, 2]).max() < 50.0  # N·m, not N·mm
+
+
+# ------------------------------------------------------------- a header that overstates its frames (issue 24 item 7)
+TRUNCATED = Path(__file__).resolve().parents[1] / "data" / "walking2_truncated_40_frames.c3d"
+
+
+def test_a_truncated_file_is_read_as_far_as_it_goes_with_allow_truncated():
+    """The real walking2.c3d cut after 40 of its 1249 frames (tests/data/README.md): refused by default; with
+    allow_truncated the 40 frames and their 320 analog samples, and a warning stating both counts."""
+    with raises_at(TRUNCATED, match="truncated file: expected 1249 marker frames .*got 40; allow_truncated"):
+        read_c3d(TRUNCATED)
+    with pytest.warns(FileFormatWarning) as caught:
+        c = read_c3d(TRUNCATED, allow_truncated=True)
+    assert len(caught) == 1 and "declares 1249 marker frames (frames 1-1249), 40 present" in str(caught[0].message)
+    assert str(TRUNCATED) in str(caught[0].message)
+    assert c.markers.shape == (40, 44, 3) and c.analogs.shape == (320, 12) and c.marker_rate_hz == 250.0
+    np.testing.assert_allclose(c.marker_time_s, np.arange(40) / 250.0, rtol=0, atol=1e-15)
+    raw = ezc3d.c3d(str(TRUNCATED))["data"]["points"][:3].transpose(2, 1, 0)
+    np.testing.assert_allclose(c.markers, raw / 1000.0, rtol=1e-15, atol=0)
+    assert len(c.force_plates) == 2 and c.force_plates[0].time_s.size == 320
+    if WALKING.is_file():   # the same numbers as the whole file's first 40 frames
+        whole = read_c3d(WALKING)
+        np.testing.assert_array_equal(c.markers, whole.markers[:40])
+        for k in (0, 1):   # the reaction sign is judged on the frames present (40 frames: plate 2 barely loaded)
+            np.testing.assert_array_equal(c.reaction_sign[k] * c.force_plates[k].grf_N,
+                                          whole.reaction_sign[k] * whole.force_plates[k].grf_N[:320])
+
+
+def test_a_complete_file_gives_no_warning_with_allow_truncated(tmp_path):
+    import warnings
+
+    f = write_c3d(tmp_path / "whole.c3d")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert read_c3d(f, allow_truncated=True).markers.shape[0] == read_c3d(f).markers.shape[0] == 6
