@@ -13,7 +13,10 @@ def command(
     folder: Path = typer.Argument(..., help="A processed folder (reachlab ingest: every ok trial) or a simulations "
                                   "folder (reachlab simulate: every succeeded run)."),
     fmt: str = typer.Option("mot", "--format", help="mot (angles .mot in degrees, moments/COM/hand .sto), sto "
-                            "(all .sto) or csv (plain CSV in SI, units in the column names)."),
+                            "(all .sto), csv (plain CSV in SI, units in the column names) or trc (angles .mot, "
+                            "moments .sto, COM and hand as the points of a .trc in mm)."),
+    frame: str = typer.Option("reachlab", "--frame", help="Frame of the COM and hand: reachlab (x anterior, y left, "
+                              "z up) or opensim (x anterior, y up, z right); stated in every file and in index.csv."),
     out: Path = typer.Option(..., "--out", help="Output directory (created; files of the same names are replaced)."),
 ):
     """Export joint angles (.mot, degrees), net joint moments, COM and hand trajectories (.sto) or CSV for OpenSim."""
@@ -23,7 +26,7 @@ def command(
     check_writable(out)
 
     with user_errors():
-        res = export(folder, out_dir=out, fmt=fmt)
+        res = export(folder, out_dir=out, fmt=fmt, frame=frame)
     for item, reason in res.skipped:
         err_console.print(f"warning: skipped {escape(item)}: {escape(reason)}")
     rows = [[item, ", ".join(p.name for p in paths)] for item, paths in res.written]
@@ -32,3 +35,4 @@ def command(
     emit_table(f"reachlab export — {n} of {folder} → {out}", [what, "files"], rows)
     console.print(f"wrote {len(res.files)} files (format {res.format}) for {n} ({res.kind} folder) "
                   f"to {escape(str(out))}" + (f"; {len(res.skipped)} skipped" if res.skipped else ""))
+    console.print(f"index: {escape(str(out / 'index.csv'))} (file → trial or run); frame {frame.lower()}")

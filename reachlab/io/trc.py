@@ -260,7 +260,7 @@ def _notes(path: Path, header: dict[str, str], n_rows: int, n_markers: int, rate
     return notes
 
 
-def write_trc(trc: TRCFile, path, /, *, units: str = "mm") -> Path:
+def write_trc(trc: TRCFile, path, /, *, units: str = "mm", comment: str = "") -> Path:
     """Write ``trc`` as a tab-separated TRC file (atomically), readable by :func:`read_trc`.
 
     Parameters
@@ -270,6 +270,8 @@ def write_trc(trc: TRCFile, path, /, *, units: str = "mm") -> Path:
     path : str or Path
     units : {"mm", "cm", "m"}, keyword-only
         Length unit of the file.
+    comment : str, keyword-only
+        Free text (one line, no tab) after the file name on the ``PathFileType`` line (e.g. the frame).
 
     Returns
     -------
@@ -281,7 +283,9 @@ def write_trc(trc: TRCFile, path, /, *, units: str = "mm") -> Path:
     """
     factor = length_factor(units)
     n, labels = trc.time_s.size, trc.marker_labels
-    head = [f"PathFileType\t4\t(X/Y/Z)\t{Path(path).name}", "\t".join(HEADER_KEYS),
+    if "\t" in comment or "\n" in comment:
+        raise ParameterError(f"comment: expected one line without tabs, got {comment!r}")
+    head = [f"PathFileType\t4\t(X/Y/Z)\t{Path(path).name}" + (f"\t{comment}" if comment else ""), "\t".join(HEADER_KEYS),
             "\t".join(map(str, (repr(float(trc.rate_hz)), repr(float(trc.rate_hz)), n, len(labels), units,
                                 repr(float(trc.rate_hz)), int(trc.frame[0]) if n else 1, n))),
             "Frame#\tTime\t" + "\t".join(f"{lab}\t\t" for lab in labels).rstrip("\t"),

@@ -48,7 +48,7 @@ def test_export_a_processed_folder(processed, tmp_path):
     names = ["S01_middle_1_angles.mot", "S01_middle_1_moments.sto", "S01_middle_1_com.sto", "S01_middle_1_hand.sto"]
     assert _table(r.output) == [["trial", "files"], ["S01_middle_1", ", ".join(names)]]
     assert f"wrote 4 files (format mot) for 1 trial (processed folder) to {out}" in " ".join(r.output.split())
-    assert sorted(p.name for p in out.iterdir()) == sorted(names)
+    assert sorted(p.name for p in out.iterdir()) == sorted([*names, "index.csv"])
     m = read_mot(out / names[0])
     traj = load_trajectory(processed, "S01_middle_1")
     np.testing.assert_allclose(m.columns[list(DOF_NAMES)], traj[[f"q_{n}" for n in DOF_NAMES]],
@@ -71,7 +71,7 @@ def test_export_a_simulations_folder_as_csv(sims, tmp_path):
     (["export", "{tmp}/missing", "--out", "{tmp}/o"], "error: folder: expected a processed folder or a simulations "
                                                      "folder, got {tmp}/missing, which does not exist"),
     (["export", "{processed}", "--format", "xls", "--out", "{tmp}/o"],
-     "error: format: expected one of mot, sto, csv, got 'xls'"),
+     "error: format: expected one of mot, sto, csv, trc, got 'xls'"),
     (["export", "{tmp}", "--out", "{tmp}/o"], "error: folder: expected a processed folder (with trials.parquet"),
 ])
 def test_bad_input_is_one_line_and_exit_code_2(processed, tmp_path, argv, message):

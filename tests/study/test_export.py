@@ -81,7 +81,7 @@ def test_a_processed_folder_every_ok_trial_in_opensim_files(processed, tmp_path,
     trials = load_trials(processed)
     assert res.kind == PROCESSED and res.format == fmt and res.skipped == ()
     assert res.items == tuple(trials.loc[trials["ok"], "trial_id"]) == ("S01_high_1", "S01_low_1")
-    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted(p.name for p in res.files)
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == sorted([*(p.name for p in res.files), "index.csv"])
     for item, paths in res.written:
         files = _by_table(paths, item)
         assert set(files) == {f"angles.{angles_ext}", "moments.sto", "com.sto", "hand.sto"}
@@ -96,14 +96,14 @@ def test_csv_holds_the_same_tables_exactly_in_si(processed, tmp_path):
     item, paths = res.written[0]
     files = _by_table(paths, item)
     traj = load_trajectory(processed, item)
-    angles = pd.read_csv(files["angles.csv"])
+    angles = pd.read_csv(files["angles.csv"], comment="#")
     assert list(angles.columns) == ["time_s", *(f"{n}_rad" for n in DOF_NAMES)]
     np.testing.assert_array_equal(angles.to_numpy(), traj[["time_s", *(f"q_{n}" for n in DOF_NAMES)]].to_numpy())
-    moments = pd.read_csv(files["moments.csv"])
+    moments = pd.read_csv(files["moments.csv"], comment="#")
     np.testing.assert_array_equal(moments[[f"{n}_moment_N_m" for n in DOF_NAMES]].to_numpy(),
                                   traj[[f"tau_{n}" for n in DOF_NAMES]].to_numpy())
-    assert list(pd.read_csv(files["com.csv"]).columns) == ["time_s", "com_x_m", "com_y_m", "com_z_m"]
-    hand = pd.read_csv(files["hand.csv"])
+    assert list(pd.read_csv(files["com.csv"], comment="#").columns) == ["time_s", "com_x_m", "com_y_m", "com_z_m"]
+    hand = pd.read_csv(files["hand.csv"], comment="#")
     np.testing.assert_array_equal(hand.drop(columns="time_s").to_numpy(),
                                   traj[list(hand.columns[1:])].to_numpy())
     np.testing.assert_array_equal(exported_angles(files["angles.csv"])[1],
@@ -147,7 +147,7 @@ def test_which_folder_it_is(processed, sims, tmp_path):
     with pytest.raises(ParameterError, match=rf"processed folder \(with {TRIALS_FILE}.*simulations folder \(with "
                                              rf"{RUNS_DIR}/.*which has neither"):
         export(tmp_path, out_dir=tmp_path / "o")
-    with pytest.raises(ParameterError, match="format: expected one of mot, sto, csv, got 'xls'"):
+    with pytest.raises(ParameterError, match="format: expected one of mot, sto, csv, trc, got 'xls'"):
         export(processed, out_dir=tmp_path / "o", fmt="xls")
     assert not (tmp_path / "o").exists()
 
@@ -171,4 +171,74 @@ def test_a_table_without_the_schema_columns_is_named():
     with pytest.raises(FileFormatError, match="trajectory table: expected the columns .* without q_ankle_flex"):
         tables(pd.DataFrame({"time_s": [0.0, 1.0]}))
     with pytest.raises(ParameterError, match="format"):
-        write_tables(pd.DataFrame({"time_s": [0.0]}), ".", "x", fmt="trc")
+        write_tables(pd.DataFrame({"time_s": [0.0]}), ".", "x", fmt="xls")
+
+
+# --- index.csv, the frame in every file, the OpenSim frame, TRC (issue 24 item 8)
+def test_index_names_every_file_with_its_run_or_trial(processed, sims, tmp_path):
+    res = export(sims, out_dir=tmp_path / "s")
+    index = pd.read_csv(tmp_path / "s" / "index.csv", keep_default_na=False)
+    assert list(index.columns) == ["file", "table", "item", "kind", "subject", "target", "trial", "cost",
+                                   "formulation", "start", "frame"]
+    assert sorted(index["file"]) == sorted(p.name for p in res.files)
+    for stem, paths in res.written:
+        rec = json.loads((sims / RUNS_DIR / f"{stem}.json").read_text())
+        rows = index[index["item"] == stem]
+        assert set(rows["file"]) == {p.name for p in paths} and set(rows["kind"]) == {"run"}
+        assert set(rows["cost"]) == {rec["cost"]} and set(rows["target"]) == {"high"}
+        assert set(rows["formulation"]) == {rec["formulation"]} and set(rows["start"].astype(int)) == {0}
+    assert set(index["cost"]) == {"error", "jerk"} and set(index["frame"]) == {"reachlab"}
+    assert set(index.loc[index["cost"] == "error", "formulation"]) == {"paper"}
+    export(processed, out_dir=tmp_path / "p", fmt="csv")
+    trials = load_trials(processed)
+    index = pd.read_csv(tmp_path / "p" / "index.csv", keep_default_na=False)
+    assert len(index) == 4 * len(trials) and set(index["kind"]) == {"trial"}
+    for r in trials.itertuples(index=False):
+        rows = index[index["item"] == r.trial_id]
+        assert set(rows["subject"]) == {r.subject} and set(rows["target"]) == {r.target}
+        assert set(rows["trial"].astype(int)) == {int(r.trial)} and set(rows["table"]) == set(
+            ["angles", "moments", "com", "hand"])
+
+
+def test_the_opensim_frame_is_y_up_and_every_file_says_its_frame(processed, tmp_path):
+    tid = str(load_trials(processed)["trial_id"].iloc[0])
+    traj = load_trajectory(processed, tid)
+    ours = export(processed, out_dir=tmp_path / "r", fmt="sto")
+    theirs = export(processed, out_dir=tmp_path / "o", fmt="STO", frame="OpenSim")
+    for res, words in ((ours, "Frame: reachlab world, x anterior, y left, z up"),
+                       (theirs, "Frame: OpenSim ground, x anterior, y up, z right")):
+        for p in res.files:
+            head = p.read_text().split("endheader")[0]
+            assert words in head, p
+    com = _read(tmp_path / "o" / f"{tid}_com.sto").columns
+    hand = _read(tmp_path / "o" / f"{tid}_hand.sto").columns
+    for a, b, sign in (("x", "x", 1), ("y", "z", 1), ("z", "y", -1)):   # OpenSim (x, y, z) = reachlab (x, z, -y)
+        np.testing.assert_allclose(com[f"com_p{a}"], sign * traj[f"com_{b}_m"], rtol=0, atol=PRINTED)
+        np.testing.assert_allclose(hand[f"hand_p{a}"], sign * traj[f"hand_{b}_m"], rtol=0, atol=PRINTED)
+        np.testing.assert_allclose(hand[f"hand_v{a}"], sign * traj[f"hand_v{b}_m_s"], rtol=0, atol=PRINTED)
+    assert (tmp_path / "o" / f"{tid}_angles.sto").read_text().split("endheader")[1] == \
+        (tmp_path / "r" / f"{tid}_angles.sto").read_text().split("endheader")[1]   # angles: no frame
+    export(processed, out_dir=tmp_path / "c", fmt="csv", frame="opensim")
+    assert (tmp_path / "c" / f"{tid}_com.csv").read_text().startswith("# Frame: OpenSim ground, x anterior, y up")
+
+
+def test_trc_holds_the_com_and_hand_as_points(processed, tmp_path):
+    from reachlab.io import read_trc
+
+    tid = str(load_trials(processed)["trial_id"].iloc[0])
+    traj = load_trajectory(processed, tid)
+    res = export(processed, out_dir=tmp_path, fmt="trc", frame="opensim")
+    assert {p.name for p in res.files if p.name.startswith(tid)} == {f"{tid}_angles.mot", f"{tid}_moments.sto",
+                                                                     f"{tid}_points.trc"}
+    path = tmp_path / f"{tid}_points.trc"
+    assert path.read_text().splitlines()[0].endswith("\tFrame: OpenSim ground, x anterior, y up, z right "
+                                                     "(reachlab (x, y, z) -> (x, z, -y); positions m, velocities m/s)")
+    trc = read_trc(path)
+    assert trc.marker_labels == ("COM", "HAND") and trc.header["Units"] == "mm"
+    np.testing.assert_allclose(trc.time_s, traj["time_s"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(trc.rate_hz, 120.0, rtol=1e-9)
+    for k, name in enumerate(("com", "hand")):
+        want = np.column_stack([traj[f"{name}_x_m"], traj[f"{name}_z_m"], -traj[f"{name}_y_m"]])
+        np.testing.assert_allclose(trc.markers[:, k], want, rtol=0, atol=1e-12)
+    with pytest.raises(ParameterError, match="frame: expected one of reachlab, opensim, got 'yup'"):
+        export(processed, out_dir=tmp_path / "x", frame="yup")
