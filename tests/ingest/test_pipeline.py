@@ -204,3 +204,40 @@ def test_a_movement_without_a_reach_is_other_not_static(one):
     assert "a movement without a reach (no movement onset" in res.row["notes"] and res.row["warnings"] == ""
     with pytest.raises(EventError, match="no movement onset"):
         process_angles(trial, ang, body, source="swing.txt")
+
+
+def test_onset_and_contact_times_count_from_the_trials_first_sample(one):
+    """A recording that starts at t = 2 s (a cut file): onset_s and contact_s are the same as from t = 0."""
+    import dataclasses
+
+    trial, body = one
+    later = dataclasses.replace(trial, time_s=trial.time_s + 2.0)
+    a, b = process_trial(trial, body).row, process_trial(later, body).row
+    assert b["onset_idx"] == a["onset_idx"] and b["contact_idx"] == a["contact_idx"]
+    assert b["onset_s"] == pytest.approx(a["onset_s"], abs=1e-12) and b["onset_s"] == pytest.approx(
+        a["onset_idx"] / trial.rate_hz, abs=1e-9)
+    assert b["contact_s"] == pytest.approx(a["contact_s"], abs=1e-12) and 0 < a["onset_s"] < a["contact_s"] < 5
+
+
+def test_a_trial_of_exactly_the_window_length_is_filtered_and_one_shorter_is_refused(one):
+    """The boundaries of the filter: window samples are enough (n == window), window − 1 are not; the order must be
+    below the window (order == window refused, order == window − 1 accepted)."""
+    import dataclasses
+
+    from reachlab.ingest.pipeline import filter_window
+
+    trial, _ = one
+
+    def cut(n):
+        return dataclasses.replace(trial, time_s=trial.time_s[:n],
+                                   orientation_rad={k: v[:n] for k, v in trial.orientation_rad.items()},
+                                   position_m={k: v[:n] for k, v in trial.position_m.items()})
+
+    cfg = IngestSettings(window=11, order=4)
+    assert filter_window(cfg, cut(11), "x") == 11
+    with pytest.raises(ReachlabError, match="expected at least 11 samples, got 10"):
+        filter_window(cfg, cut(10), "x")
+    in_time = IngestSettings(window_s=5 / trial.rate_hz, order=4)
+    assert filter_window(in_time, cut(20), "x") == 5
+    with pytest.raises(ReachlabError, match="order = 5: expected below the filter window, 5 samples"):
+        filter_window(dataclasses.replace(in_time, order=5), cut(20), "x")

@@ -39,3 +39,9 @@ def test_display_table_marks_bools_and_folds_constants():
     assert t.constant == (("Formulation", "paper"),) and t.numeric == (False, False, True, False, True)
     shown = display_table(df, columns={"cost": "Who"}, fold_constant=False)
     assert shown.header == ("Who",) and shown.rows[2] == ("min COM",)
+
+
+def test_infinities_nan_and_the_edges_of_plain_notation():
+    assert [format_number(x) for x in (float("inf"), float("-inf"), float("nan"))] == ["∞", "-∞", ""]
+    assert format_number(1e-3) == "0.001" and format_number(-1e-3) == "-0.001"   # 1e-3 itself is plain
+    assert "×10" in format_number(9.99e-4) and "×10" in format_number(1e6) and "×10" not in format_number(999999.0)

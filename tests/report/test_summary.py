@@ -42,3 +42,39 @@ def test_first_page_links_go_to_their_sections(full_report):
     for section in ("Provenance", "Ranking", TABLE_SECTIONS["claims"], "Diagnostics", "Self-checks"):
         assert starts[section] in targets, section
         assert f"→ {section} (p. {starts[section] + 1})" in text, section
+
+
+# --- the first page's counts and cut-offs, exactly (no PDF: the Typst text of the two blocks)
+def _inputs(**tables):
+    import types
+
+    return types.SimpleNamespace(tables=tables, statistics={"alpha": 0.05, "correction": "holm"})
+
+
+def test_variants_where_a_claim_held_count_only_those_that_held():
+    import pandas as pd
+
+    from reachlab.report.summary import _claims
+
+    df = pd.DataFrame({"claim": ["C1", "C1", "C2", "C2", "C3", "C3"], "statement": ["a", "a", "b", "b", "c", "c"],
+                       "this_configuration": [True, False] * 3, "held": [True, False, False, False, True, None],
+                       "formulation": ["paper", "constrained"] * 3, "target_plane": ["protocol"] * 6})
+    text = _claims(_inputs(claims=df))
+    assert '"C1", "a", "✓ held", "1 of 2"' in text and '"C2", "b", "✗ not held", "0 of 2"' in text
+    assert '"C3", "c", "✓ held", "1 of 2"' in text   # an unevaluated variant (None) is not a held one
+
+
+def test_not_converged_runs_are_listed_up_to_the_limit_then_counted():
+    import pandas as pd
+
+    from reachlab.report.summary import MAX_LISTED, _runs
+
+    def diag(n):
+        return pd.DataFrame({"check": ["not_converged"] * n, "cost": ["error"] * n, "target": ["high"] * n,
+                             "message": [f"m{k}" for k in range(n)]})
+
+    exactly = _runs(_inputs(diagnostics=diag(MAX_LISTED)))
+    assert exactly.count("Not converged:") == MAX_LISTED and "more not-converged" not in exactly
+    more = _runs(_inputs(diagnostics=diag(MAX_LISTED + 2)))
+    assert more.count("Not converged:") == MAX_LISTED and "… and 2 more not-converged runs" in more
+    assert "Every simulation converged." in _runs(_inputs(diagnostics=diag(0)))

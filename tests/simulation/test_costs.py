@@ -41,3 +41,26 @@ def test_com_term_is_the_final_com_metric_from_a_non_neutral_start(body, flexed_
     # at the start parameters the posture is held: no COM displacement, final or integrated
     start = evaluate_terms(probe, res.controller.initial_params())
     assert start["com"] <= 1e-24 and start["com_integral"] <= 1e-24, start
+
+
+def test_the_lambda0_presets_are_the_papers_published_values():
+    """The paper's Methods, word for word: "λ₀ was set as 10⁻⁸, 10⁻⁹, 10⁻¹⁰ (for high, middle and low targets) and
+    7×10³, 10³, 10² (…) for power and COM term respectively"; the power values read with torques in N·mm (×10⁶ in SI,
+    the module docstring)."""
+    import re
+    from pathlib import Path
+
+    from reachlab.simulation.costs import PAPER_LAMBDA0, paper_lambda0
+
+    published = {"power": {"high": 1e-8, "middle": 1e-9, "low": 1e-10}, "com": {"high": 7e3, "middle": 1e3, "low": 1e2}}
+    assert PAPER_LAMBDA0["com"] == published["com"]
+    assert PAPER_LAMBDA0["power"] == {t: v * 1e6 for t, v in published["power"].items()}
+    assert set(PAPER_LAMBDA0) == {"power", "com"}
+    for term, values in PAPER_LAMBDA0.items():
+        for target, v in values.items():
+            assert paper_lambda0(term, target) == v
+    paper = Path(__file__).resolve().parents[2] / ".." / "shared" / "paper" / "000_dbca941926b75cc5.txt"
+    if paper.is_file():   # the sentence as published, when the paper is at hand
+        text = " ".join(paper.read_text(encoding="utf-8").split())
+        assert re.search(r"set as \$10\^\{-8\}\$, \$10\^\{-9\}\$, \$10\^\{-10\}\$ \(for high, middle and low targets\) "
+                         r"and \$7\\times10\^3\$, \$10\^3\$, \$10\^2\$", text)

@@ -117,3 +117,20 @@ def test_stale_temporaries_in_runs_are_removed_live_ones_kept(tmp_path):
     finally:
         other.kill()
         other.wait()
+
+
+def test_every_field_of_a_run_spec_changes_its_key_and_the_label_does_not(tmp_path):
+    """Each input of one run — body, target, cost, start posture, start, a plug-in's code — is in its cache key."""
+    base = RunSpec(68.59, 1.6912, "mixed", "high", "power")
+    changes = {"mass_kg": 70.0, "height_m": 1.70, "sex": "male", "target": "low", "cost": "com",
+               "initial_posture": tuple([0.01] * 36), "start": 1, "settings": SimulationSettings(max_iter=50)}
+    assert set(changes) | {"label"} == {f.name for f in dataclasses.fields(RunSpec)}
+    keys = {name: dataclasses.replace(base, **{name: v}).key() for name, v in changes.items()}
+    assert all(k != base.key() for k in keys.values()) and len(set(keys.values())) == len(keys), keys
+    assert dataclasses.replace(base, label="S01").key() == base.key()
+    plugin = tmp_path / "term.py"
+    plugin.write_text("class T:\n    name = 't'\n    kind = 'integral'\n    def u(self, ev):\n        return ev.qd\n")
+    spec = dataclasses.replace(base, cost=f"error+{plugin}:T")
+    before = spec.key()
+    plugin.write_text(plugin.read_text().replace("return ev.qd", "return 2 * ev.qd"))
+    assert spec.key() != before, "an edited plug-in is another run"

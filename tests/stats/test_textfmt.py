@@ -44,3 +44,15 @@ def test_synthetic_flag_must_be_a_bool():
 def test_format_cell():
     fmt = "{:.3g}".format
     assert [format_cell(x, fmt) for x in (None, np.nan, True, 3, 2.34567, "x")] == ["", "", "True", "3", "2.35", "x"]
+
+
+def test_missing_values_are_empty_cells_in_every_format():
+    import math
+
+    import pandas as pd
+
+    from reachlab.stats.textfmt import format_cell, to_latex, to_markdown
+
+    assert format_cell(math.nan, str) == "" and format_cell(None, str) == "" and format_cell(pd.NA, str) == ""
+    df = pd.DataFrame({"a": [1.5, math.nan]})
+    assert "nan" not in to_markdown(df).lower() and "nan" not in to_latex(df).lower()
