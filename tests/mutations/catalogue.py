@@ -28,9 +28,9 @@ ING = "tests/ingest/test_pipeline.py tests/ingest/test_layout.py"
 MUTATIONS = (
     # --- ingest (9)
     _m("M01", "reachlab/ingest/layout.py", '"sem": sd / math.sqrt(n) if n >= 2', '"sem": sd / math.sqrt(n - 1) if n >= 2',
-       "tests/ingest/test_layout.py tests/ingest/test_batch.py", "quantity", "target_summary SEM over √(n−1)"),
+       "tests/ingest/test_layout.py", "quantity", "target_summary SEM over √(n−1)"),
     _m("M02", "reachlab/ingest/layout.py", "sd = float(np.std(x, ddof=1)) if n >= 2",
-       "sd = float(np.std(x, ddof=0)) if n >= 2", "tests/ingest/test_layout.py tests/ingest/test_batch.py",
+       "sd = float(np.std(x, ddof=0)) if n >= 2", "tests/ingest/test_layout.py",
        "quantity", "target_summary SD with ddof 0"),
     _m("M03", "reachlab/ingest/pipeline.py", '"onset_s": float(t[events.onset] - t[0])',
        '"onset_s": float(t[events.onset])', ING, "quantity", "onset_s not relative to the trial's first sample"),
@@ -41,7 +41,7 @@ MUTATIONS = (
     _m("M06", "reachlab/ingest/plausibility.py", "        if per_kg > bound:", "        if per_kg > 1.5 * bound:",
        "tests/ingest/test_plausibility.py", "constant", "moment bound 1.5× too loose"),
     _m("M07", "reachlab/ingest/layout.py", "            x = x[np.isfinite(x)]\n", "",
-       "tests/ingest/test_layout.py tests/ingest/test_batch.py", "count", "n counts the NaN subject means too"),
+       "tests/ingest/test_layout.py", "count", "n counts the NaN subject means too"),
     _m("M08", "reachlab/settings/ingest.py", "return n + 1 if n % 2 == 0 else n", "return n - 1 if n % 2 == 0 else n",
        "tests/settings/test_ingest.py tests/ingest/test_pipeline.py", "boundary", "window_s rounded down to odd"),
     _m("M09", "reachlab/io/sensor_trial.py", "    if len(rows) < min_samples:", "    if len(rows) <= min_samples:",

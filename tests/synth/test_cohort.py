@@ -146,3 +146,16 @@ def test_workers_write_the_same_files_as_one_process(tmp_path):
     assert sum(seen) == 3
     with pytest.raises(ParameterError, match="jobs: expected a positive integer, got 0"):
         synth_cohort(tmp_path / "x", jobs=0, **kw)
+
+
+def test_every_subject_has_its_own_random_stream_and_keeps_it():
+    """Streams: one child of the seed per subject (none shared), the same child whatever the cohort's size."""
+    from reachlab.synth.cohort import cohort_plans
+
+    _, plans = cohort_plans(subjects=4, seed=7, trials=1)
+    keys = [p.seed_seq.spawn_key for p in plans]
+    assert len(set(keys)) == 4 and all(p.seed_seq.entropy == 7 for p in plans)
+    _, more = cohort_plans(subjects=6, seed=7, trials=1)
+    assert [p.seed_seq.spawn_key for p in more[:4]] == keys
+    draws = [np.random.default_rng(p.seed_seq).standard_normal(5) for p in plans]
+    assert all(not np.allclose(draws[0], d) for d in draws[1:])

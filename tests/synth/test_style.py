@@ -34,3 +34,14 @@ def test_draw_styles():
     z = np.array([[s.com_ap_z, s.com_ml_z, s.depth_z] for s in styles])
     np.testing.assert_allclose(z.std(axis=0, ddof=1), 1.0)
     assert len(draw_styles(1, np.random.default_rng(0))) == 1
+
+
+def test_the_cohorts_com_targets_are_table_3s_experiment_row():
+    """Table 3 of the paper, "Experiment" rows (mean ± SEM of 15 subjects, mm): AP 58.7±17.9, 67.8±20.8, 86.6±21.2;
+    ML −8.5±6.7, −7.1±6.8, 3.5±7.1 — the synthetic cohort draws subjects around these (SD = SEM·√15)."""
+    published = {"ap": {"high": (58.7, 17.9), "middle": (67.8, 20.8), "low": (86.6, 21.2)},
+                 "ml": {"high": (-8.5, 6.7), "middle": (-7.1, 6.8), "low": (3.5, 7.1)}}
+    for table, ours in (("ap", COM_AP_MM), ("ml", COM_ML_MM)):
+        assert set(ours) == {"high", "middle", "low"}
+        for target, (mean, sem) in published[table].items():
+            assert ours[target][0] == mean and ours[target][1] == pytest.approx(sem * 15 ** 0.5, rel=1e-15)
