@@ -81,3 +81,17 @@ def test_round_off_speed_is_no_movement_with_a_floor():
     assert detect_events(reach_and_return() * 0.1).peak_speed > MIN_PEAK_SPEED_M_S  # a slow reach still counts
     with pytest.raises(NoMovement):
         detect_events(reach_and_return() * 0.1, min_peak_speed=1.0)
+
+
+def test_a_speed_exactly_at_the_threshold_is_still_moving():
+    """Ties: onset is the sample after the last one strictly below 5 % of the peak, contact the first strictly below
+    (a sample exactly at 0.05 m/s of a 1 m/s peak counts as moving, at either end); the floor is exactly 0.05 m/s."""
+    from reachlab.signals.events import MIN_PEAK_SPEED_M_S, NoMovement
+
+    v = np.array([0.0, 0.05, 0.4, 1.0, 0.5, 0.05, 0.0, 0.0])
+    ev = detect_events(v)
+    assert (ev.onset, ev.peak, ev.contact, ev.peak_speed) == (1, 3, 6, 1.0)
+    assert MIN_PEAK_SPEED_M_S == 0.05
+    assert detect_events(v * 0.05).peak == 3          # a peak of exactly the floor is a movement
+    with pytest.raises(NoMovement):
+        detect_events(v * 0.0499)

@@ -36,3 +36,18 @@ def test_repr_of_a_failed_and_of_a_closed_form_run(body):
     assert "converged without optimisation" in text and "0 parameters" in text
     assert f"movement time {rl.movement_duration_s('middle'):.4g} s" in text and "COM AP nan mm" in text
     assert np.isnan(jerk.metrics["com_ap_mm"])
+
+
+def test_a_final_error_exactly_at_the_bound_is_converged_and_just_above_is_not():
+    import types
+
+    from reachlab.simulation.outcome import ERROR_BOUND_SLACK, _status
+
+    tol = 0.002
+    bound = tol * (1.0 + ERROR_BOUND_SLACK)
+    stop = types.SimpleNamespace(stop_reason="error_tolerance", reason="the error is below its tolerance")
+    assert _status(stop, bound, 0.0, tol)[0] is True
+    ok, why = _status(stop, bound * (1 + 1e-12), 0.0, tol)
+    assert ok is False and "> 2" in why and "mm" in why
+    assert _status(stop, 0.0, 2e-9, tol)[0] is False   # a range violation beyond 1e-9 rad
+    assert _status(stop, 0.0, 1e-9, tol)[0] is True
