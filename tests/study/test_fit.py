@@ -297,3 +297,18 @@ def test_grid_start_ranks_capped_solves_and_skips_solutions_that_are_not_unique(
     assert all(c["max_iter"] == FAST.start_max_iter == 100 and c["fallback"] is False for c in calls)
     assert flat[(0.0, 1.0, 0.0)] > 0 and flat[(0.0, 0.0, 1.0)] > 0   # COM alone, jerk alone
     assert flat[tuple(w0)] == 0 and w0[0] > 0
+
+
+def test_each_subject_and_target_has_its_own_bootstrap_stream():
+    """The bootstrap resamples of one subject × target come from a stream of its own (seeded by the setting, the
+    subject and the target): equal for equal inputs, different for another subject or target, independent of order."""
+    import numpy as np
+
+    from reachlab.study.fit import _seed
+
+    def draws(*args):
+        return np.random.default_rng(_seed(*args)).integers(0, 1_000_000, 8).tolist()
+
+    assert draws(0, "S01", "high") == draws(0, "S01", "high")
+    others = [draws(0, "S02", "high"), draws(0, "S01", "low"), draws(1, "S01", "high"), draws(0, "S1", "0high")]
+    assert all(d != draws(0, "S01", "high") for d in others) and len({tuple(d) for d in others}) == 4
