@@ -81,7 +81,9 @@ def summarised_warnings():
         counts[text] = counts.get(text, 0) + 1
 
     with warnings.catch_warnings():
-        warnings.simplefilter("always")
+        warnings.simplefilter("always")   # every occurrence reaches collect(), which counts it
+        for quiet in (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning):
+            warnings.simplefilter("ignore", quiet)   # as Python's default filters: for developers, not users
         warnings.showwarning = collect
         try:
             yield counts
