@@ -159,3 +159,18 @@ def test_every_subject_has_its_own_random_stream_and_keeps_it():
     assert [p.seed_seq.spawn_key for p in more[:4]] == keys
     draws = [np.random.default_rng(p.seed_seq).standard_normal(5) for p in plans]
     assert all(not np.allclose(draws[0], d) for d in draws[1:])
+
+
+def test_the_sensor_noise_has_a_stream_of_its_own_not_the_motions():
+    """Within a subject: motion, noise and weights are three children of the subject's stream; the noise generator
+    handed to the trials starts where the noise child starts (never a replay of the motion stream)."""
+    from reachlab.synth.cohort import cohort_plans, subject_trials
+
+    def fresh():
+        return cohort_plans(subjects=1, seed=11, trials=1, targets=("high",))[1][0]
+
+    motion_seq, noise_seq, _ = fresh().seed_seq.spawn(3)
+    first = next(subject_trials(fresh()))
+    state = first.noise_rng.bit_generator.state
+    assert state == np.random.default_rng(noise_seq).bit_generator.state
+    assert state != np.random.default_rng(motion_seq).bit_generator.state
