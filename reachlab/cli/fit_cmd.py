@@ -45,6 +45,14 @@ def _print(result) -> None:
         err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {escape(str(r.target))}: {escape(str(r.error))}")
 
 
+def _targets(values):
+    """``--target`` values in any letter case (``HIGH``, ``All``); ``all`` = those with data."""
+    from reachlab.vocabulary import TARGETS
+
+    names = [v.lower() if v.lower() in (*TARGETS, "all") else v for v in split_values(values)]
+    return "all" if not names or "all" in names else names
+
+
 def command(
     processed: Path = typer.Option(..., "--processed", help="Ingest output directory (trials.parquet, trajectories/)."),
     subjects: Path = typer.Option(..., "--subjects", help="subjects.csv (subject, sex, age_yr, mass_kg, height_m): "
@@ -76,7 +84,7 @@ def command(
         with interruptible(f"fit into {out}", "run it again to resume (finished units are kept)"), \
                 progress_bar(*columns, transient=True) as bar:
             task = bar.add_task("", total=None)
-            result = run_fit(processed, subjects, terms=chosen, targets=split_values(target) or "all", out_dir=out,
+            result = run_fit(processed, subjects, terms=chosen, targets=_targets(target), out_dir=out,
                              settings=settings, simulation=config.simulate, jobs=jobs or 1, scheduler=scheduler,
                              progress=lambda rec: bar.advance(task),
                              on_plan=lambda n: bar.update(task, total=n))

@@ -71,6 +71,9 @@ def test_fit_exit_0_when_every_subject_fits(study):
     r = runner.invoke(app, _args(root, root / "raw" / "subjects.csv", "--terms", "power,com", "--method", "simplex"))
     assert r.exit_code == 0, r.output
     assert "0 failed" in r.stdout and "FAILED" not in r.stderr
+    upper = runner.invoke(app, _args(root, root / "raw" / "subjects.csv", "--terms", "power,com", "--method",
+                                     "SIMPLEX", "--target", "MIDDLE"))
+    assert upper.exit_code == 0 and "reused" in upper.stdout, upper.output   # names in any letter case
 
 
 @pytest.mark.parametrize("extra, message", [
