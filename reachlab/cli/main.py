@@ -44,7 +44,8 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 
 for _name, _module in COMMANDS.items():
     _mod = importlib.import_module(f"reachlab.cli.{_module}")
-    app.command(_name, help=_mod.command.__doc__)(guarded(expand(_mod.command)))
+    _doc = _mod.command.__doc__ or ""
+    app.command(_name, help=_doc, short_help=_doc.strip().split("\n")[0])(guarded(expand(_mod.command)))  # wrapped, never cut
 
 
 def main():

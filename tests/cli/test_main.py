@@ -87,3 +87,16 @@ def test_help_fits_80_columns_without_losing_a_word(command):
         if getattr(p, "help", None):
             assert "".join(p.help.split()) in flat, (p.name, p.help)
         assert all(o in flat for o in (*p.opts, *p.secondary_opts) if o.startswith("--")), p.opts
+
+
+def test_the_command_list_fits_80_columns_without_cutting_a_summary():
+    from reachlab.cli.main import COMMANDS
+
+    r = runner.invoke(app, ["--help"], env={"COLUMNS": "80"})
+    listed = r.output.split("Commands:", 1)[1]   # (the usage line's "[ARGS]..." is click's own)
+    assert r.exit_code == 0 and "..." not in listed and "…" not in listed, r.output
+    assert max(len(ln) for ln in r.output.splitlines()) <= 80
+    flat = "".join(r.output.split())
+    for name, module in COMMANDS.items():
+        first = __import__(f"reachlab.cli.{module}", fromlist=["command"]).command.__doc__.strip().split("\n")[0]
+        assert "".join(first.split()) in flat, name
