@@ -47,6 +47,73 @@ def user_errors():
         raise typer.Exit(2) from None
 
 
+#: exit code of an output fault (and of bad input): apart from 1, "some trials, runs or units failed"
+EXIT_FAULT = 2
+
+
+@contextlib.contextmanager
+def output_faults():
+    """An :class:`OSError` (read-only folder, full disk, ``--out`` an existing file) → one line naming the path
+    and the cause, exit code 2 — never a traceback."""
+    from reachlab.io.atomic import fault_line
+
+    try:
+        yield
+    except OSError as exc:
+        err_console.print(f"[bold red]error:[/] {escape(fault_line(exc))}")
+        raise typer.Exit(EXIT_FAULT) from None
+
+
+@contextlib.contextmanager
+def summarised_warnings():
+    """Every warning raised while a command runs (in this process, or in a worker and raised again here:
+    :class:`reachlab.processes.WorkerWarning`) is shown once, at the command's end: one line per distinct
+    message, ``(×n)`` when it came n times, after a line with the count.  A wait for a busy folder is also
+    shown at once."""
+    from reachlab.processes import FolderBusyWarning
+
+    counts: dict[str, int] = {}
+
+    def collect(message, category, filename, lineno, file=None, line=None):
+        text = " ".join(str(message).split())
+        if issubclass(category, FolderBusyWarning):
+            err_console.print(f"warning: {escape(text)}")
+        counts[text] = counts.get(text, 0) + 1
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")   # every occurrence reaches collect(), which counts it
+        for quiet in (DeprecationWarning, PendingDeprecationWarning, ImportWarning, ResourceWarning):
+            warnings.simplefilter("ignore", quiet)   # as Python's default filters: for developers, not users
+        warnings.showwarning = collect
+        try:
+            yield counts
+        finally:
+            print_warnings(counts)
+
+
+def print_warnings(counts: dict[str, int]) -> None:
+    """``warnings: N (k distinct)`` then ``warning: <message> (×n)``, one line each (nothing without warnings)."""
+    if not counts:
+        return
+    total = sum(counts.values())
+    err_console.print(f"warnings: {total} ({len(counts)} distinct)")
+    for text, n in counts.items():
+        err_console.print(f"warning: {escape(text)}" + (f" (×{n})" if n > 1 else ""))
+
+
+def guarded(command):
+    """``command`` run inside :func:`output_faults` and :func:`summarised_warnings` (applied to every command by
+    ``reachlab/cli/main.py``)."""
+    import functools
+
+    @functools.wraps(command)
+    def run(*args, **kwargs):
+        with output_faults(), summarised_warnings():
+            return command(*args, **kwargs)
+
+    return run
+
+
 @contextlib.contextmanager
 def interruptible(what: str, again: str = "run it again to finish"):
     """Ctrl-C or SIGTERM inside: workers stopped, one line ``interrupted: <what> stopped; <again>``, exit 130/143."""
@@ -79,9 +146,11 @@ def split_values(values) -> list[str]:
 
 def expand(values: list[str], all_values, what: str) -> list[str]:
     """``all`` → every value; otherwise the values as given (repeated or comma-separated; order kept,
-    duplicates dropped)."""
+    duplicates dropped); ``ALL``, ``High`` … name ``all``, ``high`` (letter case does not matter)."""
+    known = {str(a).casefold(): a for a in all_values}
     out: list[str] = []
     for v in split_values(values):
+        v = "all" if v.casefold() == "all" else known.get(v.casefold(), v)
         for item in (all_values if v == "all" else [v]):
             if item not in out:
                 out.append(item)

@@ -90,9 +90,11 @@ def command(
     config: Config = settings_options("simulate", "subject", "compare"),
 ):
     """Compare cost functions with the experiment: t-tests, Tables 2–4, the paper's claims, λ₀, robustness."""
+    from reachlab.io.atomic import check_writable
     from reachlab.simulation.runner import succeeded
-    from reachlab.study.compare import ComparisonSpec, run_comparison
+    from reachlab.study.compare import ComparisonSpec, run_comparison, start_posture_line
 
+    check_writable(out)
     with user_errors():
         spec = ComparisonSpec(config.compare, subject=subject_of(config.subject), simulation=config.simulate)
         if personalised and (spec.compare.reference == "paper" or subjects is None):
@@ -101,6 +103,7 @@ def command(
                 status("simulating and testing …"):
             result = run_comparison(spec, out_dir=out, sim_dir=sim_dir, jobs=jobs)
             extra = _personalised(spec, subjects, out, sim_dir, jobs) if personalised else {}
+    err_console.print(escape(start_posture_line(spec.simulation.initial_posture, reference=spec.compare.reference)))
     print_summary(result, out)
     print_reproduction(result)
     for name, df in extra.items():

@@ -17,9 +17,11 @@ def command(
 ):
     """Run the whole study on built-in synthetic data and write the PDF report."""
     from reachlab.io.processed import TRIALS_FILE
+    from reachlab.io.atomic import check_writable
     from reachlab.study.demo import STAGES, run_demo
     from reachlab.study.workspace import PROCESSED_DIR
 
+    check_writable(workspace)
     console.print(f"[bold]reachlab demo[/] → {escape(str(workspace))}")
     with user_errors():
         result = run_demo(workspace, subjects=subjects, seed=seed, jobs=jobs,

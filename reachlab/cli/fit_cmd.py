@@ -45,6 +45,14 @@ def _print(result) -> None:
         err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {escape(str(r.target))}: {escape(str(r.error))}")
 
 
+def _targets(values):
+    """``--target`` values in any letter case (``HIGH``, ``All``); ``all`` = those with data."""
+    from reachlab.vocabulary import TARGETS
+
+    names = [v.lower() if v.lower() in (*TARGETS, "all") else v for v in split_values(values)]
+    return "all" if not names or "all" in names else names
+
+
 def command(
     processed: Path = typer.Option(..., "--processed", help="Ingest output directory (trials.parquet, trajectories/)."),
     subjects: Path = typer.Option(..., "--subjects", help="subjects.csv (subject, sex, age_yr, mass_kg, height_m): "
@@ -52,9 +60,9 @@ def command(
     target: list[str] = typer.Option(["all"], "--target", help="high, middle, low or all (those with data); "
                                      "repeatable or comma-separated."),
     out: Path = typer.Option(..., "--out", help="Output directory (fit.parquet, tables/, units/)."),
-    jobs: int = jobs_option(None, "Local worker processes. \\[default: 1]"),
+    jobs: int = jobs_option(None, "Local worker processes. [default: 1]"),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
-                                  "(needs reachlab\\[cluster])."),
+                                  "(needs reachlab[cluster])."),
     config: Config = settings_options("fit", also=("simulate",)),
 ):
     """Fit each subject's cost weights per target; cross-validate; tables; resumable (finished units are kept).
@@ -62,7 +70,10 @@ def command(
     Exit 0 when every subject × target was fitted, 1 when some failed (listed), 2 on bad input.
     Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
     """
+    from reachlab.io.atomic import check_writable
     from reachlab.study.fit_subjects import check_fit_terms, run_fit
+
+    check_writable(out)
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")
@@ -73,7 +84,7 @@ def command(
         with interruptible(f"fit into {out}", "run it again to resume (finished units are kept)"), \
                 progress_bar(*columns, transient=True) as bar:
             task = bar.add_task("", total=None)
-            result = run_fit(processed, subjects, terms=chosen, targets=split_values(target) or "all", out_dir=out,
+            result = run_fit(processed, subjects, terms=chosen, targets=_targets(target), out_dir=out,
                              settings=settings, simulation=config.simulate, jobs=jobs or 1, scheduler=scheduler,
                              progress=lambda rec: bar.advance(task),
                              on_plan=lambda n: bar.update(task, total=n))

@@ -88,7 +88,7 @@ def command(
     config: Config = settings_options("simulate", "subject"),
 ):
     """Run the optimisation-based reaching simulations; write Parquet trajectories, metrics.csv and starts.csv."""
-    from reachlab.io.atomic import write_csv
+    from reachlab.io.atomic import check_writable, write_csv
     from reachlab.simulation.runner import (
         METRICS_FILE,
         RUNS_DIR,
@@ -100,9 +100,10 @@ def command(
         succeeded,
         with_starts,
     )
-    from reachlab.study.compare import initial_postures
+    from reachlab.study.compare import initial_postures, start_posture_line
     from reachlab.vocabulary import TARGETS
 
+    check_writable(out)
     with user_errors():
         subj = subject_of(config.subject)
         targets = expand(target, TARGETS, "target")
@@ -111,6 +112,7 @@ def command(
                 raise typer.BadParameter(f"--target: expected one of {TARGETS} or all, got {t!r}")
         strategies = _strategies(cost, reference_motion, config.simulate.lambda0)
         q0 = initial_postures(config.simulate.initial_posture, targets)
+        err_console.print(escape(start_posture_line(config.simulate.initial_posture)))
         specs = with_starts([RunSpec(subj.mass_kg, subj.height_m, subj.sex, t, c, config.simulate, q0[t])
                              for t in targets for c in strategies])
         with interruptible(f"simulate into {out}", "run it again to resume (finished runs are kept)"), \

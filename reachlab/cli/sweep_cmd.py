@@ -21,7 +21,7 @@ def command(
                                    "subject starts from their own mean measured onset posture."),
     jobs: int = jobs_option(None, "Local worker processes (default: all cores)."),
     scheduler: str = typer.Option(None, "--scheduler", help="Dask scheduler address tcp://HOST:PORT "
-                                  "(needs reachlab\\[cluster])."),
+                                  "(needs reachlab[cluster])."),
     out: Path = typer.Option(..., "--out", help="Output directory (sweep.parquet, runs/)."),
     config: Config = settings_options("simulate", "sweep"),
 ):
@@ -29,12 +29,14 @@ def command(
 
     Ctrl-C or SIGTERM stops the workers and exits with 130 or 143; a rerun resumes.
     """
+    from reachlab.io.atomic import check_writable
     from reachlab.io.subjects import read_subjects
     from reachlab.study.sweep import SWEEP_FILE, parse_grid, run_sweep, subject_postures, sweep_specs
     from reachlab.vocabulary import PAPER_STRATEGIES, TARGETS
 
     if jobs is not None and scheduler is not None:
         raise typer.BadParameter("give --jobs or --scheduler, not both")
+    check_writable(out)
     with user_errors():
         targets = expand(target, TARGETS, "target")
         bad = [t for t in targets if t not in TARGETS]
@@ -57,7 +59,9 @@ def command(
                   f"{len(not_conv)} not converged, {len(failed)} failed → {out / SWEEP_FILE}")
     for r in failed.itertuples(index=False):
         err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.error))}")
-    for r in not_conv.head(20).itertuples(index=False):
-        err_console.print(f"[yellow]NOT CONVERGED[/] {escape(str(r.subject))} {r.target} {escape(str(r.cost))}: {escape(str(r.message))}")
+    for message, runs in not_conv.groupby("message", sort=False):   # every reason once, its runs counted
+        names = [f"{r.subject} {r.target} {r.cost}" for r in runs.itertuples(index=False)]
+        err_console.print(f"[yellow]NOT CONVERGED[/] {len(names)} run(s): {escape(str(message))}: "
+                          f"{escape(', '.join(names[:5]))}{' …' if len(names) > 5 else ''}")
     if len(failed):
         raise typer.Exit(1)

@@ -27,7 +27,7 @@ from reachlab.errors import FileFormatError, ParameterError
 from reachlab.ingest.sources import peek_subject as preamble_subject
 from reachlab.ingest.sources import sha256_file, static_regex
 from reachlab.io import FileFormatWarning, read_sensor_trial
-from reachlab.io.described import read_described_trial
+from reachlab.io.described import check_description, read_described_trial
 from reachlab.io.formats import file_kind
 from reachlab.io.joint_angle_trial import (
     MAPPINGS,
@@ -126,6 +126,8 @@ def resolve_inputs(raw_dir, cfg: IngestSettings, /) -> Inputs:
             files[cfg.marker_set] = sha256_file(raw / cfg.marker_set) if (raw / cfg.marker_set).is_file() else ""
         marker_set = load_marker_set(cfg.marker_set if packaged else raw / cfg.marker_set)
         fmt = fmt or TrialFormat()
+    if cfg.kind == "sensors" and isinstance(fmt, TrialFormat):
+        check_description(fmt)   # once, before any trial: a configuration error (exit 2), not one per trial
     plates = None if cfg.plate_format is None else plate_format(cfg.plate_format, where=cfg.where("plate_format"))
     return Inputs(cfg.kind, fmt, mapping, files, marker_set, plates)
 
@@ -151,7 +153,7 @@ def read_trial(path, inputs: Inputs, cfg: IngestSettings, /):
     if inputs.kind == "markers":
         fmt = inputs.fmt
         return read_marker_trial(path, file_name=fmt.file_name, subject=fmt.subject or None, target=fmt.target or None,
-                                 trial=fmt.trial, min_samples=cfg.min_samples)
+                                 trial=fmt.trial, min_samples=cfg.min_samples, allow_truncated=cfg.allow_truncated_c3d)
     if (found := file_kind(path)) in FOREIGN:
         raise FileFormatError(f"cannot ingest a {FOREIGN[found]}", path=path)
     kw = dict(min_samples=cfg.min_samples, max_gap_samples=cfg.max_gap_samples)
@@ -167,7 +169,8 @@ def read_trial(path, inputs: Inputs, cfg: IngestSettings, /):
 def read_static(path, subject: str, inputs: Inputs, cfg: IngestSettings, /):
     """A subject's static (calibration) trial: any length >= 2 samples; its name need not carry target or trial."""
     if inputs.kind == "markers":
-        return read_marker_trial(path, subject=subject, target="static", trial=0, min_samples=2)
+        return read_marker_trial(path, subject=subject, target="static", trial=0, min_samples=2,
+                                 allow_truncated=cfg.allow_truncated_c3d)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FileFormatWarning)
         if inputs.fmt is None:

@@ -316,3 +316,18 @@ def test_an_edited_unit_is_recomputed_with_a_warning(clean):
     assert again.computed == 1
     assert json.loads(victim.read_text())["heldout"][name] == pytest.approx(2 * rec["heldout"][name], rel=1e-12)
     assert (out / FIT_FILE).read_bytes() == before
+
+
+def test_each_subject_and_target_has_its_own_bootstrap_stream():
+    """The bootstrap resamples of one subject × target come from a stream of its own (seeded by the setting, the
+    subject and the target): equal for equal inputs, different for another subject or target, independent of order."""
+    import numpy as np
+
+    from reachlab.study.fit_subjects import _seed
+
+    def draws(*args):
+        return np.random.default_rng(_seed(*args)).integers(0, 1_000_000, 8).tolist()
+
+    assert draws(0, "S01", "high") == draws(0, "S01", "high")
+    others = [draws(0, "S02", "high"), draws(0, "S01", "low"), draws(1, "S01", "high"), draws(0, "S1", "0high")]
+    assert all(d != draws(0, "S01", "high") for d in others) and len({tuple(d) for d in others}) == 4

@@ -146,3 +146,31 @@ def test_workers_write_the_same_files_as_one_process(tmp_path):
     assert sum(seen) == 3
     with pytest.raises(ParameterError, match="jobs: expected a positive integer, got 0"):
         synth_cohort(tmp_path / "x", jobs=0, **kw)
+
+
+def test_every_subject_has_its_own_random_stream_and_keeps_it():
+    """Streams: one child of the seed per subject (none shared), the same child whatever the cohort's size."""
+    from reachlab.synth.cohort import cohort_plans
+
+    _, plans = cohort_plans(subjects=4, seed=7, trials=1)
+    keys = [p.seed_seq.spawn_key for p in plans]
+    assert len(set(keys)) == 4 and all(p.seed_seq.entropy == 7 for p in plans)
+    _, more = cohort_plans(subjects=6, seed=7, trials=1)
+    assert [p.seed_seq.spawn_key for p in more[:4]] == keys
+    draws = [np.random.default_rng(p.seed_seq).standard_normal(5) for p in plans]
+    assert all(not np.allclose(draws[0], d) for d in draws[1:])
+
+
+def test_the_sensor_noise_has_a_stream_of_its_own_not_the_motions():
+    """Within a subject: motion, noise and weights are three children of the subject's stream; the noise generator
+    handed to the trials starts where the noise child starts (never a replay of the motion stream)."""
+    from reachlab.synth.cohort import cohort_plans, subject_trials
+
+    def fresh():
+        return cohort_plans(subjects=1, seed=11, trials=1, targets=("high",))[1][0]
+
+    motion_seq, noise_seq, _ = fresh().seed_seq.spawn(3)
+    first = next(subject_trials(fresh()))
+    state = first.noise_rng.bit_generator.state
+    assert state == np.random.default_rng(noise_seq).bit_generator.state
+    assert state != np.random.default_rng(motion_seq).bit_generator.state
