@@ -32,7 +32,7 @@ def print_metrics(records, *, title: str) -> int:
 
     cols = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
             "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J", "weighted_cost",
-            "kkt_residual", "p6_norm", "cpu_s")
+            "kkt_residual", "p6_norm", "n_flat", "cpu_s")
     ok = metrics_table(records) if len(records) else records
     if len(ok):  # every run failed: no empty table, only the reasons below
         emit_table(title, cols, [[_fmt(getattr(r, c)) for c in cols] for r in ok.itertuples(index=False)],

@@ -26,13 +26,14 @@ from reachlab.simulation.controller import S_COEFFS
 from reachlab.simulation.optimiser import STOP_REASONS as LM_STOPS
 from reachlab.simulation.problem import evaluate_terms
 from reachlab.simulation.quadrature import uniform
+from reachlab.simulation.uniqueness import assess
 from reachlab.trajectory.schema import trajectory_table
 from reachlab.units import MM_PER_M
 from reachlab.vocabulary import JERK, METRIC_NAMES
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",
-                   "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "cpu_s")
+                   "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "n_flat", "unique", "cpu_s")
 #: optimiser stops that never count as converged
 NOT_CONVERGED_STOPS = ("iteration_limit", "stalled", "infeasible")
 #: every stop reason either solver reports
@@ -58,7 +59,10 @@ class SimulationResult:
 
     ``metrics`` holds every :data:`METRICS_COLUMNS` quantity that is not an attribute, with
     ``weighted_cost`` = Σλ₀ₖJₖ on the 1 ms grid, ``kkt_residual`` and ``error_bound_active``
-    (constrained formulation; None otherwise).
+    (constrained formulation; None otherwise), ``n_flat`` (flat directions of the reduced Hessian
+    at x, :func:`reachlab.simulation.uniqueness.assess`) and ``unique`` (``n_flat == 0``: the
+    answer is locally a property of the question; else the posture — and every quantity not fixed
+    by the cost, such as power² and energy under min COM — depends on the start).
     """
 
     target: str
@@ -79,6 +83,16 @@ class SimulationResult:
     trajectory: pd.DataFrame = field(repr=False)
     settings: object = None
     start: int = 0
+
+    @property
+    def unique(self) -> bool:
+        """No flat direction of the reduced Hessian at x (see the class docstring)."""
+        return bool(self.metrics.get("unique", True))
+
+    @property
+    def n_flat(self) -> int:
+        """Flat directions of the reduced Hessian at x (0: locally unique)."""
+        return int(self.metrics.get("n_flat", 0))
 
     def row(self) -> dict:
         """The ``metrics.csv`` row of this run (columns :data:`METRICS_COLUMNS`)."""
@@ -140,7 +154,9 @@ def _status(outcome, err_m, violation, tol_m):
 def _solution_metrics(problem, projector, outcome, grid, lam) -> tuple[dict, dict]:
     """Cost-term values on the 1 ms grid and the solver-derived metrics."""
     terms = evaluate_terms(problem, outcome.x, grid) if problem.terms else {}
-    extra = {"p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
+    flat = assess(problem, projector, outcome.x)
+    extra = {"n_flat": flat.n_flat, "unique": flat.unique,
+             "p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
              "range_violation_rad": projector.violation(outcome.x),
              "weighted_cost": float(sum(lam[k] * v for k, v in terms.items())),
              "kkt_residual": outcome.kkt_residual, "error_bound_active": outcome.error_bound_active}
@@ -194,7 +210,8 @@ def min_jerk_result(body, /, *, target: str, position, q0, duration_s: float, se
     metrics = dict.fromkeys(METRIC_NAMES, np.nan)
     metrics.update(movement_time_s=duration, final_error_mm=float(np.linalg.norm(hand[-1] - pos) * MM_PER_M),
                    peak_hand_speed_m_s=float(np.linalg.norm(vel, axis=1).max()), p6_norm=np.nan,
-                   range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None)
+                   range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None,
+                   n_flat=0, unique=True)  # the hand path is unique; the joints are not simulated
     return SimulationResult(target=target, cost=JERK, formulation="closed-form", jacobian="none", converged=True,
                             stop_reason="", message="closed form (Flash & Hogan, Eq. 8)", iterations=0, n_evals=0,
                             cpu_s=cpu_s, x=np.array([]), controller=None, lambda0={}, cost_terms={}, metrics=metrics,

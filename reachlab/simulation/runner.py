@@ -159,6 +159,8 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True, strict:
         return None
     if not isinstance(rec, dict) or rec.get("error") or rec.get("key") != spec.key():
         return None  # failed runs are retried
+    if any(c not in rec for c in METRICS_COLUMNS):
+        return None  # a record from before a metrics column existed (e.g. ``unique``): recomputed
     traj = runs / f"{spec.stem()}.parquet"
     if keep_trajectory:
         if not traj.exists():
