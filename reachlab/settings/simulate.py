@@ -27,6 +27,7 @@ JACOBIANS = ("analytic", "fd")
 FORMULATIONS = ("paper", "constrained")
 DAMPINGS = ("identity", "marquardt")
 INITIAL_POSTURES = ("auto", "zero")         # … or an ingest output directory
+TIE_BREAKS = ("none", "least_power", "nearest_start")
 
 
 def check_lambda0(v):
@@ -104,6 +105,12 @@ class SimulationSettings(Settings, section="simulate"):
                                        "reach: how each cost predicts reaching with a weight (0 = none, the paper)",
                                   unit="kg", ge=0.0, le=MAX_HAND_LOAD_KG, flag="--hand-load-kg")
 
+    tie_break: str = setting("nearest_start", "a constrained optimum that is not unique (flat directions of its reduced "
+                                     "Hessian, e.g. min COM, min Error): 'nearest_start' (among its minimisers the one "
+                                     "nearest the paper's start parameters), 'least_power' (the one with least "
+                                     "power²) or 'none' (the unmodified problem: the answer depends on the start)",
+                             choices=TIE_BREAKS, flag="--tie-break")
+
     def run_fields(self, start: int = 0) -> dict:
         """The settings that determine one run from start ``start`` (what its cache key hashes).
 
@@ -114,6 +121,8 @@ class SimulationSettings(Settings, section="simulate"):
         d = self.cache_fields(perturbed=start != 0)
         if d["hand_load_kg"] == 0.0:    # no load: the keys of the runs made before the setting existed
             del d["hand_load_kg"]
+        if d["tie_break"] == "none" or d["formulation"] != "constrained":  # no effect: the keys of before
+            del d["tie_break"]
         if isinstance(d["lambda0"], dict):
             d["lambda0"] = sorted(d["lambda0"].items())
         return d

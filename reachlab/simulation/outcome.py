@@ -33,7 +33,7 @@ from reachlab.vocabulary import JERK, METRIC_NAMES
 
 METRICS_COLUMNS = ("target", "cost", "formulation", "converged", "stop_reason", "iterations", "final_error_mm",
                    "total_power_sq_J2", "final_com_sq_m2", "com_ap_mm", "com_ml_mm", "total_energy_J",
-                   "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "n_flat", "unique", "cpu_s")
+                   "weighted_cost", "kkt_residual", "error_bound_active", "p6_norm", "n_flat", "unique", "tie_break", "cpu_s")
 #: optimiser stops that never count as converged
 NOT_CONVERGED_STOPS = ("iteration_limit", "stalled", "infeasible")
 #: every stop reason either solver reports
@@ -51,6 +51,7 @@ class SolverOutcome:
     reason: str
     kkt_residual: float | None = None        # constrained formulation only
     error_bound_active: bool | None = None   # constrained formulation only
+    tie_break: str = "none"                  # the tie-break that chose x among the minimisers
 
 
 @dataclass(frozen=True, eq=False)
@@ -62,7 +63,9 @@ class SimulationResult:
     (constrained formulation; None otherwise), ``n_flat`` (flat directions of the reduced Hessian
     at x, :func:`reachlab.simulation.uniqueness.assess`) and ``unique`` (``n_flat == 0``: the
     answer is locally a property of the question; else the posture — and every quantity not fixed
-    by the cost, such as power² and energy under min COM — depends on the start).
+    by the cost, such as power² and energy under min COM — depends on the start), and
+    ``tie_break``: ``"none"``, or the stated criterion that chose x among the minimisers
+    (:mod:`reachlab.simulation.tiebreak`; ``unique`` still describes the stated cost).
     """
 
     target: str
@@ -159,7 +162,8 @@ def _solution_metrics(problem, projector, outcome, grid, lam) -> tuple[dict, dic
              "p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
              "range_violation_rad": projector.violation(outcome.x),
              "weighted_cost": float(sum(lam[k] * v for k, v in terms.items())),
-             "kkt_residual": outcome.kkt_residual, "error_bound_active": outcome.error_bound_active}
+             "kkt_residual": outcome.kkt_residual, "error_bound_active": outcome.error_bound_active,
+             "tie_break": outcome.tie_break}
     return terms, extra
 
 
@@ -211,7 +215,7 @@ def min_jerk_result(body, /, *, target: str, position, q0, duration_s: float, se
     metrics.update(movement_time_s=duration, final_error_mm=float(np.linalg.norm(hand[-1] - pos) * MM_PER_M),
                    peak_hand_speed_m_s=float(np.linalg.norm(vel, axis=1).max()), p6_norm=np.nan,
                    range_violation_rad=np.nan, weighted_cost=np.nan, kkt_residual=None, error_bound_active=None,
-                   n_flat=0, unique=True)  # the hand path is unique; the joints are not simulated
+                   n_flat=0, unique=True, tie_break="none")  # the hand path is unique; the joints are not simulated
     return SimulationResult(target=target, cost=JERK, formulation="closed-form", jacobian="none", converged=True,
                             stop_reason="", message="closed form (Flash & Hogan, Eq. 8)", iterations=0, n_evals=0,
                             cpu_s=cpu_s, x=np.array([]), controller=None, lambda0={}, cost_terms={}, metrics=metrics,

@@ -57,6 +57,8 @@ from reachlab.simulation.problem import (
     unweighted_terms,
 )
 from reachlab.simulation.quadrature import gauss_legendre, uniform
+from reachlab.simulation.tiebreak import tie_break
+from reachlab.simulation.uniqueness import assess
 from reachlab.vocabulary import JERK
 
 
@@ -114,6 +116,32 @@ def _solve_constrained(problem, projector, x0, settings) -> SolverOutcome:
     res = solve_constrained(objective, error, linear, x0, options=opts)
     return SolverOutcome(res.x, res.iterations, res.n_evals, res.stop_reason, res.message,
                          kkt_residual=res.kkt_residual, error_bound_active=res.error_bound_active)
+
+
+def _tie_break(problem, projector, outcome, settings) -> SolverOutcome:
+    """The constrained formulation's answer made unique by ``settings.tie_break`` when it is not.
+
+    Only a converged constrained optimum with flat directions is tie-broken
+    (:mod:`reachlab.simulation.tiebreak`); the paper formulation's answer is defined by its
+    descent path, and a unique optimum needs no tie-break.
+    """
+    if (settings.tie_break == "none" or settings.formulation != "constrained"
+            or outcome.stop_reason in ("iteration_limit", "stalled", "infeasible")
+            or assess(problem, projector, outcome.x).unique):
+        return outcome
+    tb = tie_break(problem, projector, outcome.x, kind=settings.tie_break, error_tol_m=settings.error_tol_m,
+                   kkt_tol=settings.kkt_tol, max_iter=settings.max_iter)
+    stop = "kkt_tolerance" if tb.converged else "stalled"
+    return SolverOutcome(tb.x, outcome.iterations + tb.iterations, outcome.n_evals + tb.n_evals, stop,
+                         f"{outcome.reason}; then {tb.message}", kkt_residual=tb.kkt_residual,
+                         error_bound_active=outcome.error_bound_active, tie_break=settings.tie_break)
+
+
+def untied(settings: SimulationSettings) -> SimulationSettings:
+    """``settings`` without a tie-break: the paper's rule λ₀ = 1/J and the fit's normalisers Jₖ⁰ are
+    taken at min Error *as the paper solved it* (Levenberg-Marquardt from start 0), the same in
+    both formulations and whatever the tie-break."""
+    return dataclasses.replace(settings, tie_break="none")
 
 
 def _settings(settings, overrides) -> SimulationSettings:
@@ -176,8 +204,8 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     cost_name, terms = resolve_cost(cost)
     ctrl = PolynomialController(duration, q0, settings.order)
 
-    def rule_values():  # J of every term at the min Error solution (start 0), on the 1 ms grid
-        base = simulate(body, target if name != "custom" else pos, "error", settings=settings,
+    def rule_values():  # J of every term at the min Error solution (start 0, as solved: no tie-break), 1 ms grid
+        base = simulate(body, target if name != "custom" else pos, "error", settings=untied(settings),
                         initial_posture=q0, duration_s=duration)
         return unweighted_terms(body, ctrl, pos, terms, base.x, dt_s=settings.dt_s)
 
@@ -192,5 +220,6 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     # (measured 6× slower on 2 cores), so the solve runs on one BLAS thread.
     with threadpool_limits(limits=1, user_api="blas"):
         outcome = solve(problem, projector, x0, settings)
+        outcome = _tie_break(problem, projector, outcome, settings)
     return final_trajectory(problem, projector, outcome, target=name, cost=cost_name, settings=settings,
                             lambda0=lam, start=int(start), t_cpu=t_cpu)

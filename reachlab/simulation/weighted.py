@@ -22,7 +22,7 @@ from reachlab.settings import SimulationSettings
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
-from reachlab.simulation.simulate import simulate
+from reachlab.simulation.simulate import simulate, untied
 from reachlab.vocabulary import JERK
 
 #: weights below this are treated as zero (the term is dropped from the cost)
@@ -64,7 +64,7 @@ def term_normalisers(body, target, terms, /, *, settings: SimulationSettings | N
     """
     settings = settings or SimulationSettings()
     _, objs = resolve_cost("+".join(terms))
-    base = simulate(body, target, "error", settings=settings, initial_posture=initial_posture,
+    base = simulate(body, target, "error", settings=untied(settings), initial_posture=initial_posture,
                     duration_s=duration_s)
     q0 = np.zeros(body.n_dof) if initial_posture is None else np.asarray(initial_posture, dtype=float)
     pos = target_position(body, target, plane=settings.target_plane) if isinstance(target, str) else target

@@ -1,5 +1,7 @@
 """reachlab.settings.simulate: the one simulation settings object (validated, round-tripped, hashed into the
 run keys exactly as before) and the simulated subject."""
+import dataclasses
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -44,12 +46,15 @@ def test_settings_repr_round_trips(chosen):
 def test_run_keys_are_those_of_existing_caches():
     """The keys of runs cached before the settings layer (reachlab 8e04d18): a changed key recomputes every run."""
     changed = SimulationSettings(lambda0={"power": 1e-3, "com": "paper"}, starts=3, start_noise_rad=1e-3, seed=2,
-                                 mu0=3, formulation="constrained")
+                                 mu0=3, formulation="constrained", tie_break="none")
     keys = [RunSpec(68.59, 1.6912, "mixed", "high", "power", s, None, start).key()[:16]
             for s in (SimulationSettings(), changed) for start in (0, 1)]
     assert keys == ["712abecf332bf412", "461df85eced78588", "e2c02e350228a642", "188325318abf0495"]
     jerk = RunSpec(70, 1.7, "male", "low", "jerk", changed, (0.1,) * 36, 0).key()[:16]
     assert jerk == "fdf75769e3362b84"
+    # the default tie-break (nearest_start) changes constrained runs' keys only, deliberately
+    tied = dataclasses.replace(changed, tie_break="nearest_start")
+    assert RunSpec(68.59, 1.6912, "mixed", "high", "power", tied).key()[:16] != keys[2]
 
 
 def test_run_fields_follow_the_declared_cache():

@@ -18,13 +18,19 @@ def test_every_setting_that_matters_changes_the_run_key():
                    target_plane="midsagittal", error_tol_m=0.001, xtol=1e-7, ftol=1e-7, kkt_tol=1e-5, max_iter=50,
                    order=7, n_nodes=20, dt_s=2e-3, hand_load_kg=5.0)
     fields = {f.name for f in dataclasses.fields(SimulationSettings)}
-    assert set(changed) | {"starts", "initial_posture", "start_noise_rad", "seed"} == fields
+    assert set(changed) | {"starts", "initial_posture", "start_noise_rad", "seed", "tie_break"} == fields
     for name, value in changed.items():
         assert _spec(**{name: value}).key() != base.key(), name
     # the number of starts and the (resolved elsewhere) posture option do not change one run
     assert _spec(starts=5).key() == base.key() and _spec(initial_posture="zero").key() == base.key()
     # no load: the key of a run made before hand_load_kg existed (caches stay valid)
     assert "hand_load_kg" not in SimulationSettings().run_fields() and _spec(hand_load_kg=0.0).key() == base.key()
+    # the tie-break changes constrained runs only; 'none' (the unmodified problem) keeps the keys of before
+    con = _spec(formulation="constrained")
+    assert _spec(formulation="constrained", tie_break="least_power").key() != con.key()
+    assert _spec(formulation="constrained", tie_break="none").key() != con.key()
+    assert _spec(tie_break="none").key() == _spec(tie_break="least_power").key() == base.key()
+    assert "tie_break" not in SimulationSettings(formulation="constrained", tie_break="none").run_fields()
     # start 0 ignores noise and seed; a perturbed start does not
     assert _spec(start_noise_rad=1e-2, seed=3).key() == base.key()
     one = dataclasses.replace(base, start=1)
