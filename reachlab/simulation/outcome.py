@@ -158,7 +158,7 @@ def _solution_metrics(problem, projector, outcome, grid, lam) -> tuple[dict, dic
     """Cost-term values on the 1 ms grid and the solver-derived metrics."""
     terms = evaluate_terms(problem, outcome.x, grid) if problem.terms else {}
     flat = assess(problem, projector, outcome.x)
-    extra = {"n_flat": flat.n_flat, "unique": flat.unique,
+    extra = {"n_flat": flat.n_flat, "unique": flat.unique, "flat_min_ratio": flat.min_ratio,
              "p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
              "range_violation_rad": projector.violation(outcome.x),
              "weighted_cost": float(sum(lam[k] * v for k, v in terms.items())),

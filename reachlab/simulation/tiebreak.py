@@ -20,7 +20,10 @@ ranges.)  The criteria (``[simulate] tie_break``):
 
 Solved by SLSQP from x₁ (feasible), with analytic gradients, the range rows as envelopes
 (:class:`~reachlab.simulation.kkt.Envelope`) and an independent KKT residual (non-negative least
-squares over the active constraints).  The unmodified problem is ``tie_break = "none"``.
+squares over the active constraints).  The cost bound is nearly degenerate (its gradient ∇f
+vanishes as f → f(x₁) on a flat minimum such as min COM's f ≈ 1e-17), so SLSQP ends with KKT
+residuals 1e-7 … 4e-5 (measured): the tie-break counts as converged when feasible and its residual
+≤ max(kkt_tol, :data:`KKT_TOL`).  The unmodified problem is ``tie_break = "none"``.
 
 Units
 -----
@@ -41,6 +44,8 @@ from reachlab.simulation.problem import Problem, constrained_callables, hand_err
 TIE_BREAKS = ("none", "least_power", "nearest_start")
 #: distance to a bound within which a constraint counts as active in the KKT check
 ACTIVE_TOL = 1e-8
+#: KKT residual (relative to max(‖∇g‖, 1)) accepted for the tie-break's solution
+KKT_TOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -91,7 +96,8 @@ def _constraints(problem, projector, f1, slack, tol, general_env):
     cons = [("error", lambda x: 1.0 - err(x)[0] / tol**2, lambda x: -err(x)[1] / tol**2)]
     if problem.terms:
         f_obj = constrained_callables(problem, projector)[0]
-        cons.append(("cost", lambda x: 1.0 - (f_obj(x)[0] - f1) / slack, lambda x: -f_obj(x)[1] / slack))
+        scale = max(abs(f1), 1.0)  # f1 + slack − f in f's own scale (÷ slack would make ∇c ~1e6: SLSQP stalls)
+        cons.append(("cost", lambda x: (f1 + slack - f_obj(x)[0]) / scale, lambda x: -f_obj(x)[1] / scale))
     if general_env.size:
         cons.append(("rows", general_env.c, general_env.dc))
     return cons
@@ -140,7 +146,7 @@ def tie_break(problem, projector, x1, /, *, kind: str, error_tol_m: float, kkt_t
     x = np.clip(res.x, lb, ub)
     feasible = all(float(np.min(c(x))) >= -1e-6 for name, c, _j in cons if name != "rows") and rows.violation(x) <= 1e-9
     resid = _kkt(g(x)[1], cons, rows, x, lb, ub)
-    ok = bool(feasible and resid <= max(kkt_tol, 1e-4))
+    ok = bool(feasible and resid <= max(kkt_tol, KKT_TOL))
     msg = (f"tie-break {kind}: g {g(x)[0]:.6g} of its value at the first optimum, KKT residual {resid:.2g}, "
            f"{'feasible' if feasible else 'INFEASIBLE'}, {res.nit} SLSQP iterations ({res.message})")
     return TieBreak(x, int(res.nit), n_evals[0], resid, ok, msg)
