@@ -32,6 +32,7 @@ NOISE_RAD = 1e-2
 def verdicts(body):
     print(f"1. reduced-Hessian verdicts (flat: κ ≤ {FLAT_RTOL:g} κ_f); starts 0, 1 (1e-4 rad), 1 (1e-2 rad)")
     print(f"{'formulation':12}{'strategy':11}{'target':8}{'n_flat (3 starts)':>20}{'min κ/κ_f':>24}")
+    worst_unique = np.inf
     for form in ("paper", "constrained"):
         for cost in STRATEGIES:
             for t in rl.TARGETS:
