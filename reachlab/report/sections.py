@@ -120,7 +120,8 @@ def claims_section(key: str, section: str, df: pd.DataFrame | None, inputs: Repo
                          columns=list(matrix.columns))]
     own = df[df["this_configuration"].astype(bool)]
     out.append(heading("Evidence (this configuration)", level=2, key="claims-evidence"))
-    out.append(_item_list(f"{r.claim} ({held_text(r.held)}): {r.evidence}" for r in own.itertuples(index=False)))
+    out.append(_item_list(f"{r.claim} ({getattr(r, 'over_starts', '') or held_text(r.held)}): {r.evidence}"
+                          for r in own.itertuples(index=False)))
     failed = df[[bool(w) for w in df["why_not"].fillna("")]]
     if len(failed):
         out.append(heading("Why a claim does not hold (as far as established)", level=2, key="claims-why"))

@@ -60,6 +60,15 @@ def _ranking(inputs: ReportInputs) -> str:
     return out + table_markup(table, caption=cap, number="S1", key="summary-ranking", size=8)
 
 
+def _verdict(r) -> str:
+    """Held / not held at start 0, or over the robustness runs' starts ("held at start 0 only (…)")."""
+    mark = {"held": f"{YES} held", "NOT held": f"{NO} not held"}.get(held_text(r.held), "n/a")
+    text = str(getattr(r, "over_starts", "") or "")
+    if not text or text in ("n/a", "NOT held") or "no other starts" in text:
+        return mark
+    return f"{YES if r.held else NO} {text}"
+
+
 def _claims(inputs: ReportInputs) -> str:
     df = inputs.tables.get("claims")
     out = _lead("The paper's claims", TABLE_SECTIONS["claims"], TABLE_SECTIONS["claims"])
@@ -69,14 +78,15 @@ def _claims(inputs: ReportInputs) -> str:
     variants = df.groupby("claim", sort=False)["held"].agg(lambda h: f"{sum(bool(x) for x in h if not pd.isna(x))}"
                                                                      f" of {len(h)}")
     rows = [{"Claim": r.claim, "Statement": r.statement,
-             "This configuration": {"held": f"{YES} held", "NOT held": f"{NO} not held"}.get(held_text(r.held), "n/a"),
+             "This configuration": _verdict(r),
              "Variants where held": variants.get(r.claim, "")} for r in own.itertuples(index=False)]
     table = display_table(pd.DataFrame(rows), columns=["Claim", "Statement", "This configuration",
                                                        "Variants where held"], fold_constant=False)
     config = ", ".join(f"{f} formulation, {p} target plane" for f, p in
                        own[["formulation", "target_plane"]].drop_duplicates().itertuples(index=False))
     cap = table_caption("summary_claims", f"The paper's checkable claims: held or not in this configuration "
-                        f"({config or 'not marked'}), and in how many of the evaluated variants "
+                        f"({config or 'not marked'}) — held only if it holds at every start of the robustness "
+                        "runs, else at which share of them —, and in how many of the evaluated variants "
                         "(formulation × target plane).", inputs.statistics)
     return out + table_markup(table, caption=cap, number="S2", key="summary-claims", size=7.5)
 

@@ -43,6 +43,25 @@ def parse_margins(text: str) -> dict:
     return out
 
 
+def _noise_levels(v) -> tuple:
+    """A non-empty list of start-noise levels > 0 (rad), as a tuple of floats."""
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        v = (v,)
+    ok = isinstance(v, (list, tuple)) and len(v) > 0 and all(
+        isinstance(x, (int, float)) and not isinstance(x, bool) and 0 < x < float("inf") for x in v)
+    if not ok:
+        raise Invalid("a list of start-noise levels > 0 in rad, e.g. [1e-4, 1e-2]")
+    return tuple(dict.fromkeys(float(x) for x in v))
+
+
+def parse_noise_levels(text: str) -> tuple:
+    """``"1e-4,1e-2"`` → ``(1e-4, 1e-2)``."""
+    try:
+        return tuple(float(x) for x in text.split(","))
+    except ValueError:
+        raise Invalid("comma-separated start-noise levels in rad, e.g. 1e-4,1e-2") from None
+
+
 class CompareSettings(Settings, section="compare"):
     """Settings of ``reachlab compare`` (section ``[compare]``)."""
 
@@ -60,3 +79,9 @@ class CompareSettings(Settings, section="compare"):
                                                      "metrics' units (command line: METRIC=MARGIN,…); unset = none",
                                                check=_margins, flag="--tost", parse=parse_margins,
                                                example={"com_ap_mm": 20.0, "com_ml_mm": 20.0, "total_energy_J": 10.0})
+    robustness_noise_rad: object = setting((1e-4, 1e-2), "start-noise levels of the robustness runs: with "
+                                                         "[simulate] starts > 1, the paper's strategies are run from "
+                                                         "those starts at each level in both formulations, and each "
+                                                         "claim is reported with its share of starts held",
+                                           unit="rad", check=_noise_levels, flag="--robustness-noise",
+                                           parse=parse_noise_levels)

@@ -188,6 +188,24 @@ def claim_specs(spec: ComparisonSpec, *, postures=None) -> dict[tuple, list[RunS
     return out
 
 
+def robustness_specs(spec: ComparisonSpec, *, postures=None) -> dict[tuple, list[RunSpec]]:
+    """Per ``("starts", formulation, noise level)``: the paper's strategies + min jerk from every start.
+
+    With ``[simulate] starts`` > 1, both formulations at this configuration's target plane, at each
+    ``[compare] robustness_noise_rad`` level; nothing with one start.  Start 0 does not depend on the
+    level, so its runs are shared (the cache key says so).
+    """
+    if spec.simulation.starts <= 1:
+        return {}
+    q0 = _postures(spec) if postures is None else postures
+    out = {}
+    for formulation in FORMULATIONS:
+        for level in spec.compare.robustness_noise_rad:
+            sim = dataclasses.replace(spec.simulation, formulation=formulation, start_noise_rad=level)
+            out[("starts", formulation, level)] = with_starts(_specs(spec, sim, PAPER_STRATEGIES, q0))
+    return out
+
+
 def experimental_trials_by_subject(processed_dir) -> dict[tuple, list[pd.DataFrame]]:
     """Per (subject, target), every ok trial's trajectory table cut from onset to contact."""
     trials = load_trials(processed_dir)
@@ -286,16 +304,17 @@ def recorded_sim_dir(path) -> Path | None:
 
 
 def _run_all(spec, sim_dir, jobs, progress, require_cached):
-    """Run (or reuse) this configuration's starts and the claim variants.
+    """Run (or reuse) this configuration's starts, the claim variants and the robustness runs.
 
     Returns (records of every run, this configuration's specs — the first records —, and
-    ``variant -> record indices``).  The start postures are read once for both.
+    ``variant -> record indices``: ``(formulation, plane)`` for the claim variants,
+    ``("starts", formulation, level)`` for the robustness runs).  The start postures are read once.
     """
     postures = _postures(spec)
     own = with_starts(comparison_specs(spec, postures=postures))
     specs, where = list(own), {}
     keys = {s.key(): i for i, s in enumerate(specs)}
-    for variant, vspecs in claim_specs(spec, postures=postures).items():
+    for variant, vspecs in {**claim_specs(spec, postures=postures), **robustness_specs(spec, postures=postures)}.items():
         for spec in vspecs:
             key = spec.key()
             if key not in keys:

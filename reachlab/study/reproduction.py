@@ -28,7 +28,7 @@ from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.runner import metrics_table, read_run_trajectory, starts_table, succeeded
-from reachlab.stats.claims import paper_claims
+from reachlab.stats.claims import over_starts, paper_claims, share_column
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
 from reachlab.vocabulary import JERK, TABLE_METRICS, TARGETS
 
@@ -130,27 +130,75 @@ def _why(claim: str, formulation: str, held) -> str:
     return "" if bool(held) else WHY_NOT.get((claim, formulation), "")
 
 
+def _variant_claims(spec, recs: pd.DataFrame, reference, sim_dir) -> pd.DataFrame:
+    """The claims C1–C8 on one variant's start-0 records (min jerk included)."""
+    ok = recs[succeeded(recs) & (recs["cost"] != JERK)]
+    sim = metrics_table(ok, extra=spec.compare.metrics)
+    metrics = tuple(m for m in ("com_ap_mm", "com_ml_mm") if m in set(reference["metric"]))
+    comp = (stats.compare_to_reference(sim, reference, metrics=metrics, correction=spec.compare.correction,
+                                       alpha=spec.compare.alpha) if metrics and len(sim) else None)
+    return paper_claims(sim, comp, _trajectories(recs, sim_dir), alpha=spec.compare.alpha)
+
+
+def claims_per_start(spec, recs: pd.DataFrame, reference, sim_dir) -> dict[str, tuple[int, int]]:
+    """``claim -> (starts held, starts evaluable)`` over every start of one robustness run set.
+
+    Each start k is evaluated as its own configuration (its runs, with the start-0 min jerk path,
+    which has no optimiser); a claim not evaluable at a start (NA) is left out of the count.
+    """
+    starts = recs["start"].fillna(0).astype(int)
+    jerk = recs[(recs["cost"] == JERK) & (starts == 0)]
+    counts: dict[str, list[int]] = {}
+    for k in sorted(set(starts)):
+        one = pd.concat([recs[(starts == k) & (recs["cost"] != JERK)], jerk]).assign(start=0)
+        got = _variant_claims(spec, one, reference, sim_dir)
+        for claim, held in zip(got["claim"], got["held"]):
+            c = counts.setdefault(claim, [0, 0])
+            if not pd.isna(held):
+                c[0] += bool(held)
+                c[1] += 1
+    return {claim: (k, n) for claim, (k, n) in counts.items()}
+
+
 def claims_table(spec, all_records: pd.DataFrame, variants: dict, reference, sim_dir) -> pd.DataFrame:
-    """The paper's claims C1–C8 under every variant ``(formulation, target_plane) -> record indices``."""
+    """The paper's claims C1–C8 under every variant ``(formulation, target_plane) -> record indices``.
+
+    With robustness runs (``("starts", formulation, level) -> record indices``), each claim of the
+    variants at this configuration's target plane also gets its share of starts held per level
+    (``held_share_<level>_rad``), ``held_start0`` (start 0 alone) and ``held`` = held at every start
+    run, with the verdict in words in ``over_starts`` (:func:`reachlab.stats.claims.over_starts`).
+    """
     own = (spec.simulation.formulation, spec.simulation.target_plane)
+    levels = tuple(spec.compare.robustness_noise_rad)
+    per_start = {(key[1], key[2]): claims_per_start(spec, all_records.iloc[idx].reset_index(drop=True), reference,
+                                                    sim_dir)
+                 for key, idx in variants.items() if key[0] == "starts"}
     parts = []
-    for (formulation, plane), idx in variants.items():
-        recs = all_records.iloc[idx].reset_index(drop=True)
-        ok = recs[succeeded(recs) & (recs["cost"] != JERK)]
-        sim = metrics_table(ok, extra=spec.compare.metrics)
-        metrics = tuple(m for m in ("com_ap_mm", "com_ml_mm") if m in set(reference["metric"]))
-        comp = (stats.compare_to_reference(sim, reference, metrics=metrics, correction=spec.compare.correction,
-                                           alpha=spec.compare.alpha) if metrics and len(sim) else None)
-        got = paper_claims(sim, comp, _trajectories(recs, sim_dir), alpha=spec.compare.alpha)
+    for (formulation, plane), idx in ((k, v) for k, v in variants.items() if k[0] != "starts"):
+        got = _variant_claims(spec, all_records.iloc[idx].reset_index(drop=True), reference, sim_dir)
+        got["held_start0"] = got["held"]
+        ran = {lv: per_start[(formulation, lv)] for lv in levels
+               if plane == own[1] and (formulation, lv) in per_start}
+        verdicts = [over_starts(h, {lv: ran[lv][c] for lv in ran if c in ran[lv]})
+                    for c, h in zip(got["claim"], got["held_start0"])]
+        got["held"] = pd.array([v[0] for v in verdicts], dtype="boolean")
+        got["over_starts"] = [v[1] for v in verdicts]
+        for lv in levels:
+            got[share_column(lv)] = [ran[lv][c][0] / ran[lv][c][1] if lv in ran and ran[lv].get(c, (0, 0))[1]
+                                     else np.nan for c in got["claim"]]
         got["why_not"] = [_why(c, formulation, h) for c, h in zip(got["claim"], got["held"])]
         parts.append(got.assign(formulation=formulation, target_plane=plane,
                                 this_configuration=(formulation, plane) == own))
     out = pd.concat(parts, ignore_index=True)
-    out = out[["formulation", "target_plane", "this_configuration", "claim", "statement", "held", "evidence",
-               "why_not"]]
+    out = out[["formulation", "target_plane", "this_configuration", "claim", "statement", "held", "over_starts",
+               "held_start0", *[share_column(lv) for lv in levels], "evidence", "why_not"]]
+    runs = (f"; held = at every start of the robustness runs ({spec.simulation.starts} starts at "
+            f"{', '.join(f'{lv:g}' for lv in levels)} rad, {own[1]} plane), else the share"
+            if per_start else "; evaluated at start 0 only (one start)")
     out.attrs["caption"] = ("Reproduction of the paper: its checkable claims C1–C8 under both formulations and both "
-                            f"target planes (α = {spec.compare.alpha:g}, correction: {spec.compare.correction}).")
-    out.attrs["text_columns"] = ["formulation", "target_plane", "claim", "held", "evidence"]
+                            f"target planes (α = {spec.compare.alpha:g}, correction: {spec.compare.correction})"
+                            + runs + ".")
+    out.attrs["text_columns"] = ["formulation", "target_plane", "claim", "over_starts", "evidence"]
     return out
 
 

@@ -66,3 +66,25 @@ def test_no_robustness_table_with_one_start(tmp_path):
     res = run_comparison(ComparisonSpec(), out_dir=tmp_path)
     assert "robustness" not in res.tables and not (tmp_path / "tables" / "robustness.csv").exists()
     assert (tmp_path / "tables" / "claims.csv").exists()
+
+
+def test_claims_over_starts_held_only_if_held_at_every_start(compared):
+    res, out = compared
+    claims = pd.read_csv(out / "tables" / "claims.csv")
+    own_plane = claims[claims["target_plane"] == "protocol"]
+    for level in (1e-4, 1e-2):                         # the default robustness levels, both formulations
+        assert own_plane[f"held_share_{level:g}_rad"].notna().all()
+    assert claims[claims["target_plane"] == "midsagittal"]["held_share_0.01_rad"].isna().all()
+    # held ⇔ held at start 0 and at every start of both levels
+    every = own_plane[["held_share_0.0001_rad", "held_share_0.01_rad"]].eq(1.0).all(axis=1) & own_plane["held_start0"]
+    assert (own_plane["held"] == every).all()
+    # C6 in the paper formulation: min Error leaves p6 where the start put it — held at start 0 only
+    c6 = own_plane[(own_plane["claim"] == "C6") & (own_plane["formulation"] == "paper")].iloc[0]
+    assert bool(c6["held_start0"]) and not bool(c6["held"])
+    assert c6["over_starts"].startswith("held at start 0 only") and c6["held_share_0.01_rad"] == 0.5
+    # no claim is shown "held" in the matrix that fails at some start
+    m = claims_matrix(res.tables["claims"])
+    shown = m.set_index("Claim")["paper / protocol"]
+    assert shown["C6"] == "held at start 0 only"
+    assert all(shown[c] != "held" for c in own_plane[(own_plane["formulation"] == "paper") & ~own_plane["held"]
+                                                     .astype(bool)]["claim"])
