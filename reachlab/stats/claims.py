@@ -29,6 +29,9 @@ Definitions
   closed-form minimum-jerk path is exactly straight.
 - A claim whose evidence includes a run with ``converged`` false is still
   evaluated; its evidence ends with "(not converged: target/cost, …)".
+- A claim whose evidence includes a run that is not unique and not tie-broken
+  (``unique`` false, :mod:`reachlab.stats.arbitrary`) ends with "(not unique,
+  start-dependent: target/cost: the quantities that depend on the start)".
 
 Units
 -----
@@ -47,6 +50,7 @@ import pandas as pd
 
 from reachlab.errors import ParameterError
 from reachlab.signals.shape import count_speed_peaks, path_deviation
+from reachlab.stats.arbitrary import arbitrary_quantities
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, STRATEGY_ABBREVIATIONS, TARGETS
 
 CLAIM_IDS = ("C1", "C2", "C3", "C4", "C5", "C6", "C7", "C8")
@@ -310,6 +314,13 @@ def _not_converged_note(ctx, used) -> str:
     return f" (not converged: {_keys_text(bad)})" if bad else ""
 
 
+def _not_unique_note(ctx, used) -> str:
+    """Which runs of the evidence are not unique and which of their quantities depend on the start."""
+    parts = [f"{t}/{c}: {', '.join(q)}" for t, c in used if (t, c) in ctx["rows"]
+             for q in [arbitrary_quantities(ctx["rows"][(t, c)])] if q]
+    return f" (not unique, start-dependent: {'; '.join(parts)})" if parts else ""
+
+
 def _context(sim, comparisons, trajectories, alpha) -> dict:
     if isinstance(alpha, bool) or not (isinstance(alpha, numbers.Real) and 0 < alpha < 1):
         raise ParameterError(f"alpha: expected a number in (0, 1), got {alpha!r}")
@@ -364,7 +375,7 @@ def paper_claims(sim: pd.DataFrame, comparisons, trajectories, /, *, alpha: floa
     for cid in CLAIM_IDS:
         held, evidence, used = _CHECKS[cid](ctx)
         rows.append(dict(claim=cid, statement=CLAIM_STATEMENTS[cid], held=held,
-                         evidence=evidence + _not_converged_note(ctx, used)))
+                         evidence=evidence + _not_converged_note(ctx, used) + _not_unique_note(ctx, used)))
     out = pd.DataFrame(rows, columns=list(CLAIM_COLUMNS))
     out["held"] = out["held"].astype("boolean")
     out.attrs["alpha"] = float(alpha)

@@ -27,6 +27,7 @@ import numpy as np
 import pandas as pd
 
 from reachlab.errors import ParameterError
+from reachlab.stats.arbitrary import arbitrary_quantities
 from reachlab.stats.corrections import METHODS, adjust_pvalues
 from reachlab.stats.reference import load_reference, ordered
 from reachlab.stats.ttest import one_sample_ttest, tost_equivalence
@@ -35,7 +36,7 @@ from reachlab.vocabulary import PAPER_METRICS, PAPER_STRATEGIES, TARGETS
 FAMILIES = {"com_ap_mm": "table3", "com_ml_mm": "table3", "total_energy_J": "table4"}
 COMPARISON_COLUMNS = ("target", "cost", "metric", "simulated", "ref_mean", "ref_sd", "ref_sem", "n", "t", "df",
                       "p", "p_adj", "mean_diff", "ci_low", "ci_high", "d", "marker", "dispersion_given", "route")
-EXTRA_COLUMNS = ("formulation", "converged", "family", "correction", "alpha")
+EXTRA_COLUMNS = ("formulation", "converged", "start_dependent", "family", "correction", "alpha")
 TOST_COLUMNS = ("tost_margin", "tost_p", "tost_p_lower", "tost_p_upper", "equivalent")
 RANKING_DEFINITION = (
     "n_tests: comparisons with a p value for this cost; n_ns: those not significantly different from "
@@ -119,7 +120,8 @@ def _row(sim_row: dict, metric: str, ref: dict, alpha: float, margins: dict) -> 
     form = "" if form is None or (not isinstance(form, str) and pd.isna(form)) else str(form)
     return dict(target=target, cost=cost, metric=metric, simulated=value, ref_mean=ref["mean"],
                 ref_sd=ref["sd"], ref_sem=ref["sem"], formulation=form,
-                converged=sim_row.get("converged", np.nan), family=family_of(metric), **res)
+                converged=sim_row.get("converged", np.nan), family=family_of(metric),
+                start_dependent=metric in arbitrary_quantities(sim_row), **res)
 
 
 def _sorted(df: pd.DataFrame, metrics: list[str]) -> pd.DataFrame:

@@ -34,6 +34,8 @@ from reachlab.errors import ParameterError
 from reachlab.ingest import load_trials
 from reachlab.ingest.layout import TRIALS_FILE
 from reachlab.io.atomic import atomic_path, write_text
+from reachlab.stats.arbitrary import LEGEND as NOT_UNIQUE_LEGEND
+from reachlab.stats.arbitrary import NOT_UNIQUE, arbitrary_quantities
 from reachlab.stats.paper_check import describe_check_row, paper_marker_check
 from reachlab.stats.reference import load_paper_simulations, load_reference, ordered
 from reachlab.stats.sim_vs_reference import rank_strategies
@@ -179,7 +181,10 @@ def table2(sim: pd.DataFrame, *, with_paper: bool = False) -> pd.DataFrame:
     """
     _require(sim, "sim", ("target", "cost", *TABLE2_COLUMNS))
     keys = ["target", "cost"] + (["formulation"] if "formulation" in sim.columns else [])
-    out = sim[keys + list(TABLE2_COLUMNS)].copy()
+    flat = [c for c in ("unique", "n_flat", "tie_break") if c in sim.columns]
+    out = sim[keys + list(TABLE2_COLUMNS) + flat].copy()
+    if "unique" in sim.columns:   # the quantities of a non-unique, not tie-broken run that depend on the start
+        out["start_dependent"] = [", ".join(arbitrary_quantities(r)) for r in sim.to_dict("records")]
     out["target"], out["cost"] = out["target"].astype(str), out["cost"].astype(str)
     if with_paper:
         paper = load_paper_simulations()
@@ -191,7 +196,9 @@ def table2(sim: pd.DataFrame, *, with_paper: bool = False) -> pd.DataFrame:
     order_c = {c: i for i, c in enumerate(ordered(out["cost"], PAPER_STRATEGIES))}
     out = out.sort_values(["target", "cost"], key=lambda s: s.map(order_t if s.name == "target" else order_c))
     out = out.reset_index(drop=True)
-    out.attrs["caption"] = "Table 2 - Computational costs per target and optimal control strategy."
+    out.attrs["caption"] = "Table 2 - Computational costs per target and optimal control strategy." + (
+        " unique: no flat direction of the reduced Hessian; start_dependent: the quantities of a non-unique run "
+        "(not tie-broken) that depend on the optimiser's start." if "unique" in sim.columns else "")
     return out
 
 
@@ -225,7 +232,9 @@ def _sim_display(row: dict, digits: int) -> str:
     text = f"{v:.{digits}f}" + ("*" if row["marker"] == "*" else " (ns)" if row["marker"] == "ns" else "")
     conv = row.get("converged")
     failed = conv is not None and not pd.isna(conv) and not bool(conv)
-    return text + (NOT_CONVERGED if failed else "")
+    dep = row.get("start_dependent", False)
+    arbitrary = dep is True or (isinstance(dep, (bool, np.bool_)) and bool(dep))
+    return text + (NOT_CONVERGED if failed else "") + (NOT_UNIQUE if arbitrary else "")
 
 
 def _marker_table(comparisons, reference, metrics, *, formulation, digits, caption) -> pd.DataFrame:
@@ -291,7 +300,7 @@ def table3(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     del sim
     return _marker_table(comparisons, reference, ("com_ap_mm", "com_ml_mm"), formulation=formulation, digits=digits,
                          caption="Table 3 - Final COM displacement (mm): simulation vs experiment (mean ± SEM); "
-                                 "* p < alpha, ns not significant; \u2020 not converged.")
+                                 f"* p < alpha, ns not significant; \u2020 not converged; {NOT_UNIQUE_LEGEND}.")
 
 
 def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, digits: int = 2) -> pd.DataFrame:
@@ -306,7 +315,7 @@ def table4(sim, comparisons: pd.DataFrame, reference=None, *, formulation=None, 
     del sim
     return _marker_table(comparisons, reference, ("total_energy_J",), formulation=formulation, digits=digits,
                          caption="Table 4 - Total energy (J): simulation vs experiment (mean ± SEM); "
-                                 "* p < alpha, ns not significant; \u2020 not converged.")
+                                 f"* p < alpha, ns not significant; \u2020 not converged; {NOT_UNIQUE_LEGEND}.")
 
 
 def ranking_table(comparisons: pd.DataFrame, *, curves: pd.DataFrame | None = None) -> pd.DataFrame:
