@@ -40,6 +40,26 @@ INTRO = ("Each strategy minimises its cost over the parameters of the polynomial
          "body (paper Figure 1). The settings below are those of this run, read from its configuration.")
 
 
+UNIQUENESS = ("Uniqueness: every simulation reports the flat directions of the reduced Hessian of its cost at its "
+              "answer (n_flat; unique when there are none). A non-unique answer — min Error and min COM leave part "
+              "of the posture free — depends on the optimiser's start: Table 2 lists its start-dependent quantities "
+              "and Tables 3–4 mark them ‡. Tie-break of this run: {tie_break}.")
+TIE_BREAKS = {
+    "none": "none (the unmodified problem: non-unique answers are reported as found)",
+    "nearest_start": ("nearest_start — a non-unique constrained optimum is replaced by the minimiser of the same cost "
+                      "(within the solver's tolerance of its value) nearest the paper's start parameters, the same "
+                      "from every start (the default, chosen by measuring the spread over starts: README)"),
+    "least_power": ("least_power — a non-unique constrained optimum is replaced by the minimiser of the same cost "
+                    "(within the solver's tolerance of its value) with the least total power squared"),
+}
+
+
+def _uniqueness_sentence(config: dict) -> str | None:
+    sim = config.get(SETTINGS_KEY, {}).get("simulate", {}) if isinstance(config.get(SETTINGS_KEY), dict) else {}
+    tb = sim.get("tie_break") if isinstance(sim, dict) else None
+    return None if tb is None else UNIQUENESS.format(tie_break=TIE_BREAKS.get(str(tb), str(tb)))
+
+
 def _topic(key: str) -> str:
     """The topic whose longest matching fragment is longest (``polynomial_order`` → optimisation)."""
     low = key.lower()
@@ -72,6 +92,9 @@ def methods_blocks(config: dict, /) -> list[tuple[str, str]]:
     costs = _costs_sentence(config)
     if costs:
         blocks.append(("text", costs))
+    unique = _uniqueness_sentence(config)
+    if unique:
+        blocks.append(("text", unique))
     if not config:
         return blocks + [("text", "The configuration is empty: no settings were recorded.")]
     groups: dict[str, list[tuple[str, str]]] = {}

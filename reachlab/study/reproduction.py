@@ -121,7 +121,8 @@ WHY_NOT = {
 NOT_WITHIN = ("Where a quantity is not within its target, the start changed the answer: in the paper formulation "
               "because its result is where the descent path first meets the 2 mm ball (its cost is zero on the "
               "whole set e_f = 0, so no unique minimiser exists); in the constrained formulation because the "
-              "perturbed start led to another local optimum.")
+              "perturbed start led to another local optimum, or because the optimum is not unique (unique false "
+              "in metrics: min Error and min COM with tie_break 'none').")
 
 
 def _why(claim: str, formulation: str, held) -> str:
@@ -202,25 +203,49 @@ def claims_table(spec, all_records: pd.DataFrame, variants: dict, reference, sim
     return out
 
 
-def robustness_tables(spec, own_all: pd.DataFrame) -> dict[str, pd.DataFrame]:
-    """``starts`` (one row per start) and ``robustness`` (spread over starts), if starts > 1."""
-    if spec.simulation.starts <= 1:
-        return {}
-    runs = own_all[succeeded(own_all) & (own_all["cost"] != JERK)]
-    starts = starts_table(runs, extra=spec.compare.metrics)
+def _spread(starts: pd.DataFrame, formulation: str) -> pd.DataFrame:
     spread = start_spread(starts, metrics=TABLE_METRICS)
-    if spec.simulation.formulation == "constrained":
+    if formulation == "constrained":
         w = weighted_cost_spread(starts).rename(columns={"rel_spread": "rel_dev"}).assign(metric="weighted_cost")
         spread = pd.concat([spread, w], ignore_index=True)
+    return spread
+
+
+def robustness_tables(spec, own_all: pd.DataFrame, all_records: pd.DataFrame | None = None,
+                      variants: dict | None = None) -> dict[str, pd.DataFrame]:
+    """``starts`` (one row per start) and ``robustness`` (spread over starts), if starts > 1.
+
+    With robustness runs (``("starts", formulation, level)`` in ``variants``) the spread covers both
+    formulations at every level (column ``start_noise_rad``); else this configuration's starts.
+    """
+    if spec.simulation.starts <= 1:
+        return {}
     sim = spec.simulation
+    sets = [((k[1], k[2]), all_records.iloc[idx]) for k, idx in (variants or {}).items() if k[0] == "starts"]
+    if not sets:
+        sets = [((sim.formulation, sim.start_noise_rad), own_all)]
+    spreads, own_starts = [], None
+    for (formulation, level), recs in sets:
+        runs = recs[succeeded(recs) & (recs["cost"] != JERK)]
+        starts = starts_table(runs, extra=spec.compare.metrics)
+        spreads.append(_spread(starts, formulation).assign(start_noise_rad=level))
+        if own_starts is None and formulation == sim.formulation and level == sim.start_noise_rad:
+            own_starts = starts
+    if own_starts is None:
+        runs = own_all[succeeded(own_all) & (own_all["cost"] != JERK)]
+        own_starts = starts_table(runs, extra=spec.compare.metrics)
+    spread = pd.concat(spreads, ignore_index=True)
+    levels = ", ".join(f"{lv:g}" for lv in dict.fromkeys(lv for (_, lv), _ in sets))
     spread.attrs["caption"] = (f"Robustness: spread of each Table 2–4 quantity over {sim.starts} starts (start 0 = "
-                               f"the paper's; others + N(0, {sim.start_noise_rad:g} rad²), seed {sim.seed}). "
-                               "within: deviation from start 0 ≤ 2 % (or ≤ 2 mm for mm quantities); constrained "
-                               f"weighted cost: spread ≤ 1 %. Measured: {spread_summary(spread)}."
+                               f"the paper's; others + N(0, σ²) with σ = {levels} rad, seed {sim.seed}), per "
+                               "formulation and σ. within: deviation from start 0 ≤ 2 % (or ≤ 2 mm for mm "
+                               f"quantities); constrained weighted cost: spread ≤ 1 %. Measured: {spread_summary(spread)}."
                                + ("" if spread["within"].astype(bool).all() else " " + NOT_WITHIN))
-    spread.attrs["text_columns"] = ["target", "cost", "metric", "value_start0", "min", "max", "rel_dev", "within"]
-    starts.attrs["caption"] = "Every start of every run (start 0 = the paper's start)."
-    return {"starts": starts, "robustness": spread}
+    spread.attrs["text_columns"] = ["formulation", "start_noise_rad", "target", "cost", "metric", "value_start0", "min",
+                                    "max", "rel_dev", "within"]
+    own_starts.attrs["caption"] = (f"Every start of every run of this configuration ({sim.formulation} formulation, "
+                                   f"σ = {sim.start_noise_rad:g} rad; start 0 = the paper's start).")
+    return {"starts": own_starts, "robustness": spread}
 
 
 def reproduction_tables(spec, all_records, variants, own_specs, own_all, reference, sim_dir,
@@ -228,5 +253,5 @@ def reproduction_tables(spec, all_records, variants, own_specs, own_all, referen
     """The claims, λ₀ and robustness tables of a comparison (see the module docstring)."""
     tables = {"claims": claims_table(spec, all_records, variants, reference, sim_dir),
               "lambda0": lambda0_table(own_specs, own_all, body)}
-    tables.update(robustness_tables(spec, own_all))
+    tables.update(robustness_tables(spec, own_all, all_records, variants))
     return tables

@@ -31,3 +31,14 @@ def test_the_run_settings_are_listed_from_their_declarations():
     assert ingest == ["ingest.window", "ingest.order", "ingest.format", "gone_key"]   # declaration order
     assert any(t.startswith("ingest.format = unset — ") for t in items)
     assert [t for k, t in blocks if k == "heading"][-2:] == ["Settings: simulate", "Settings: ingest"]
+
+
+def test_methods_state_uniqueness_and_the_tie_break_of_the_run():
+    from reachlab.report import SETTINGS_KEY
+
+    def text(tb):
+        return " ".join(t for k, t in methods_blocks({SETTINGS_KEY: {"simulate": {"tie_break": tb}}}) if k == "text")
+    assert "flat directions of the reduced Hessian" in text("none") and "Tie-break of this run: none" in text("none")
+    assert "nearest the paper's start parameters" in text("nearest_start")
+    assert "least total power squared" in text("least_power")
+    assert not any("Tie-break" in t for _, t in methods_blocks({"costs": ["power"]}))

@@ -123,7 +123,8 @@ def test_report_rereads_the_recorded_settings(tmp_path):
     path = save_spec(spec, tmp_path / "compare.json", sim_dir=tmp_path / "x")
     assert load_spec(path) == spec
     saved = json.loads(path.read_text())   # the [compare] settings at the top level, as before
-    assert {"costs", "reference", "correction", "alpha", "metrics", "equivalence_margins", "subject", "simulation",
+    assert {"costs", "reference", "correction", "alpha", "metrics", "equivalence_margins", "robustness_noise_rad",
+            "subject", "simulation",
             "claim_variants", "sim_dir"} == set(saved)
     assert reachlab.study.compare.recorded_sim_dir(path) == tmp_path / "x"
 

@@ -53,7 +53,14 @@ def test_robustness_tables(compared):
     res, out = compared
     spread = pd.read_csv(out / "tables" / "robustness.csv")
     starts = pd.read_csv(out / "tables" / "starts.csv")
-    assert len(spread) == 3 * 4 * 5 and (spread["n_starts"] == 2).all()
+    # both formulations at both default levels (constrained: + the weighted cost per run)
+    assert len(spread) == 2 * (3 * 4 * 5 + 3 * 4 * 6) and (spread["n_starts"] == 2).all()
+    assert set(zip(spread["formulation"], spread["start_noise_rad"])) == {
+        (f, lv) for f in ("paper", "constrained") for lv in (1e-4, 1e-2)}
+    # with the default tie-break the constrained min COM is the same from every start
+    com = spread[(spread["formulation"] == "constrained") & (spread["cost"] == "com")
+                 & (spread["metric"].isin(["total_power_sq_J2", "total_energy_J"]))]
+    assert (com["rel_dev"] <= 0.01).all()
     assert sorted(starts["start"].unique()) == [0, 1] and len(starts) == 3 * 4 * 2
     assert "Measured:" in res.tables["robustness"].attrs["caption"]
     # start 0 in metrics is start 0 in starts
