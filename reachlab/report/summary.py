@@ -64,7 +64,7 @@ def _verdict(r) -> str:
     """Held / not held at start 0, or over the robustness runs' starts ("held at start 0 only (…)")."""
     mark = {"held": f"{YES} held", "NOT held": f"{NO} not held"}.get(held_text(r.held), "n/a")
     text = str(getattr(r, "over_starts", "") or "")
-    if not text or text in ("n/a", "NOT held") or "no other starts" in text:
+    if not text or text in ("n/a", "NOT held", "nan"):
         return mark
     return f"{YES if r.held else NO} {text}"
 

@@ -461,8 +461,9 @@ def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
         for f, p in variants:
             sel = g[(g["formulation"] == f) & (g["target_plane"] == p)]
             text = held_text(sel["held"].iloc[0]) if len(sel) else ""
-            if len(sel) and "over_starts" in sel.columns and "start 0 (no other" not in str(sel["over_starts"].iloc[0]):
-                text = str(sel["over_starts"].iloc[0]).split(" (")[0]
+            over = str(sel["over_starts"].iloc[0]) if len(sel) and "over_starts" in sel.columns else ""
+            if over and over not in ("n/a", "NOT held", "nan"):
+                text = over if "no other starts" in over else over.split(" (")[0]
             row[f"{f} / {p}"] = text
         rows.append(row)
     return pd.DataFrame(rows)
