@@ -37,3 +37,16 @@ def test_margins_from_the_command_line_and_from_a_table():
 def test_bad_values(kwargs, match):
     with pytest.raises(ReachlabError, match=match):
         CompareSettings(**kwargs)
+
+
+def test_robustness_noise_levels():
+    from reachlab.settings.compare import parse_noise_levels
+
+    assert CompareSettings().robustness_noise_rad == (1e-4, 1e-2)   # the default robustness runs: two levels
+    assert parse_noise_levels("1e-3, 1e-2") == (1e-3, 1e-2)
+    assert CompareSettings(robustness_noise_rad=[1e-3, 1e-3, 0.1]).robustness_noise_rad == (1e-3, 0.1)
+    for bad in ([], [0.0], [-1e-3], ["x"], [True]):
+        with pytest.raises(ReachlabError, match=r"compare\.robustness_noise_rad: expected a list of start-noise"):
+            CompareSettings(robustness_noise_rad=bad)
+    with pytest.raises(Invalid, match="comma-separated"):
+        parse_noise_levels("1e-3;x")
