@@ -63,7 +63,7 @@ def study(study_bundle):
 CHANGES = {"lambda0": "rule", "formulation": "constrained", "damping": "marquardt", "mu0": 0.5,
            "jacobian": "fd", "target_plane": "midsagittal", "starts": 2, "start_noise_rad": 0.01, "seed": 5,
            "error_tol_m": 0.003, "xtol": 1e-7, "ftol": 1e-7, "kkt_tol": 1e-5, "max_iter": 50, "order": 7,
-           "n_nodes": 20, "dt_s": 0.002, "initial_posture": "zero", "hand_load_kg": 5.0}
+           "n_nodes": 20, "dt_s": 0.002, "initial_posture": "zero", "hand_load_kg": 5.0, "tie_break": "least_power"}
 
 
 # --- a comparison against the paper's summary with the angular-jerk example plug-in
