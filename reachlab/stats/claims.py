@@ -417,40 +417,6 @@ def held_text(held) -> str:
     return "n/a" if held is pd.NA or held is None else ("held" if bool(held) else "NOT held")
 
 
-def share_column(level_rad: float) -> str:
-    """The ``claims.csv`` column of the share of starts held at one start-noise level."""
-    return f"held_share_{level_rad:g}_rad"
-
-
-def over_starts(held_start0, shares: Mapping) -> tuple[object, str]:
-    """A claim over starts: ``(held at every start, text)``.
-
-    ``shares``: ``{noise level (rad): (n_held, n_evaluated)}`` over starts 0 … N−1 at that level
-    (empty: no perturbed starts were run).  Held only if held at start 0 and at every evaluated
-    start of every level; the text says which: ``"held at every start (…)"``, ``"held at start 0
-    only (…)"``, ``"held at k of n starts at L rad (…)"``, ``"NOT held at start 0 (…)"``,
-    ``"held at start 0 (no other starts run)"`` or ``"n/a"`` (start 0 not evaluable).
-
-    Units
-    -----
-    Levels in rad; counts.
-    """
-    if held_start0 is pd.NA or held_start0 is None:
-        return pd.NA, "n/a"
-    detail = "; ".join(f"{level:g} rad: {k} of {n} starts" for level, (k, n) in shares.items())
-    if not shares:
-        return bool(held_start0), ("held at start 0 (no other starts run)" if held_start0 else "NOT held")
-    if not held_start0:
-        return False, f"NOT held at start 0 ({detail})"
-    if all(k == n for k, n in shares.values()):
-        return True, f"held at every start ({detail})"
-    if all(k <= 1 for k, _ in shares.values()):
-        return False, f"held at start 0 only ({detail})"
-    worst = min(shares, key=lambda level: shares[level][0] / max(shares[level][1], 1))
-    k, n = shares[worst]
-    return False, f"held at {k} of {n} starts at {worst:g} rad ({detail})"
-
-
 def claims_matrix(claims: pd.DataFrame) -> pd.DataFrame:
     """One row per claim, one column per variant (``formulation / plane``): held / NOT held / n/a, or
     the verdict over starts (``over_starts``) where the claims were evaluated from several starts."""

@@ -28,7 +28,8 @@ from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.plugins import resolve_cost
 from reachlab.simulation.problem import unweighted_terms
 from reachlab.simulation.runner import metrics_table, read_run_trajectory, starts_table, succeeded
-from reachlab.stats.claims import over_starts, paper_claims, share_column
+from reachlab.stats.claims import paper_claims
+from reachlab.stats.over_starts import over_starts, share_column
 from reachlab.stats.robustness import spread_summary, start_spread, weighted_cost_spread
 from reachlab.vocabulary import JERK, TABLE_METRICS, TARGETS
 

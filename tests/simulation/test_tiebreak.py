@@ -1,6 +1,5 @@
 """The tie-break: among the minimisers of a flat problem, one answer whatever the start."""
 import numpy as np
-import pytest
 
 from reachlab.simulation.simulate import simulate
 from reachlab.vocabulary import DOF_NAMES
