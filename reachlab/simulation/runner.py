@@ -156,6 +156,8 @@ def load_cached(spec: RunSpec, out_dir, *, keep_trajectory: bool = True, strict:
     rec = read_record(runs / f"{spec.stem()}.json", spec.key(), **how)
     if rec is None:
         return None
+    if any(c not in rec for c in METRICS_COLUMNS):
+        return None  # a record from before a metrics column existed (e.g. ``unique``): recomputed
     traj = runs / f"{spec.stem()}.parquet"
     if keep_trajectory:
         if not traj.exists():

@@ -4,7 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from reachlab.simulation import CostCheckError, check_cost, plugins
+from reachlab.simulation import CostCheckError, check_cost
+from reachlab.simulation.costspec import CostSpec
 from reachlab.simulation.costs import REGISTRY, ComFinal, HandJerk, JointPower, JointTorque
 from tests.simulation.test_plugins import SPECS
 
@@ -18,7 +19,7 @@ def test_every_built_in_cost_conforms(name):
 
 @pytest.mark.parametrize("spec", SPECS)
 def test_the_example_plug_ins_conform(spec):
-    _, (term,) = plugins.resolve_cost(f"error+{spec}")
+    (term,) = CostSpec.parse(f"error+{spec}").objects()
     assert check_cost(term).gradient_error < 1e-5
 
 

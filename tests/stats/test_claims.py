@@ -211,3 +211,4 @@ def test_bad_inputs_raise(inputs):
         paper_claims([1, 2], comp, trajs)
     with pytest.raises(ParameterError, match="df"):
         claims_summary(pd.DataFrame({"x": [1]}))
+
