@@ -25,6 +25,7 @@ COMMANDS = {
     "demo": "demo_cmd",
     "init": "init_cmd",
     "export": "export_cmd",
+    "view": "view_cmd",
 }
 
 
