@@ -74,12 +74,14 @@ def _column(table: pd.DataFrame, name: str, where: str) -> np.ndarray:
 
 def table_points(table: pd.DataFrame, /, *, body=None, where: str = "trajectory") -> np.ndarray:
     """The drawn points ``(T, P, 3)`` m of a trajectory table: its ``lm_*``/``com_*`` columns, or the body's
-    forward kinematics of its ``q_*`` columns when the landmarks are absent (``body`` needed then)."""
+    forward kinematics of its ``q_*`` columns when the landmarks are absent or not all finite (``body`` needed then)."""
     cols = [f"lm_{n}_{a}_m" for n in POINTS[:-1] for a in "xyz"]
     if all(c in table for c in cols) and all(f"com_{a}_m" in table for a in "xyz"):
         lm = table[cols].to_numpy(dtype=float).reshape(len(table), -1, 3)
         com = table[[f"com_{a}_m" for a in "xyz"]].to_numpy(dtype=float)[:, None, :]
-        return np.concatenate([lm, com], axis=1)
+        pts = np.concatenate([lm, com], axis=1)
+        if np.isfinite(pts).all() or body is None:  # a table may leave them empty (min jerk's closed form)
+            return pts
     if body is None:
         raise ParameterError(f"{where}: expected landmark columns (lm_<name>_x_m …) or a body to compute them "
                              "from the joint angles, got neither")
@@ -91,23 +93,30 @@ def table_points(table: pd.DataFrame, /, *, body=None, where: str = "trajectory"
 
 
 def table_curves(table: pd.DataFrame, /) -> dict:
-    """The :data:`CURVES` of a trajectory table, converted to their display units (absent columns skipped)."""
+    """The :data:`CURVES` of a trajectory table, converted to their display units (absent or not finite: skipped)."""
     out = {}
     for key, (col, convert, _, _) in CURVES.items():
-        if col in table:
+        if col in table and np.isfinite(table[col].to_numpy(dtype=float)).all():
             v = table[col].to_numpy(dtype=float)
             out[key] = convert(v) if convert is not None else v
     return out
 
 
 def table_clip(table: pd.DataFrame, info: dict, /, *, body=None, t0_s: float = 0.0, where: str = "trajectory") -> Clip:
-    """A :class:`Clip` of one trajectory table (uniform ``time_s`` of ≥ 2 samples)."""
+    """A :class:`Clip` of one trajectory table (uniform ``time_s`` of ≥ 2 samples); a table with a hand path but no
+    finite joint angles gives a hand-only clip (``info['hand_only']``)."""
     t = _column(table, "time_s", where)
     if t.size < 2:
         raise ParameterError(f"{where}: expected at least 2 samples, got {t.size}")
     dt = float(np.median(np.diff(t)))
     if not dt > 0:
         raise ParameterError(f"{where}: time_s must increase, got a median step of {dt!r} s")
+    hand = [f"hand_{a}_m" for a in "xyz"]
+    q_ok = all(c in table for c in hand) and np.isfinite(table[[c for c in table if c.startswith("q_")]].to_numpy()).all()
+    if not q_ok and all(c in table for c in hand) and np.isfinite(table[hand].to_numpy()).all():
+        # a hand path without a body (min jerk's closed form): every point at the hand, drawn as the hand only
+        pts = np.repeat(table[hand].to_numpy(dtype=float)[:, None, :], len(POINTS), axis=1)
+        return Clip(pts, table_curves(table), dt, dict(info, hand_only=True), t0_s)
     return Clip(table_points(table, body=body, where=where), table_curves(table), dt, dict(info), t0_s)
 
 

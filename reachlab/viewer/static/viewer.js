@@ -149,7 +149,15 @@
       g.closePath(); g.fill(); g.stroke();
     }
   }
+  function drawHandOnly(g, B, d, f, style) {  // a hand path without a body (min jerk): the path and the hand
+    g.strokeStyle = style.color; g.lineWidth = 1; g.setLineDash([2, 3]); g.beginPath();
+    for (let k = 0; k < d.m.n; k++) { const s = project(point(d, k, META.end_effector), B); k ? g.lineTo(s[0], s[1]) : g.moveTo(s[0], s[1]); }
+    g.stroke(); g.setLineDash([]);
+    const hand = project(point(d, f, META.end_effector), B);
+    g.fillStyle = style.color; g.beginPath(); g.arc(hand[0], hand[1], META.hand_marker_px, 0, 2 * Math.PI); g.fill();
+  }
   function drawBody(g, B, d, f, style) {
+    if (d.m.hand_only) return drawHandOnly(g, B, d, f, style);
     const segs = Object.entries(META.segments).map(([seg, [a, b]]) => {
       const pa = project(point(d, f, META.points[a]), B), pb = project(point(d, f, META.points[b]), B);
       return { seg, pa, pb, depth: (pa[2] + pb[2]) / 2 };
@@ -235,7 +243,7 @@
       let text = `<span style="color:${s.color}">■</span> ${s.label}`;
       if (m.kind === "trial") text += ` — ${m.id}; onset ${(m.onset_idx * m.dt_s).toFixed(3)} s, contact ${(m.contact_idx * m.dt_s).toFixed(3)} s; final error ${m.final_error_mm == null ? "–" : m.final_error_mm.toFixed(1)} mm`;
       if (m.kind === "mean") text += ` — mean reach of ${m.n_trials} trials (${m.subject === "all" ? "all subjects" : m.subject}), onset → contact`;
-      if (m.kind === "sim") text += (m.converged ? "" : " — NOT CONVERGED") + `; body ${m.body}`;
+      if (m.kind === "sim") text += (m.converged ? "" : " — NOT CONVERGED") + (m.hand_only ? "; a hand path (no body motion)" : `; body ${m.body}`);
       else text += `; body ${m.body}`;
       if (m.warnings) text += `<br><span class="warn">warnings: ${m.warnings}</span>`;
       lines.push(text);

@@ -1,0 +1,162 @@
+"""The viewer in a real headless browser (Debian's chromium driven by Playwright): it loads without console
+errors, plays, the scrubber and the strategy picker change the drawn body, and a screenshot shows the hand
+where the trajectory table puts it (the projection computed here in Python from the camera the page reports)."""
+from __future__ import annotations
+
+import io
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+from matplotlib.colors import to_rgb
+from matplotlib.image import imread
+
+from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.ingest.layout import load_trajectory, load_trials
+from reachlab.simulation.runner import read_run_trajectory
+from reachlab.viewer import build_viewer
+from reachlab.viewer.study import read_run_records
+
+sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+if not Path(CHROMIUM).is_file():
+    pytest.skip("no chromium on this machine (Debian: apt-get install -y chromium; .ci/run installs it)",
+                allow_module_level=True)
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="module")
+def page_file(view_study, tmp_path_factory):
+    raw, processed, sims = view_study
+    out = tmp_path_factory.mktemp("view_browser") / "viewer.html"
+    # a comparison-like view: the processed folder's trial with the simulations folder's runs
+    from reachlab.viewer.page import write_page
+    from reachlab.viewer.source import Source, study_clips
+
+    write_page(study_clips(Source("comparison", processed, sims)), out, title="test", synthetic=True)
+    return out
+
+
+@pytest.fixture(scope="module")
+def browser():
+    with sync_api.sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser, page_file):
+    pg = browser.new_page(viewport={"width": 1200, "height": 900}, device_scale_factor=1)
+    pg.problems = []
+    pg.on("console", lambda m: pg.problems.append(f"{m.type}: {m.text}") if m.type in ("error", "warning") else None)
+    pg.on("pageerror", lambda e: pg.problems.append(f"pageerror: {e}"))
+    pg.goto(page_file.as_uri())
+    pg.wait_for_function("window.rlViewer && window.rlViewer.ready", timeout=30000)
+    yield pg
+    pg.close()
+
+
+def _screen(pg) -> np.ndarray:
+    return imread(io.BytesIO(pg.screenshot()), format="png")[..., :3]
+
+
+def _canvas_origin(pg) -> tuple[float, float]:
+    return tuple(pg.evaluate("(() => { const c = document.getElementById('scene'), r = c.getBoundingClientRect();"
+                             " return [r.left + c.clientLeft, r.top + c.clientTop]; })()"))
+
+
+def _project(cam: dict, p) -> tuple[float, float]:
+    """The page's orthographic camera, written out here: screen = centre ± scale · ((p − c)·right, (p − c)·up)."""
+    q = np.asarray(p, float) - np.asarray(cam["center"])
+    return (cam["width"] / 2 + cam["scale"] * q @ np.asarray(cam["right"]),
+            cam["height"] / 2 - cam["scale"] * q @ np.asarray(cam["up"]))
+
+
+def _colour_at(img, xy, origin) -> np.ndarray:
+    x, y = int(round(origin[0] + xy[0])), int(round(origin[1] + xy[1]))
+    return img[y - 1:y + 2, x - 1:x + 2].reshape(-1, 3)
+
+
+def _has_colour(img, xy, origin, colour, tol=0.08) -> bool:
+    return bool(np.min(np.abs(_colour_at(img, xy, origin) - np.asarray(to_rgb(colour))).max(axis=1)) < tol)
+
+
+def _fingertip(table, t_s) -> np.ndarray:
+    """The end effector (the fingertip) at ``t_s``: the table's hand columns (min jerk has no landmarks)."""
+    f = int(round(t_s / float(np.median(np.diff(table["time_s"])))))
+    f = min(max(f, 0), len(table) - 1)
+    return table[[f"hand_{a}_m" for a in "xyz"]].to_numpy()[f]
+
+
+def test_loads_without_console_errors(page):
+    assert page.evaluate("rlViewer.visible().map(v => v.kind)") == ["sim", "sim", "trial"]
+    assert page.evaluate("rlViewer.frames") >= 1
+    assert page.problems == []
+
+
+def test_playing_advances_the_animation(page):
+    t0, n0 = page.evaluate("rlViewer.time()"), page.evaluate("rlViewer.frames")
+    page.click("#play")
+    page.wait_for_function(f"rlViewer.time() > {t0} + 0.2", timeout=10000)
+    page.click("#play")
+    assert page.evaluate("rlViewer.frames") > n0 + 3
+    assert page.problems == []
+
+
+def test_scrubber_moves_the_body(page):
+    before = page.evaluate("rlViewer.handScreen()")
+    page.eval_on_selector("#scrub", "(el) => { el.value = String(Math.round(rlViewer.duration() * 700)); "
+                          "el.dispatchEvent(new Event('input')); }")
+    assert page.evaluate("rlViewer.time()") == pytest.approx(0.7 * page.evaluate("rlViewer.duration()"), abs=2e-3)
+    after = page.evaluate("rlViewer.handScreen()")
+    assert np.max(np.abs(np.subtract(after, before))) > 20  # px: every hand has moved
+
+
+def test_screenshot_shows_the_hand_where_the_data_puts_it(page, view_study):
+    _, processed, _ = view_study
+    table = load_trajectory(processed, "S01_middle_1")
+    row = load_trials(processed).set_index("trial_id").loc["S01_middle_1"]
+    page.select_option("#strategy", "none")
+    assert [v["kind"] for v in page.evaluate("rlViewer.visible()")] == ["trial"]
+    black = DEFAULT_STYLES.style("experiment").color
+    at = {}
+    for name in ("onset_s", "contact_s"):
+        page.evaluate(f"rlViewer.setTime({float(row[name])})")
+        cam, origin, img = page.evaluate("rlViewer.camera()"), _canvas_origin(page), _screen(page)
+        at[name] = (img, origin, _project(cam, _fingertip(table, float(row[name]))))
+        assert _has_colour(img, at[name][2], origin, black), name
+    (img, origin, start), (_, _, end) = at["onset_s"], at["contact_s"]
+    assert np.hypot(start[0] - end[0], start[1] - end[1]) > 15  # the check can tell the two times apart
+    assert not _has_colour(img, end, origin, black)  # at onset, nothing is drawn where the hand will be
+
+
+def test_changing_the_strategy_changes_the_drawn_body(page, view_study):
+    _, _, sims = view_study
+    recs = {r["spec"]["cost"]: r for r in read_run_records(sims)}
+    page.select_option("#trial", "1")
+    shots = {}
+    for cost in ("error", "jerk"):
+        page.select_option("#strategy", cost)
+        vis = page.evaluate("rlViewer.visible()")
+        assert [v["cost"] for v in vis if v["kind"] == "sim"] == [cost]
+        t = vis[0]["t0"] + 0.3  # 0.3 s into the simulated reach
+        page.evaluate(f"rlViewer.setTime({t})")
+        cam, origin, img = page.evaluate("rlViewer.camera()"), _canvas_origin(page), _screen(page)
+        sim = read_run_trajectory(Path(sims) / recs[cost]["trajectory"])
+        hand = _project(cam, _fingertip(sim, 0.3))
+        assert _has_colour(img, hand, origin, DEFAULT_STYLES.style(cost).color), cost
+        shots[cost] = img
+    assert np.abs(shots["error"] - shots["jerk"]).max() > 0.5
+    assert page.problems == []
+
+
+def test_camera_presets_change_the_projection(page):
+    page.click("#cam-top")
+    top = page.evaluate("rlViewer.camera()")
+    assert top["up"] == pytest.approx([0, 1, 0], abs=1e-9) and top["right"] == pytest.approx([1, 0, 0], abs=1e-9)
+    page.click("#cam-frontal")
+    front = page.evaluate("rlViewer.camera()")
+    assert front["right"] == pytest.approx([0, 1, 0], abs=1e-9) and front["up"] == pytest.approx([0, 0, 1], abs=1e-9)
