@@ -134,15 +134,16 @@ def test_screenshot_shows_the_hand_where_the_data_puts_it(page, view_study):
 
 
 def test_changing_the_strategy_changes_the_drawn_body(page, view_study):
-    _, _, sims = view_study
+    _, processed, sims = view_study
     recs = {r["spec"]["cost"]: r for r in read_run_records(sims)}
+    onset_s = float(load_trials(processed).set_index("trial_id").loc["S01_middle_1", "onset_s"])
     page.select_option("#trial", "1")
     shots = {}
     for cost in ("error", "jerk"):
         page.select_option("#strategy", cost)
         vis = page.evaluate("rlViewer.visible()")
         assert [v["cost"] for v in vis if v["kind"] == "sim"] == [cost]
-        t = vis[0]["t0"] + 0.3  # 0.3 s into the simulated reach
+        t = onset_s + 0.3  # 0.3 s into the simulated reach, which starts at the trial's onset
         page.evaluate(f"rlViewer.setTime({t})")
         cam, origin, img = page.evaluate("rlViewer.camera()"), _canvas_origin(page), _screen(page)
         sim = read_run_trajectory(Path(sims) / recs[cost]["trajectory"])
