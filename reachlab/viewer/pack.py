@@ -2,7 +2,7 @@
 
 Every channel of a clip (each point coordinate, each curve) is quantised to int16 with its own step
 (:data:`POINT_STEP_M` for positions, ``max|v| / 32000`` for a curve), differenced along time (the first
-sample kept) and all channels concatenated, gzip-compressed and base64-encoded.  The page decodes it
+sample kept; differences modulo 2¹⁶, the running sum wrapped back into int16) and all channels concatenated, gzip-compressed and base64-encoded.  The page decodes it
 with the browser's ``DecompressionStream`` and a running sum; :func:`unpack` is the same decoding in
 Python (the tests compare both with the source tables).
 
@@ -30,11 +30,8 @@ def _quantise(v: np.ndarray, step: float) -> np.ndarray:
     if np.any(np.abs(q) > 32767):
         raise ParameterError(f"viewer data: a value of {float(np.nanmax(np.abs(v)))!r} exceeds the int16 range "
                              f"at a step of {step!r}")
-    q = q.astype(np.int64)
-    d = np.diff(q, prepend=0)
-    if np.any(np.abs(d) > 32767):  # a jump over 3.2 m in one frame: not a motion
-        raise ParameterError(f"viewer data: a jump of {float(np.max(np.abs(d)) * step)!r} in one sample")
-    return d.astype("<i2")
+    d = np.diff(q.astype(np.int64), prepend=0)
+    return ((d + 32768) % 65536 - 32768).astype("<i2")  # modulo 2^16: the running sum wraps back into int16
 
 
 def _channels(clip: Clip):
@@ -69,7 +66,7 @@ def unpack(meta: list[dict], data: str) -> list[tuple[np.ndarray, dict]]:
     n_pt = len(POINTS) * 3
     for m in meta:
         n, k = m["n"], n_pt + len(m["curves"])
-        block = values[m["offset"]:m["offset"] + n * k].reshape(k, n).cumsum(axis=1)
+        block = (values[m["offset"]:m["offset"] + n * k].reshape(k, n).cumsum(axis=1) + 32768) % 65536 - 32768
         pts = (block[:n_pt] * POINT_STEP_M).T.reshape(n, len(POINTS), 3)
         curves = {key: block[n_pt + i] * m["steps"][i] for i, key in enumerate(m["curves"])}
         out.append((pts, curves))

@@ -27,7 +27,7 @@
       const out = ch < NPT ? null : new Float32Array(n);
       let acc = 0;
       for (let f = 0; f < n; f++) {
-        acc += v[base + f];
+        acc = ((acc + v[base + f]) << 16) >> 16;  // differences are modulo 2^16 (pack.py)
         if (out) out[f] = acc * step; else pts[f * NPT + ch] = acc * step;
       }
       if (out) curves[m.curves[ch - NPT]] = out;
