@@ -152,7 +152,7 @@ class ReportInputs:
         (stated in every table caption); default ``config['statistics']``.
     data : dict, optional
         What the experimental data are, for the first page: ``source`` (text), ``subjects``,
-        ``trials`` (counts), ``targets`` (names).
+        ``trials`` (counts), ``targets`` (names), ``viewer`` (the study viewer's file name, beside the PDF).
     title : str
         Title-page title.
     fit : DataFrame, optional

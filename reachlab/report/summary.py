@@ -43,7 +43,11 @@ def _data_text(inputs: ReportInputs) -> str:
         parts.append("targets " + ", ".join(str(t) for t in d["targets"]))
     ref = ("the paper's published group mean ± SEM" if inputs.reference_is_paper_summary
            else "the data above")
-    return "; ".join(parts) + f". Simulations are tested against {ref} ({statistics_text(inputs.statistics)})."
+    out = "; ".join(parts) + f". Simulations are tested against {ref} ({statistics_text(inputs.statistics)})."
+    if d.get("viewer"):
+        out += (f" To watch the trials and simulations move: open {d['viewer']} (beside this report; "
+                "'reachlab view') in a web browser.")
+    return out
 
 
 def _ranking(inputs: ReportInputs) -> str:

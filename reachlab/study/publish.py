@@ -45,6 +45,7 @@ from reachlab.study.fit import FIT_FILE, read_fit_table
 from reachlab.study.selfcheck import self_checks
 from reachlab.study.workspace import FIGURES_DIR, FIT_DIR, SIMULATIONS_DIR, TABLES_DIR
 from reachlab.synth.weights import WEIGHTS_FILE
+from reachlab.viewer import VIEWER_FILE, build_viewer
 from reachlab.vocabulary import JERK, PAPER_STRATEGIES, TARGETS
 
 
@@ -241,6 +242,8 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
     body = build_body(spec.subject)
     study = _study_curves(result, spec, sim_dir, body, processed)
     synthetic, inputs, data = _flags(processed)
+    viewer = build_viewer(reports, reports / VIEWER_FILE, processed=processed, sim_dir=sim_dir)
+    data = {**data, "viewer": viewer.name}  # the first page names it
     cfg = {**methods_config(spec, result, processed, body), **(config or {})}
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=spec.compare.reference == "paper")

@@ -7,18 +7,25 @@ Layers: :mod:`~reachlab.viewer.clips` (a trajectory table → the body's points 
 """
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from reachlab.viewer.page import write_page
 from reachlab.viewer.source import detect, study_clips
 
-__all__ = ["build_viewer"]
+__all__ = ["VIEWER_FILE", "build_viewer"]
+
+#: the viewer's file name in a reports folder (``reachlab report``) or a viewed folder (``reachlab view``)
+VIEWER_FILE = "viewer.html"
 
 
-def build_viewer(path, out, /, *, processed=None, subjects_csv=None, fit_table=None, fit_file: str | None = None,
-                 title: str | None = None) -> Path:
-    """Write the viewer of the study folder ``path`` to ``out`` (see :mod:`reachlab.viewer.source`)."""
+def build_viewer(path, out, /, *, processed=None, sim_dir=None, subjects_csv=None, fit_table=None,
+                 fit_file: str | None = None, title: str | None = None) -> Path:
+    """Write the viewer of the study folder ``path`` to ``out`` (see :mod:`reachlab.viewer.source`);
+    ``processed`` / ``sim_dir`` replace the processed and simulations folders that ``path`` names."""
     src = detect(path, processed=processed, fit_file=fit_file)
+    if sim_dir is not None:
+        src = replace(src, sim_dir=Path(sim_dir))
     clips = study_clips(src, subjects_csv=subjects_csv, fit_table=fit_table)
     synthetic = any(bool(c.info.get("synthetic")) for c in clips)
     n_trials = sum(c.info.get("kind") == "trial" for c in clips)

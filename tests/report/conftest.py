@@ -13,7 +13,8 @@ CONFIG = {"subject": {"mass_kg": 68.59, "height_m": 1.6912, "sex": "mixed"},
           "filter": {"window_s": 0.05, "polyorder": 3}, "costs": ["error", "power", "com", "power+com"],
           "lambda0": {"power": 0.001, "com": 10.0}, "optimizer": {"method": "SLSQP", "ftol": 1e-8},
           "polynomial_order": 6}
-DATA = {"source": "synthetic trials (test cohort)", "subjects": 3, "trials": 27, "targets": list(TARGETS)}
+DATA = {"source": "synthetic trials (test cohort)", "subjects": 3, "trials": 27, "targets": list(TARGETS),
+        "viewer": "viewer.html"}
 CHECKS = {"energy_balance_residual": (1.2e-9, 1e-6, True), "jacobian_check": (3.0e-7, 1e-5, True),
           "joint_range": (0.0, 0.0, True)}
 

@@ -13,6 +13,7 @@ def test_first_page_holds_the_answers(full_report, tables):
     _, _, texts = full_report
     first = flat(texts[:1])
     assert f"{DATA['subjects']} subjects, {DATA['trials']} trials" in first and DATA["source"] in first
+    assert f"open {DATA['viewer']} (beside this report" in first  # the study viewer, named on page 1
     ranking = tables["ranking"]
     pos = [first.index(f"{r.rank} {r.strategy} {r.ns_display}") for r in ranking.itertuples()]
     assert pos == sorted(pos), "strategies listed in rank order"

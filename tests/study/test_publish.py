@@ -59,3 +59,7 @@ def test_a_comparison_handed_over_gives_the_report_it_would_recompute(small_stud
         pd.testing.assert_frame_equal(handed.tables[name], again.tables[name], obj=name)
     assert handed.figures == again.figures and len(handed.figures) >= 5
     assert dict(handed.statistics) == dict(again.statistics)
+    # the study viewer beside the report, named on the first page, with the comparison's trials and simulations
+    assert handed.data["viewer"] == "viewer.html"
+    page = (reports / "viewer.html").read_text(encoding="utf-8")
+    assert '"kind":"trial"' in page and '"kind":"sim"' in page and '"cost":"power+com"' in page
