@@ -72,24 +72,35 @@ def _column(table: pd.DataFrame, name: str, where: str) -> np.ndarray:
     return table[name].to_numpy(dtype=float)
 
 
+def _landmarks(table: pd.DataFrame) -> np.ndarray | None:
+    """The ``lm_*``/``com_*`` columns as points ``(T, P, 3)``, or None when absent or not all finite."""
+    cols = [f"lm_{n}_{a}_m" for n in POINTS[:-1] for a in "xyz"] + [f"com_{a}_m" for a in "xyz"]
+    if not all(c in table for c in cols):
+        return None
+    pts = table[cols].to_numpy(dtype=float).reshape(len(table), len(POINTS), 3)
+    return pts if np.isfinite(pts).all() else None  # a table may leave them empty (min jerk's closed form)
+
+
 def table_points(table: pd.DataFrame, /, *, body=None, where: str = "trajectory") -> np.ndarray:
     """The drawn points ``(T, P, 3)`` m of a trajectory table: its ``lm_*``/``com_*`` columns, or the body's
     forward kinematics of its ``q_*`` columns when the landmarks are absent or not all finite (``body`` needed then)."""
-    cols = [f"lm_{n}_{a}_m" for n in POINTS[:-1] for a in "xyz"]
-    if all(c in table for c in cols) and all(f"com_{a}_m" in table for a in "xyz"):
-        lm = table[cols].to_numpy(dtype=float).reshape(len(table), -1, 3)
-        com = table[[f"com_{a}_m" for a in "xyz"]].to_numpy(dtype=float)[:, None, :]
-        pts = np.concatenate([lm, com], axis=1)
-        if np.isfinite(pts).all() or body is None:  # a table may leave them empty (min jerk's closed form)
-            return pts
+    pts = _landmarks(table)
+    if pts is not None:
+        return pts
     if body is None:
-        raise ParameterError(f"{where}: expected landmark columns (lm_<name>_x_m …) or a body to compute them "
-                             "from the joint angles, got neither")
+        raise ParameterError(f"{where}: expected finite landmark columns (lm_<name>_x_m …) or a body to compute "
+                             "them from the joint angles, got neither")
     q = np.stack([_column(table, f"q_{d}", where) for d in body.dof_names], axis=1)
     lm, seg_com = landmarks_and_coms(body, q, POINTS[:-1])
     masses = np.array([s.mass_kg for s in body.segments])
     com = np.tensordot(seg_com, masses, axes=([1], [0])) / masses.sum()
     return np.concatenate([lm, com[:, None, :]], axis=1)
+
+
+#: the columns a clip reads from a trajectory table when its landmarks are there (reading fewer is faster)
+VIEW_COLUMNS = tuple(dict.fromkeys(("time_s",) + tuple(f"lm_{n}_{a}_m" for n in POINTS[:-1] for a in "xyz")
+                                   + tuple(f"{k}_{a}_m" for k in ("com", "hand") for a in "xyz")
+                                   + tuple(c for c, *_ in CURVES.values())))
 
 
 def table_curves(table: pd.DataFrame, /) -> dict:
@@ -112,8 +123,10 @@ def table_clip(table: pd.DataFrame, info: dict, /, *, body=None, t0_s: float = 0
     if not dt > 0:
         raise ParameterError(f"{where}: time_s must increase, got a median step of {dt!r} s")
     hand = [f"hand_{a}_m" for a in "xyz"]
-    q_ok = all(c in table for c in hand) and np.isfinite(table[[c for c in table if c.startswith("q_")]].to_numpy()).all()
-    if not q_ok and all(c in table for c in hand) and np.isfinite(table[hand].to_numpy()).all():
+    q = [c for c in table if c.startswith("q_")]
+    angles = bool(q) and np.isfinite(table[q].to_numpy(dtype=float)).all()
+    if _landmarks(table) is None and not angles and all(c in table for c in hand) \
+            and np.isfinite(table[hand].to_numpy(dtype=float)).all():
         # a hand path without a body (min jerk's closed form): every point at the hand, drawn as the hand only
         pts = np.repeat(table[hand].to_numpy(dtype=float)[:, None, :], len(POINTS), axis=1)
         return Clip(pts, table_curves(table), dt, dict(info, hand_only=True), t0_s)

@@ -56,7 +56,7 @@ def pack(clips) -> tuple[list[dict], str]:
                      "offset": offset, "curves": list(clip.curves), "steps": steps[len(POINTS) * 3:]})
         offset += clip.n_frames * len(steps)
     raw = np.concatenate(chunks).tobytes() if chunks else b""
-    return meta, base64.b64encode(gzip.compress(raw, compresslevel=9, mtime=0)).decode("ascii")
+    return meta, base64.b64encode(gzip.compress(raw, compresslevel=6, mtime=0)).decode("ascii")
 
 
 def unpack(meta: list[dict], data: str) -> list[tuple[np.ndarray, dict]]:

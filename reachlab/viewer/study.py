@@ -20,15 +20,17 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from reachlab.body.anthropometry import Subject, _relative_params
 from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, load_trajectory, load_trials, reaches
+from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, load_trajectory, load_trials, reaches, trajectory_path
 from reachlab.io.subjects import read_subjects
 from reachlab.simulation.runner import read_run_trajectory
-from reachlab.viewer.clips import POINTS, Clip, mean_clip, table_clip
+from reachlab.viewer.clips import POINTS, VIEW_COLUMNS, Clip, mean_clip, table_clip
 from reachlab.vocabulary import JERK
 
 #: where the run records of a simulations folder are
@@ -49,10 +51,15 @@ def _body(height_m: float, mass_kg: float, sex: str):
     return build_body(Subject(float(mass_kg), float(height_m), sex))
 
 
+@lru_cache(maxsize=8)
+def _foot_length_rel(sex: str) -> float:
+    return float(_relative_params("foot", sex)["length_rel"])
+
+
 def base_of_support(height_m: float, sex: str = "mixed", /) -> list[list[float]]:
     """The feet's outline on the floor ``[[x, y], …]`` m: heel → toe along x from de Leva's foot length
     (ankle at :data:`ANKLE_FROM_HEEL`), both feet side by side about y = 0 (:data:`FOOT_WIDTH_PER_LENGTH`)."""
-    length = _relative_params("foot", sex)["length_rel"] * float(height_m)
+    length = _foot_length_rel(sex) * float(height_m)
     heel, toe, half = -ANKLE_FROM_HEEL * length, (1 - ANKLE_FROM_HEEL) * length, FOOT_WIDTH_PER_LENGTH * length
     return [[heel, -half], [toe, -half], [toe, half], [heel, half]]
 
@@ -82,6 +89,21 @@ def _trial_info(row, body_key, estimated: bool, plane: str) -> dict:
             "body": f"{'stature from the standing posture' if estimated else 'subjects.csv'}: {h:.3f} m, {sex}"}
 
 
+def _trial_clip(processed_dir: Path, trial_id: str) -> Clip:
+    """The clip of one trial, reading only :data:`VIEW_COLUMNS` when they are all there and finite."""
+    path = trajectory_path(processed_dir, trial_id)
+    try:
+        names = set(pq.read_schema(path).names)
+    except (OSError, pa.ArrowException) as exc:
+        raise FileFormatError(f"unreadable trajectory ({exc}); expected the Parquet table ingest writes",
+                              path=path) from None
+    if set(VIEW_COLUMNS) <= names:
+        clip = table_clip(pd.read_parquet(path, columns=list(VIEW_COLUMNS)), {}, where=str(path))
+        if np.isfinite(clip.points).all() and not clip.info.get("hand_only"):
+            return clip
+    return table_clip(load_trajectory(processed_dir, trial_id), {}, where=str(path))
+
+
 def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "protocol") -> list[Clip]:
     """Clips of the ok reach trials of ``processed_dir``, then the means (per subject × target, per target)."""
     processed_dir = Path(processed_dir)
@@ -93,8 +115,7 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
     bodies = _subject_bodies(subjects_csv, set(trials["subject"].astype(str)))
     clips = []
     for row in trials.itertuples(index=False):
-        where = str(processed_dir / TRAJECTORY_DIR / f"{row.trial_id}.parquet")
-        clip = table_clip(load_trajectory(processed_dir, str(row.trial_id)), {}, where=where)
+        clip = _trial_clip(processed_dir, str(row.trial_id))
         key = bodies.get(str(row.subject))
         if key is None:
             key = (round(float(clip.points[0, _VERTEX, 2]), 3), 70.0, "mixed")  # mass does not move a target
