@@ -39,6 +39,8 @@ def command(
     out: Path = typer.Option(Path("data/processed"), "--out", help="Output directory."),
     jobs: int = jobs_option(1, "Worker processes (per-subject chunks)."),
     force: bool = flag_option(False, "force", "Recompute every trial even if its inputs are unchanged."),
+    plots: bool = flag_option(False, "plots", "Also write each ok trial's quality page to OUT/plots/<trial>.pdf "
+                              "(angles, moments, hand speed with onset/contact, plate moments, warnings)."),
     config: Config = settings_options("ingest"),
 ):
     """Ingest sensor trials: joint angles, inverse dynamics, events and metrics into Parquet tables.
@@ -58,7 +60,20 @@ def command(
     with interruptible(f"ingest into {out}"):
         report = _run(raw_dir, out, jobs, force, config.ingest)
     print_summary(report)
-    raise typer.Exit(report.exit_code)
+    failed_plots = _plots(raw_dir, out) if plots else 0
+    raise typer.Exit(report.exit_code or (1 if failed_plots else 0))
+
+
+def _plots(raw_dir, out) -> int:
+    """``--plots``: the quality page of every ok trial; the number that failed (each listed)."""
+    from reachlab.study.trial_plots import PLOTS_DIR, write_trial_plots
+
+    with user_errors():
+        res = write_trial_plots(out, raw_dir=raw_dir)
+    console.print(f"plots: {len(res.written)} trial page(s) → {escape(str(Path(out) / PLOTS_DIR))}")
+    for trial_id, reason in res.failed:
+        console.print(f"  [red]FAILED[/] plot {escape(trial_id)}: {escape(reason)}")
+    return len(res.failed)
 
 
 def _run(raw_dir, out, jobs, force, settings):

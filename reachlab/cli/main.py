@@ -26,6 +26,7 @@ COMMANDS = {
     "init": "init_cmd",
     "export": "export_cmd",
     "view": "view_cmd",
+    "plot": "plot_cmd",
 }
 
 

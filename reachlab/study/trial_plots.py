@@ -1,0 +1,130 @@
+"""Per-trial quality pages (``reachlab ingest --plots``, ``reachlab plot TRIAL``): one PDF/PNG per trial.
+
+For each trial of a processed folder: :func:`reachlab.figures.trial.trial_page` with the trial's trajectory
+table and its ``trials.parquet`` row, the ingest's settings as recorded in its manifest (the onset/contact
+threshold, the plate-file pattern and time offset), and — where the raw folder is given and the trial has a
+plate file in the model's frame (``.mot`` files, the synthetic plates) — the ankle flexion moment bottom-up
+from the plates (:func:`reachlab.dynamics.ground.bottom_up_ankle_moment`) and top-down from the recorded
+angles (:func:`reachlab.dynamics.ground.top_down_ankle_wrench`), with the subject's body from ``subjects.csv``.
+A plate file the page cannot place (lab frame: C3D with markers) is named in the page's note instead.
+
+Pages go to ``<processed>/plots/<trial_id>.<fmt>`` by default, written atomically.
+
+Units
+-----
+SI inside; the page converts at its edge.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from reachlab.body.anthropometry import Subject
+from reachlab.body.model import build_body
+from reachlab.dynamics.ground import (ankle_position_m, bottom_up_ankle_moment, feet_mass_properties,
+                                      project_on_axes, top_down_ankle_wrench)
+from reachlab.errors import ParameterError, ReachlabError
+from reachlab.figures.layout import figure_rc
+from reachlab.figures.output import save_figure
+from reachlab.figures.trial import trial_page
+from reachlab.ingest.lab_plates import place_plates, select_plates
+from reachlab.ingest.layout import load_trajectory, load_trials
+from reachlab.ingest.manifest import read_manifest
+from reachlab.ingest.plates import find_plate_file, read_plate_file
+from reachlab.io.subjects import lookup_subject, read_subjects
+from reachlab.vocabulary import DOF_NAMES
+
+#: the folder of the pages inside a processed folder
+PLOTS_DIR = "plots"
+
+
+@dataclass(frozen=True)
+class PlotReport:
+    """What :func:`write_trial_plots` did: ``written`` trial id → paths, ``failed`` (trial id, reason)."""
+
+    written: dict = field(default_factory=dict)
+    failed: list = field(default_factory=list)
+
+
+def _ingest_config(processed: Path) -> dict:
+    manifest = read_manifest(processed) or {}
+    return dict((manifest.get("config") or {}).get("ingest") or {})
+
+
+def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects) -> dict | None:
+    """The ankle flexion moment bottom-up and top-down, ``(T,)`` N·m each, or None without a plate file.
+
+    Raises
+    ------
+    ReachlabError
+        The plate file cannot be read, placed in the model's frame or does not cover the trial.
+    """
+    pattern = cfg.get("force_plates") or "{stem}_grf.mot"
+    path = find_plate_file(Path(raw_dir) / str(row["source"]), pattern=pattern)
+    if path is None:
+        return None
+    s = lookup_subject(subjects, row["subject"], source=row["source"])
+    body = build_body(Subject(float(s["mass_kg"]), float(s["height_m"]), str(s["sex"])))
+    t = table["time_s"].to_numpy(float)
+    plates, _ = select_plates(place_plates(read_plate_file(path), None, source=path),
+                              names=tuple(cfg.get("plates") or ()), source=path)
+    offset = float(cfg.get("plate_time_offset_s") or 0.0)
+    plates = [p.__class__(p.name, p.time_s + offset, p.grf_N, p.cop_m, p.free_moment_Nm, p.origin).resampled(t)
+              for p in plates]
+    m_f, c_f = feet_mass_properties(body)
+    bottom_up = bottom_up_ankle_moment(plates, ankle_position_m(body), foot_mass_kg=m_f, foot_com_m=c_f,
+                                       gravity_m_s2=body.gravity_m_s2)
+    q, qd, qdd = ([table[f"{p}_{d}"].to_numpy(float) for d in DOF_NAMES] for p in ("q", "qd", "qdd"))
+    wrench = top_down_ankle_wrench(body, np.stack(q, 1), np.stack(qd, 1), np.stack(qdd, 1))
+    return {"bottom_up_Nm": project_on_axes(bottom_up, wrench.axes)[:, 0], "top_down_Nm": wrench.projected()[:, 0],
+            "file": str(path)}
+
+
+def _row_dict(row) -> dict:
+    return {k: (None if isinstance(v, float) and np.isnan(v) else v) for k, v in row.items()}
+
+
+def trial_figure(processed_dir, trial_id: str, /, *, raw_dir=None):
+    """The quality page (a matplotlib Figure) of ``trial_id`` in ``processed_dir``; ``raw_dir`` for its plates."""
+    processed = Path(processed_dir)
+    trials = load_trials(processed)
+    match = trials[trials["trial_id"].astype(str) == str(trial_id)]
+    if match.empty:
+        known = sorted(trials["trial_id"].astype(str))
+        raise ParameterError(f"TRIAL: expected a trial id of {processed} ({', '.join(known[:8])}"
+                             f"{' …' if len(known) > 8 else ''}), got {trial_id!r}")
+    row = _row_dict(match.iloc[0].to_dict())
+    table = load_trajectory(processed, str(trial_id))
+    cfg = _ingest_config(processed)
+    plate, note = None, ""
+    if raw_dir is not None:
+        try:
+            subjects = read_subjects(Path(raw_dir) / (cfg.get("subjects_file") or "subjects.csv"))
+            plate = plate_moments(table, row, raw_dir, cfg, subjects)
+        except ReachlabError as exc:
+            note = f"plates not drawn: {exc}"
+    if note:
+        row["warnings"] = "; ".join(w for w in (str(row.get("warnings") or ""), note) if w)
+    with figure_rc():
+        return trial_page(table, row, plate=plate, speed_threshold=cfg.get("speed_threshold"))
+
+
+def write_trial_plots(processed_dir, /, *, raw_dir=None, trial_ids=None, out_dir=None,
+                      formats=("pdf",)) -> PlotReport:
+    """Write the quality page of each trial (default: every ok trial) to ``out_dir`` (default
+    ``<processed>/plots``); a trial that fails is listed with its reason and the others go on."""
+    processed = Path(processed_dir)
+    if trial_ids is None:
+        trials = load_trials(processed)
+        trial_ids = trials.loc[trials["ok"].astype(bool), "trial_id"].astype(str).tolist()
+    out = Path(out_dir) if out_dir is not None else processed / PLOTS_DIR
+    report = PlotReport()
+    for trial_id in trial_ids:
+        try:
+            fig = trial_figure(processed, trial_id, raw_dir=raw_dir)
+            report.written[trial_id] = save_figure(fig, out, str(trial_id), formats=tuple(formats))
+        except ReachlabError as exc:
+            report.failed.append((str(trial_id), str(exc)))
+    return report

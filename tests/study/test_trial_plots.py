@@ -1,0 +1,40 @@
+"""Per-trial quality pages: the plate moments recomputed here agree with the ingest's own plate check; one page
+per ok trial; a bad trial id is named."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from reachlab.errors import ParameterError
+from reachlab.ingest.layout import load_trajectory, load_trials
+from reachlab.io.subjects import read_subjects
+from reachlab.study.trial_plots import _ingest_config, plate_moments, trial_figure, write_trial_plots
+from tests.viewer.conftest import view_study  # noqa: F401  (a tiny synthetic study with plates)
+
+
+def test_plate_moments_agree_with_the_ingest_plate_check(view_study):
+    raw, processed, _ = view_study
+    row = load_trials(processed).iloc[0].to_dict()
+    table = load_trajectory(processed, row["trial_id"])
+    got = plate_moments(table, row, raw, _ingest_config(processed), read_subjects(raw / "subjects.csv"))
+    assert got is not None
+    w = slice(int(row["onset_idx"]), int(row["contact_idx"]) + 1)
+    r = np.corrcoef(got["bottom_up_Nm"][w], got["top_down_Nm"][w])[0, 1]
+    assert r == pytest.approx(row["ankle_moment_r"], abs=1e-6)  # the same Pearson r as trials.parquet
+
+
+def test_pages_for_every_ok_trial(view_study, tmp_path):
+    raw, processed, _ = view_study
+    rep = write_trial_plots(processed, raw_dir=raw, out_dir=tmp_path, formats=("pdf", "png"))
+    assert list(rep.written) == ["S01_middle_1"] and not rep.failed
+    assert (tmp_path / "S01_middle_1.pdf").is_file() and (tmp_path / "S01_middle_1.png").is_file()
+    rep = write_trial_plots(processed, raw_dir=raw, trial_ids=["nope"], out_dir=tmp_path)
+    assert rep.failed and "nope" in rep.failed[0][1] and "S01_middle_1" in rep.failed[0][1]
+
+
+def test_without_the_raw_folder_the_plate_panel_says_so(view_study):
+    _, processed, _ = view_study
+    fig = trial_figure(processed, "S01_middle_1")
+    assert any("no force plates" in t.get_text() for t in fig.axes[3].texts)
+    with pytest.raises(ParameterError, match="TRIAL"):
+        trial_figure(processed, "S99_high_1")
