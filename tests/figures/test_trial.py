@@ -15,8 +15,9 @@ T = np.linspace(0, 2, 241)
 
 
 def _table():
-    speed = np.exp(-((T - 1.0) / 0.15) ** 2)
-    return pd.DataFrame({"time_s": T, "q_knee_flex": np.radians(10 * speed), "tau_hip_flex": 5 * speed,
+    reach = np.exp(-((T - 1.0) / 0.15) ** 2)
+    speed = reach + 1.3 * np.exp(-((T - 1.7) / 0.1) ** 2)  # the return is faster than the reach
+    return pd.DataFrame({"time_s": T, "q_knee_flex": np.radians(10 * reach), "tau_hip_flex": 5 * reach,
                          "hand_speed_m_s": speed})
 
 
