@@ -27,7 +27,7 @@ ALLOWED = {
     "stats": FOUNDATION | {"io", "signals", "ingest"},
     "figures": FOUNDATION | {"io", "body", "signals", "trajectory", "stats"},
     "report": FOUNDATION | {"io", "body", "stats", "figures"},
-    "viewer": FOUNDATION | {"io", "body", "ingest", "simulation", "figures"},
+    "viewer": FOUNDATION | {"io", "body", "dynamics", "ingest", "simulation", "figures"},
     "study": FOUNDATION | {"io", "body", "dynamics", "kinematics", "signals", "trajectory", "ingest", "simulation",
                            "synth", "stats", "figures", "report", "inverse", "viewer"},
     "cli": FOUNDATION | {"io", "body", "dynamics", "signals", "trajectory", "ingest", "simulation", "synth", "stats",

@@ -29,11 +29,10 @@ from reachlab.errors import ParameterError, ReachlabError
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import save_figure
 from reachlab.figures.trial import trial_page
-from reachlab.ingest.lab_plates import place_plates, select_plates
 from reachlab.ingest.layout import load_trajectory, load_trials
-from reachlab.ingest.manifest import read_manifest
-from reachlab.ingest.plates import find_plate_file, read_plate_file
 from reachlab.io.subjects import lookup_subject, read_subjects
+from reachlab.viewer.plates import ingest_config as _ingest_config
+from reachlab.viewer.plates import trial_plates
 from reachlab.vocabulary import DOF_NAMES
 
 #: the folder of the pages inside a processed folder
@@ -48,11 +47,6 @@ class PlotReport:
     failed: list = field(default_factory=list)
 
 
-def _ingest_config(processed: Path) -> dict:
-    manifest = read_manifest(processed) or {}
-    return dict((manifest.get("config") or {}).get("ingest") or {})
-
-
 def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects) -> dict | None:
     """The ankle flexion moment bottom-up and top-down, ``(T,)`` N·m each, or None without a plate file.
 
@@ -61,25 +55,18 @@ def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects) -> dict | None
     ReachlabError
         The plate file cannot be read, placed in the model's frame or does not cover the trial.
     """
-    pattern = cfg.get("force_plates") or "{stem}_grf.mot"
-    path = find_plate_file(Path(raw_dir) / str(row["source"]), pattern=pattern)
-    if path is None:
+    t = table["time_s"].to_numpy(float)
+    plates = trial_plates(raw_dir, str(row["source"]), t, cfg)
+    if plates is None:
         return None
     s = lookup_subject(subjects, row["subject"], source=row["source"])
     body = build_body(Subject(float(s["mass_kg"]), float(s["height_m"]), str(s["sex"])))
-    t = table["time_s"].to_numpy(float)
-    plates, _ = select_plates(place_plates(read_plate_file(path), None, source=path),
-                              names=tuple(cfg.get("plates") or ()), source=path)
-    offset = float(cfg.get("plate_time_offset_s") or 0.0)
-    plates = [p.__class__(p.name, p.time_s + offset, p.grf_N, p.cop_m, p.free_moment_Nm, p.origin).resampled(t)
-              for p in plates]
     m_f, c_f = feet_mass_properties(body)
     bottom_up = bottom_up_ankle_moment(plates, ankle_position_m(body), foot_mass_kg=m_f, foot_com_m=c_f,
                                        gravity_m_s2=body.gravity_m_s2)
     q, qd, qdd = ([table[f"{p}_{d}"].to_numpy(float) for d in DOF_NAMES] for p in ("q", "qd", "qdd"))
     wrench = top_down_ankle_wrench(body, np.stack(q, 1), np.stack(qd, 1), np.stack(qdd, 1))
-    return {"bottom_up_Nm": project_on_axes(bottom_up, wrench.axes)[:, 0], "top_down_Nm": wrench.projected()[:, 0],
-            "file": str(path)}
+    return {"bottom_up_Nm": project_on_axes(bottom_up, wrench.axes)[:, 0], "top_down_Nm": wrench.projected()[:, 0]}
 
 
 def _row_dict(row) -> dict:

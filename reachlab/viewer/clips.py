@@ -154,7 +154,7 @@ def mean_clip(clips, info: dict, /, *, n: int = 101) -> Clip:
     duration = float(np.mean([(c.info["contact_idx"] - c.info["onset_idx"]) * c.dt_s for c in cut]))
     parts = [resample(c, n, duration, start=c.info["onset_idx"], stop=c.info["contact_idx"]) for c in cut]
     keys = set.intersection(*(set(p.curves) for p in parts))
-    curves = {k: np.mean([p.curves[k] for p in parts], axis=0) for k in CURVES if k in keys}
+    curves = {k: np.mean([p.curves[k] for p in parts], axis=0) for k in CURVES if k in keys}  # no mean GRF
     targets = [c.info["target_m"] for c in cut if c.info.get("target_m") is not None]
     out = dict(info, n_trials=len(cut), onset_idx=0, contact_idx=n - 1,
                target_m=(np.mean(targets, axis=0).tolist() if targets else None))

@@ -27,6 +27,9 @@ from reachlab.vocabulary import EXPERIMENT, TARGETS
 SCENE_W, SCENE_H = 640, 560
 #: radius of the end-effector disc drawn in each clip's colour, px
 HAND_MARKER_PX = 4
+#: drawn length of the ground reaction per newton, m (1 m per kN) and its colour
+GRF_M_PER_N = 1e-3
+GRF_COLOR = "#7B3294"
 
 
 def _static(name: str) -> str:
@@ -63,7 +66,7 @@ def page_meta(clips, clip_meta, /, *, title: str, synthetic: bool, end_effector:
             "styles": _styles(costs), "points": list(POINTS), "segments": SEGMENT_INDEX,
             "point_step_m": POINT_STEP_M, "targets": list(TARGETS), "groups": _groups(clips),
             "curve_labels": {k: v[3] for k, v in CURVES.items()}, "end_effector": end_effector,
-            "hand_marker_px": HAND_MARKER_PX}
+            "hand_marker_px": HAND_MARKER_PX, "grf_m_per_N": GRF_M_PER_N, "grf_color": GRF_COLOR}
 
 
 def render(clips, /, *, title: str, synthetic: bool = False, footer: str = "") -> str:

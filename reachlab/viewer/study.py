@@ -31,6 +31,7 @@ from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, load_trajectory,
 from reachlab.io.subjects import read_subjects
 from reachlab.simulation.runner import read_run_trajectory
 from reachlab.viewer.clips import POINTS, VIEW_COLUMNS, Clip, mean_clip, table_clip
+from reachlab.viewer.plates import grf_curves, ingest_config
 from reachlab.vocabulary import JERK
 
 #: where the run records of a simulations folder are
@@ -105,7 +106,8 @@ def _trial_clip(processed_dir: Path, trial_id: str) -> Clip:
 
 
 def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "protocol") -> list[Clip]:
-    """Clips of the ok reach trials of ``processed_dir``, then the means (per subject × target, per target)."""
+    """Clips of the ok reach trials of ``processed_dir``, then the means (per subject × target, per target);
+    with ``subjects_csv`` (in the ingest's input folder) the trials' plates too (:mod:`reachlab.viewer.plates`)."""
     processed_dir = Path(processed_dir)
     if not (processed_dir / TRIALS_FILE).is_file():
         raise ParameterError(f"{processed_dir}: expected a processed folder ({TRIALS_FILE}, {TRAJECTORY_DIR}/), "
@@ -113,9 +115,15 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
     trials = load_trials(processed_dir)
     trials = trials[reaches(trials)].sort_values(["subject", "target", "trial"])
     bodies = _subject_bodies(subjects_csv, set(trials["subject"].astype(str)))
+    raw_dir = Path(subjects_csv).parent if subjects_csv is not None else None  # the ingest's input folder
+    cfg = ingest_config(processed_dir)
     clips = []
     for row in trials.itertuples(index=False):
         clip = _trial_clip(processed_dir, str(row.trial_id))
+        if raw_dir is not None:  # the GRF at the COP, where the trial has plates
+            grf, note = grf_curves(raw_dir, str(row.source), clip.dt_s * np.arange(clip.n_frames), cfg)
+            clip.curves.update(grf)
+            clip.info["plates_note"] = note
         key = bodies.get(str(row.subject))
         if key is None:
             key = (round(float(clip.points[0, _VERTEX, 2]), 3), 70.0, "mixed")  # mass does not move a target

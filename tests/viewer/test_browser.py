@@ -15,7 +15,8 @@ from matplotlib.image import imread
 from reachlab.figures.style import DEFAULT_STYLES
 from reachlab.ingest.layout import load_trajectory, load_trials
 from reachlab.simulation.runner import read_run_trajectory
-from reachlab.viewer import build_viewer
+from reachlab.io.force_plates import read_grf_mot
+from reachlab.viewer.page import GRF_COLOR, GRF_M_PER_N
 from reachlab.viewer.study import read_run_records
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
@@ -116,7 +117,7 @@ def test_scrubber_moves_the_body(page):
 
 
 def test_screenshot_shows_the_hand_where_the_data_puts_it(page, view_study):
-    _, processed, _ = view_study
+    raw, processed, _ = view_study
     table = load_trajectory(processed, "S01_middle_1")
     row = load_trials(processed).set_index("trial_id").loc["S01_middle_1"]
     page.select_option("#strategy", "none")
@@ -131,6 +132,14 @@ def test_screenshot_shows_the_hand_where_the_data_puts_it(page, view_study):
     (img, origin, start), (_, _, end) = at["onset_s"], at["contact_s"]
     assert np.hypot(start[0] - end[0], start[1] - end[1]) > 15  # the check can tell the two times apart
     assert not _has_colour(img, end, origin, black)  # at onset, nothing is drawn where the hand will be
+    # the ground reaction at the COP, from the plate file: 60 % along its shaft is drawn in its colour
+    plate = read_grf_mot(next((raw / "plates").glob(f"{row['source'][:-4]}_grf.mot")))
+    cam = page.evaluate("rlViewer.camera()")
+    i = int(np.argmin(np.abs(plate[0].time_s - float(row["onset_s"]))))
+    force = sum(p.grf_N[i] for p in plate)
+    cop = sum(p.grf_N[i, 2] * p.cop_m[i] for p in plate) / force[2]
+    mid = _project(cam, np.r_[cop[:2], 0.0] + 0.6 * GRF_M_PER_N * force)
+    assert _has_colour(img, mid, origin, GRF_COLOR, tol=0.15)
 
 
 def test_changing_the_strategy_changes_the_drawn_body(page, view_study):

@@ -63,3 +63,18 @@ def test_the_main_run_is_start_0_of_the_comparison_formulation_and_plane():
     assert _main_run(recs, "paper", "midsagittal") is recs[2]
     jerk = [_rec("paper", "protocol", 0, cost="jerk"), _rec("closed-form", "protocol", 0, cost="jerk")]
     assert _main_run(jerk, "paper", "protocol") is jerk[1]
+
+
+def test_trials_carry_the_ground_reaction_of_their_plates(view_study):
+    raw, processed, _ = view_study
+    from reachlab.ingest.layout import load_trials
+
+    row = load_trials(processed).iloc[0]
+    trial = trial_clips(processed, subjects_csv=raw / "subjects.csv")[0]
+    quiet = slice(0, int(row["onset_idx"]))
+    weight = float(np.mean(trial.curves["grf_z_N"][quiet]))
+    assert weight == pytest.approx(float(row["plate_mass_kg"]) * 9.81, rel=0.01)  # the ingest's own plate mass
+    bos = np.array(trial.info["bos"])
+    assert bos[:, 0].min() < np.mean(trial.curves["cop_x_m"][quiet]) < bos[:, 0].max()
+    assert trial.info["plates_note"] == ""
+    assert "grf_z_N" not in trial_clips(processed)[0].curves  # no raw folder known: no plates

@@ -180,13 +180,24 @@
       g.beginPath(); g.moveTo(pa[0], pa[1]); g.lineTo(pb[0], pb[1]); g.stroke();
     });
     g.globalAlpha = 1;
-    const hand = project(point(d, f, META.end_effector), B);  // the end effector, filled in the clip's colour
-    g.beginPath(); g.arc(hand[0], hand[1], META.hand_marker_px, 0, 2 * Math.PI); g.fill();
     const com = point(d, f, "com"), pc = project(com, B), pg = project([com[0], com[1], 0], B);
-    g.beginPath(); g.arc(pc[0], pc[1], 3, 0, 2 * Math.PI); g.fill();
+    g.fillStyle = style.color; g.beginPath(); g.arc(pc[0], pc[1], 3, 0, 2 * Math.PI); g.fill();
     g.setLineDash([3, 3]); g.lineWidth = 1; g.beginPath(); g.moveTo(pc[0], pc[1]); g.lineTo(pg[0], pg[1]); g.stroke();
     g.setLineDash([]); g.lineWidth = 2; g.beginPath();
     g.moveTo(pg[0] - 5, pg[1]); g.lineTo(pg[0] + 5, pg[1]); g.moveTo(pg[0], pg[1] - 5); g.lineTo(pg[0], pg[1] + 5); g.stroke();
+    if (d.curves.grf_z_N) {  // the net ground reaction at the net COP (force plates), META.grf_m_per_N
+      const c = d.curves, k = META.grf_m_per_N, cop = [c.cop_x_m[f], c.cop_y_m[f], 0];
+      const p0 = project(cop, B), p1 = project([cop[0] + k * c.grf_x_N[f], cop[1] + k * c.grf_y_N[f], k * c.grf_z_N[f]], B);
+      g.strokeStyle = META.grf_color; g.fillStyle = META.grf_color; g.lineWidth = 2; g.globalAlpha = 1;
+      g.beginPath(); g.moveTo(p0[0], p0[1]); g.lineTo(p1[0], p1[1]); g.stroke();
+      const a = Math.atan2(p1[1] - p0[1], p1[0] - p0[0]);
+      g.beginPath(); g.moveTo(p1[0], p1[1]); g.lineTo(p1[0] - 8 * Math.cos(a - 0.4), p1[1] - 8 * Math.sin(a - 0.4));
+      g.lineTo(p1[0] - 8 * Math.cos(a + 0.4), p1[1] - 8 * Math.sin(a + 0.4)); g.closePath(); g.fill();
+      g.beginPath(); g.arc(p0[0], p0[1], 3, 0, 2 * Math.PI); g.fill();
+    }
+    g.fillStyle = style.color;
+    const hand = project(point(d, f, META.end_effector), B);  // the end effector, in the clip's colour, on top
+    g.beginPath(); g.arc(hand[0], hand[1], META.hand_marker_px, 0, 2 * Math.PI); g.fill();
   }
   function drawTarget(g, B, tg, color) {
     const p = project(tg, B);
@@ -245,6 +256,8 @@
       if (m.kind === "mean") text += ` — mean reach of ${m.n_trials} trials (${m.subject === "all" ? "all subjects" : m.subject}), onset → contact`;
       if (m.kind === "sim") text += (m.converged ? "" : " — NOT CONVERGED") + (m.hand_only ? "; a hand path (no body motion)" : `; body ${m.body}`);
       else text += `; body ${m.body}`;
+      if (m.kind === "trial" && clipData(v.i).curves.grf_z_N) text += `; <span style="color:${META.grf_color}">↑</span> ground reaction at the COP (${META.grf_m_per_N * 1000} m per kN)`;
+      if (m.plates_note) text += `<br><span class="warn">${m.plates_note}</span>`;
       if (m.warnings) text += `<br><span class="warn">warnings: ${m.warnings}</span>`;
       lines.push(text);
     });
