@@ -89,7 +89,9 @@ def _summary(row) -> str:
     return (f"final error {num('final_error_mm', '.1f')} mm · movement time {num('movement_time_s', '.3f')} s · "
             f"peak hand speed {num('peak_hand_speed_m_s', '.2f')} m/s · ankle moment RMSE bottom-up vs top-down "
             f"{num('ankle_moment_rmse_Nm', '.1f')} N·m (r {num('ankle_moment_r', '.2f')}) · COP–COM "
-            f"{num('cop_com_rmse_mm', '.1f')} mm")
+            f"{num('cop_com_rmse_mm', '.1f')} mm"
+            + (f" · markers: RMSE {num('marker_rmse_mm', '.1f')} mm, worst {row.get('marker_worst')}"
+               if num("marker_rmse_mm", ".1f") != "–" else ""))
 
 
 def trial_page(table: pd.DataFrame, row: Mapping, /, *, plate: Mapping | None = None,
