@@ -13,7 +13,8 @@
   window.rlViewer = api;
 
   async function decode() {
-    const bin = Uint8Array.from(atob(document.getElementById("rl-data").textContent.trim()), (c) => c.charCodeAt(0));
+    const text = atob(document.getElementById("rl-data").textContent.trim()), bin = new Uint8Array(text.length);
+    for (let i = 0; i < text.length; i++) bin[i] = text.charCodeAt(i);
     const stream = new Blob([bin]).stream().pipeThrough(new DecompressionStream("gzip"));
     st.values = new Int16Array(await new Response(stream).arrayBuffer());
   }
@@ -91,6 +92,8 @@
 
   function select() {
     st.vis = visible();
+    st.selection = (st.selection || 0) + 1;  // the curve plots are drawn anew for a new selection
+    curveCache.clear();
     st.T = duration(st.vis);
     st.t = Math.min(st.t, st.T);
     $("scrub").max = String(Math.round(st.T * 1000));
@@ -222,28 +225,44 @@
     if (api.firstFrameMs === null) api.firstFrameMs = performance.now();
   }
 
+  // each curve plot is drawn once per selection into an off-screen canvas; a frame only copies it and draws the cursor
+  const curveCache = new Map();
+  function curveScale(box) {
+    const cv = box.querySelector("canvas");
+    return { L: 44, R: cv.width - 6, T: 6, B: cv.height - 16 };
+  }
+  function renderCurve(box, key) {
+    const cv = box.querySelector("canvas"), off = document.createElement("canvas");
+    off.width = cv.width; off.height = cv.height;
+    const g = off.getContext("2d"), { L, R, T, B } = curveScale(box);
+    g.fillStyle = "#ffffff"; g.fillRect(0, 0, off.width, off.height);
+    const series = (st.vis || []).map((v) => ({ v, y: clipData(v.i).curves[key] })).filter((s) => s.y);
+    let lo = Infinity, hi = -Infinity;
+    series.forEach((s) => s.y.forEach((y) => { if (y < lo) lo = y; if (y > hi) hi = y; }));
+    if (!isFinite(lo)) return off;
+    if (hi - lo < 1e-9) { hi += 1; lo -= 1; }
+    const X = (t) => L + (R - L) * t / st.T, Y = (y) => B - (B - T) * (y - lo) / (hi - lo);
+    g.strokeStyle = "#999"; g.lineWidth = 1; g.strokeRect(L, T, R - L, B - T);
+    g.fillStyle = "#444"; g.font = "10px sans-serif";
+    g.fillText(hi.toPrecision(3), 2, T + 8); g.fillText(lo.toPrecision(3), 2, B);
+    series.forEach(({ v, y }) => {
+      const m = META.clips[v.i], s = styleOf(m);
+      g.strokeStyle = s.color; g.lineWidth = 1.2 * s.width; g.setLineDash(s.dash);
+      g.beginPath();
+      for (let f = 0; f < y.length; f++) { const x = X(v.t0 + f * m.dt_s); f ? g.lineTo(x, Y(y[f])) : g.moveTo(x, Y(y[f])); }
+      g.stroke();
+    });
+    return off;
+  }
   function drawCurves() {
     document.querySelectorAll(".curve").forEach((box) => {
       const key = box.querySelector("select").value, cv = box.querySelector("canvas"), g = cv.getContext("2d");
-      g.fillStyle = "#ffffff"; g.fillRect(0, 0, cv.width, cv.height);
-      const series = (st.vis || []).map((v) => ({ v, y: clipData(v.i).curves[key] })).filter((s) => s.y);
-      let lo = Infinity, hi = -Infinity;
-      series.forEach((s) => s.y.forEach((y) => { if (y < lo) lo = y; if (y > hi) hi = y; }));
-      if (!isFinite(lo)) return;
-      if (hi - lo < 1e-9) { hi += 1; lo -= 1; }
-      const L = 44, R = cv.width - 6, T = 6, Bm = cv.height - 16;
-      const X = (t) => L + (R - L) * t / st.T, Y = (y) => Bm - (Bm - T) * (y - lo) / (hi - lo);
-      g.strokeStyle = "#999"; g.lineWidth = 1; g.strokeRect(L, T, R - L, Bm - T);
-      g.fillStyle = "#444"; g.font = "10px sans-serif";
-      g.fillText(hi.toPrecision(3), 2, T + 8); g.fillText(lo.toPrecision(3), 2, Bm);
-      series.forEach(({ v, y }) => {
-        const m = META.clips[v.i], s = styleOf(m);
-        g.strokeStyle = s.color; g.lineWidth = 1.2 * s.width; g.setLineDash(s.dash);
-        g.beginPath();
-        for (let f = 0; f < y.length; f++) { const x = X(v.t0 + f * m.dt_s); f ? g.lineTo(x, Y(y[f])) : g.moveTo(x, Y(y[f])); }
-        g.stroke();
-      });
-      g.setLineDash([]); g.strokeStyle = "#c00"; g.beginPath(); g.moveTo(X(st.t), T); g.lineTo(X(st.t), Bm); g.stroke();
+      const id = st.selection + "|" + key + "|" + box.querySelector("select").getAttribute("data-group");
+      if (!curveCache.has(id)) curveCache.set(id, renderCurve(box, key));
+      g.drawImage(curveCache.get(id), 0, 0);
+      const { L, R, T, B } = curveScale(box), x = L + (R - L) * st.t / st.T;
+      g.strokeStyle = "#c00"; g.lineWidth = 1; g.setLineDash([]);
+      g.beginPath(); g.moveTo(x, T); g.lineTo(x, B); g.stroke();
     });
   }
 
