@@ -16,7 +16,9 @@ from reachlab.figures.style import DEFAULT_STYLES
 from reachlab.ingest.layout import load_trajectory, load_trials
 from reachlab.simulation.runner import read_run_trajectory
 from reachlab.io.force_plates import read_grf_mot
-from reachlab.viewer.page import GRF_COLOR, GRF_M_PER_N
+from reachlab.viewer.clips import POINTS, Clip, table_points
+from reachlab.viewer.pack import POINT_STEP_M
+from reachlab.viewer.page import GRF_COLOR, GRF_M_PER_N, write_page
 from reachlab.viewer.study import read_run_records
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
@@ -96,6 +98,36 @@ def test_loads_without_console_errors(page):
     assert page.evaluate("rlViewer.visible().map(v => v.kind)") == ["sim", "sim", "trial"]
     assert page.evaluate("rlViewer.frames") >= 1
     assert page.problems == []
+
+
+def test_the_page_decodes_the_data_as_written(page, view_study):
+    """Every coordinate and curve the page draws, for every frame, is the trajectory table's to the quantisation."""
+    _, processed, _ = view_study
+    table = load_trajectory(processed, "S01_middle_1")
+    got = page.evaluate("rlViewer.clipData('S01_middle_1')")
+    pts = np.reshape(got["points"], (len(table), len(POINTS), 3))
+    np.testing.assert_allclose(pts, table_points(table), atol=POINT_STEP_M / 2 + 1e-6)
+    np.testing.assert_allclose(got["curves"]["knee_flex"], np.degrees(table["q_knee_flex"]), atol=0.01)
+    np.testing.assert_allclose(got["curves"]["power"], table["total_abs_power_W"],
+                               atol=float(table["total_abs_power_W"].abs().max()) / 30000)
+
+
+def test_the_page_decodes_swings_over_the_whole_int16_range(browser, tmp_path):
+    """A curve that jumps from −max to +max in one sample (a difference beyond int16, wrapped) decodes exactly."""
+    n = 50
+    square = np.where(np.arange(n) % 2 == 0, -1.0, 1.0) * 250.0
+    pts = np.zeros((n, len(POINTS), 3)) + np.linspace(0, 1, len(POINTS) * 3).reshape(1, len(POINTS), 3)
+    pts[::2, 0, 0], pts[1::2, 0, 0] = -3.2, 3.2  # ±3.2 m: a 6.4 m jump per frame
+    clip = Clip(pts, {"power": square}, 0.01, {"kind": "trial", "id": "square", "subject": "S", "target": "high",
+                                               "trial": 1, "onset_idx": 0, "contact_idx": n - 1, "bos": None})
+    path = write_page([clip], tmp_path / "square.html", title="square")
+    pg = browser.new_page()
+    pg.goto(path.as_uri())
+    pg.wait_for_function("window.rlViewer && window.rlViewer.ready", timeout=30000)
+    got = pg.evaluate("rlViewer.clipData('square')")
+    pg.close()
+    np.testing.assert_allclose(np.reshape(got["points"], pts.shape), pts, atol=POINT_STEP_M / 2 + 1e-6)
+    np.testing.assert_allclose(got["curves"]["power"], square, atol=250.0 / 32000)
 
 
 def test_playing_advances_the_animation(page):

@@ -333,6 +333,10 @@
   api.camera = () => { const B = basis(); return { center: view.c.slice(), scale: view.s, width: view.W, height: view.H, right: B.r, up: B.u, yaw: view.yaw, pitch: view.pitch }; };
   api.visible = () => (st.vis || []).map((v) => ({ id: META.clips[v.i].id, kind: META.clips[v.i].kind, cost: META.clips[v.i].cost || null, t0: v.t0, frame: frameOf(v, st.t) }));
   api.handScreen = () => (st.vis || []).map((v) => project(point(clipData(v.i), frameOf(v, st.t), META.end_effector)).slice(0, 2));
+  api.clipData = (id) => {  // a clip's decoded points and curves (for checks against the source tables)
+    const i = META.clips.findIndex((m) => m.id === id), d = clipData(i);
+    return { points: Array.from(d.pts), curves: Object.fromEntries(Object.entries(d.curves).map(([k, v]) => [k, Array.from(v)])) };
+  };
   api.setCamera = setCamera;
   api.play = setPlaying;
 
