@@ -124,6 +124,7 @@ def measure_page(browser, url: str, *, viewer: bool, rounds: int, n_frames: int)
             pg.wait_for_function("window.rlViewer && window.rlViewer.firstFrameMs !== null", timeout=120000)
             first.append(pg.evaluate("rlViewer.firstFrameMs"))
             pg.select_option("#trial", "1")
+            pg.evaluate("rlViewer.settled()")
             per_frame.append(pg.evaluate(STEP_JS, n_frames))
             raf.append(pg.evaluate(RAF_JS))
         else:

@@ -2,9 +2,10 @@
 
 Every channel of a clip (each point coordinate, each curve) is quantised to int16 with its own step
 (:data:`POINT_STEP_M` for positions, ``max|v| / 32000`` for a curve), differenced along time (the first
-sample kept; differences modulo 2¹⁶, the running sum wrapped back into int16) and all channels concatenated, gzip-compressed and base64-encoded.  The page decodes it
-with the browser's ``DecompressionStream`` and a running sum; :func:`unpack` is the same decoding in
-Python (the tests compare both with the source tables).
+sample kept; differences modulo 2¹⁶, the running sum wrapped back into int16), each clip's channels
+concatenated and gzip-compressed as one member, the members concatenated and base64-encoded.  The page
+inflates a clip when it first draws it (the browser's ``DecompressionStream``) and sums it up;
+:func:`unpack` is the same decoding in Python (the tests compare both with the source tables).
 
 Units
 -----
@@ -44,29 +45,34 @@ def _channels(clip: Clip):
 
 
 def pack(clips) -> tuple[list[dict], str]:
-    """``(clip metadata, base64 gzip data)``; each metadata dict is the clip's ``info`` plus ``n``, ``dt_s``,
-    ``offset`` (in int16 values), ``curves`` (keys) and ``steps`` (per curve)."""
-    meta, chunks, offset = [], [], 0
+    """``(clip metadata, base64 data)``; each clip is its own gzip member (the page inflates only the clips it
+    draws); each metadata dict is the clip's ``info`` plus ``n``, ``dt_s``, ``byte_offset``/``byte_length`` (of
+    its member in the decoded data), ``curves`` (keys) and ``steps`` (per curve)."""
+    meta, members, offset = [], [], 0
     for clip in clips:
-        steps = []
+        chunks, steps = [], []
         for v, step in _channels(clip):
             chunks.append(_quantise(np.asarray(v, float), step))
             steps.append(step)
+        member = gzip.compress(np.concatenate(chunks).tobytes(), compresslevel=6, mtime=0)
         meta.append({**_jsonable(clip.info), "n": clip.n_frames, "dt_s": clip.dt_s, "t0_s": clip.t0_s,
-                     "offset": offset, "curves": list(clip.curves), "steps": steps[len(POINTS) * 3:]})
-        offset += clip.n_frames * len(steps)
-    raw = np.concatenate(chunks).tobytes() if chunks else b""
-    return meta, base64.b64encode(gzip.compress(raw, compresslevel=6, mtime=0)).decode("ascii")
+                     "byte_offset": offset, "byte_length": len(member), "curves": list(clip.curves),
+                     "steps": steps[len(POINTS) * 3:]})
+        members.append(member)
+        offset += len(member)
+    return meta, base64.b64encode(b"".join(members)).decode("ascii")
 
 
 def unpack(meta: list[dict], data: str) -> list[tuple[np.ndarray, dict]]:
     """The inverse of :func:`pack`: per clip ``(points (T, P, 3) m, curves)``, as the page decodes them."""
-    values = np.frombuffer(gzip.decompress(base64.b64decode(data)), dtype="<i2").astype(np.int64)
+    blob = base64.b64decode(data)
     out = []
     n_pt = len(POINTS) * 3
     for m in meta:
+        member = blob[m["byte_offset"]:m["byte_offset"] + m["byte_length"]]
+        values = np.frombuffer(gzip.decompress(member), dtype="<i2").astype(np.int64)
         n, k = m["n"], n_pt + len(m["curves"])
-        block = (values[m["offset"]:m["offset"] + n * k].reshape(k, n).cumsum(axis=1) + 32768) % 65536 - 32768
+        block = (values.reshape(k, n).cumsum(axis=1) + 32768) % 65536 - 32768
         pts = (block[:n_pt] * POINT_STEP_M).T.reshape(n, len(POINTS), 3)
         curves = {key: block[n_pt + i] * m["steps"][i] for i, key in enumerate(m["curves"])}
         out.append((pts, curves))

@@ -62,6 +62,12 @@ def page(browser, page_file):
     pg.close()
 
 
+def _pick(pg, selector: str, value: str) -> None:
+    """Choose ``value`` in a picker and wait until the page has drawn that selection."""
+    pg.select_option(selector, value)
+    pg.evaluate("rlViewer.settled()")
+
+
 def _screen(pg) -> np.ndarray:
     return imread(io.BytesIO(pg.screenshot()), format="png")[..., :3]
 
@@ -152,7 +158,7 @@ def test_screenshot_shows_the_hand_where_the_data_puts_it(page, view_study):
     raw, processed, _ = view_study
     table = load_trajectory(processed, "S01_middle_1")
     row = load_trials(processed).set_index("trial_id").loc["S01_middle_1"]
-    page.select_option("#strategy", "none")
+    _pick(page, "#strategy", "none")
     assert [v["kind"] for v in page.evaluate("rlViewer.visible()")] == ["trial"]
     black = DEFAULT_STYLES.style("experiment").color
     at = {}
@@ -178,10 +184,10 @@ def test_changing_the_strategy_changes_the_drawn_body(page, view_study):
     _, processed, sims = view_study
     recs = {r["spec"]["cost"]: r for r in read_run_records(sims)}
     onset_s = float(load_trials(processed).set_index("trial_id").loc["S01_middle_1", "onset_s"])
-    page.select_option("#trial", "1")
+    _pick(page, "#trial", "1")
     shots = {}
     for cost in ("error", "jerk"):
-        page.select_option("#strategy", cost)
+        _pick(page, "#strategy", cost)
         vis = page.evaluate("rlViewer.visible()")
         assert [v["cost"] for v in vis if v["kind"] == "sim"] == [cost]
         t = onset_s + 0.3  # 0.3 s into the simulated reach, which starts at the trial's onset

@@ -27,7 +27,7 @@ def test_round_trip_within_half_a_step(seed, n, scale):
         assert np.abs(pts - clip.points).max() <= POINT_STEP_M / 2 + 1e-12
         for i, key in enumerate(m["curves"]):
             assert np.abs(curves[key] - clip.curves[key]).max() <= m["steps"][i] / 2 * (1 + 1e-9)
-    assert meta[1]["offset"] == n * (len(POINTS) * 3 + 2)
+    assert meta[1]["byte_offset"] == meta[0]["byte_length"] > 0
     assert meta[0]["value"] == 1.5 and meta[0]["missing"] is None
 
 

@@ -8,23 +8,24 @@
   const IDX = Object.fromEntries(META.points.map((n, i) => [n, i]));
   const $ = (id) => document.getElementById(id);
   const view = { yaw: 0, pitch: 0, c: [0, 0, 1], s: 200, W: 0, H: 0 };
-  const st = { t: 0, playing: false, speed: 1, values: null, cache: new Map(), last: null, frames: 0 };
+  const st = { t: 0, playing: false, speed: 1, bytes: null, cache: new Map(), last: null, frames: 0,
+               vis: [], T: 1, pending: Promise.resolve() };
   const api = { ready: false, firstFrameMs: null, frames: 0, drawMs: [] };
   window.rlViewer = api;
 
-  async function decode() {
-    const text = atob(document.getElementById("rl-data").textContent.trim()), bin = new Uint8Array(text.length);
+  function decode() {  // base64 → bytes once; each clip's gzip member is inflated when first drawn (load)
+    const b64 = document.getElementById("rl-data").textContent.trim();
+    if (typeof Uint8Array.fromBase64 === "function") { st.bytes = Uint8Array.fromBase64(b64); return; }
+    const text = atob(b64), bin = new Uint8Array(text.length);
     for (let i = 0; i < text.length; i++) bin[i] = text.charCodeAt(i);
-    const stream = new Blob([bin]).stream().pipeThrough(new DecompressionStream("gzip"));
-    st.values = new Int16Array(await new Response(stream).arrayBuffer());
+    st.bytes = bin;
   }
 
-  function clipData(i) {  // running sum of one clip's channels → Float32Arrays (cached)
-    if (st.cache.has(i)) return st.cache.get(i);
-    const m = META.clips[i], n = m.n, k = NPT + m.curves.length, v = st.values;
+  function build(i, v) {  // running sum of one clip's channels → Float32Arrays
+    const m = META.clips[i], n = m.n, k = NPT + m.curves.length;
     const pts = new Float32Array(n * NPT), curves = {};
     for (let ch = 0; ch < k; ch++) {
-      const base = m.offset + ch * n, step = ch < NPT ? META.point_step_m : m.steps[ch - NPT];
+      const base = ch * n, step = ch < NPT ? META.point_step_m : m.steps[ch - NPT];
       const out = ch < NPT ? null : new Float32Array(n);
       let acc = 0;
       for (let f = 0; f < n; f++) {
@@ -33,10 +34,17 @@
       }
       if (out) curves[m.curves[ch - NPT]] = out;
     }
-    const d = { pts, curves, m };
+    return { pts, curves, m };
+  }
+  async function load(i) {
+    if (st.cache.has(i)) return st.cache.get(i);
+    const m = META.clips[i], part = st.bytes.subarray(m.byte_offset, m.byte_offset + m.byte_length);
+    const stream = new Blob([part]).stream().pipeThrough(new DecompressionStream("gzip"));
+    const d = build(i, new Int16Array(await new Response(stream).arrayBuffer()));
     st.cache.set(i, d);
     return d;
   }
+  function clipData(i) { return st.cache.get(i); }  // loaded by select() before it is drawn
 
   // ---- selection -------------------------------------------------------------------------------
   const sel = () => ({ subject: $("subject").value, target: $("target").value, trial: $("trial").value,
@@ -90,16 +98,20 @@
   }
   function duration(vis) { return Math.max(1e-3, ...vis.map((v) => v.t0 + (META.clips[v.i].n - 1) * META.clips[v.i].dt_s)); }
 
-  function select() {
-    st.vis = visible();
-    st.selection = (st.selection || 0) + 1;  // the curve plots are drawn anew for a new selection
-    curveCache.clear();
-    st.T = duration(st.vis);
-    st.t = Math.min(st.t, st.T);
-    $("scrub").max = String(Math.round(st.T * 1000));
-    fitCamera();
-    info();
-    draw();
+  function select() {  // the clips of the pickers' selection, inflated, then drawn; rlViewer.settled() waits for it
+    const vis = visible();
+    st.pending = Promise.all(vis.map((v) => load(v.i))).then(() => {
+      st.vis = vis;
+      st.selection = (st.selection || 0) + 1;  // the curve plots are drawn anew for a new selection
+      curveCache.clear();
+      st.T = duration(st.vis);
+      st.t = Math.min(st.t, st.T);
+      $("scrub").max = String(Math.round(st.T * 1000));
+      fitCamera();
+      info();
+      draw();
+    });
+    return st.pending;
   }
 
   // ---- camera ----------------------------------------------------------------------------------
@@ -333,8 +345,9 @@
   api.camera = () => { const B = basis(); return { center: view.c.slice(), scale: view.s, width: view.W, height: view.H, right: B.r, up: B.u, yaw: view.yaw, pitch: view.pitch }; };
   api.visible = () => (st.vis || []).map((v) => ({ id: META.clips[v.i].id, kind: META.clips[v.i].kind, cost: META.clips[v.i].cost || null, t0: v.t0, frame: frameOf(v, st.t) }));
   api.handScreen = () => (st.vis || []).map((v) => project(point(clipData(v.i), frameOf(v, st.t), META.end_effector)).slice(0, 2));
-  api.clipData = (id) => {  // a clip's decoded points and curves (for checks against the source tables)
-    const i = META.clips.findIndex((m) => m.id === id), d = clipData(i);
+  api.settled = () => st.pending;
+  api.clipData = async (id) => {  // a clip's decoded points and curves (for checks against the source tables)
+    const d = await load(META.clips.findIndex((m) => m.id === id));
     return { points: Array.from(d.pts), curves: Object.fromEntries(Object.entries(d.curves).map(([k, v]) => [k, Array.from(v)])) };
   };
   api.setCamera = setCamera;
@@ -344,10 +357,13 @@
     const cv = $("scene");
     view.W = cv.width; view.H = cv.height;
     $("title").textContent = META.title;
-    await decode();
+    api.scriptMs = performance.now();
+    decode();
+    api.decodedMs = performance.now();
     wire();
+    [view.yaw, view.pitch] = PRESETS.sagittal;
     refreshPickers("init");
-    setCamera("sagittal");
+    await st.pending;
     api.ready = true;
   }
   start().catch((e) => { document.body.insertAdjacentText("afterbegin", "viewer error: " + e); throw e; });
