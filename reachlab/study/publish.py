@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import re
+import warnings
 from dataclasses import replace
 from pathlib import Path
 
@@ -25,7 +26,7 @@ from reachlab import stats
 from reachlab.body.anthropometry import ANKLE_HEIGHT_PER_STATURE, SHOULDER_WIDTH_PER_STATURE
 from reachlab.body.model import build_body
 from reachlab.body.targets import movement_duration_s, target_position
-from reachlab.errors import FileFormatError, ParameterError
+from reachlab.errors import FileFormatError, ParameterError, ReachlabError
 from reachlab.figures import DEFAULT_STYLES, StudyCurves, make_all_figures
 from reachlab.figures.fit import make_fit_figures
 from reachlab.ingest import load_trials
@@ -215,6 +216,16 @@ def _fit_parts(reports: Path, synthetic: bool, tables: dict, extra_tables: dict 
     return {"fit": fit, "fit_truth": found["truth"]}, {name: paths["pdf"] for name, paths in written.items()}
 
 
+def _viewer(reports: Path, processed, sim_dir) -> dict:
+    """Write the study viewer beside the report (``{"viewer": its name}``); a study it cannot show is a warning,
+    not a lost report."""
+    try:
+        return {"viewer": build_viewer(reports, reports / VIEWER_FILE, processed=processed, sim_dir=sim_dir).name}
+    except ReachlabError as exc:
+        warnings.warn(f"study viewer not written: {exc}", stacklevel=2)
+        return {}
+
+
 def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config: dict | None = None,
                         extra_tables: dict | None = None, sim_dir=None, comparison: ComparisonResult | None = None,
                         jobs: int = 1) -> ReportInputs:
@@ -242,8 +253,7 @@ def study_report_inputs(reports_dir="reports", /, *, processed_dir=None, config:
     body = build_body(spec.subject)
     study = _study_curves(result, spec, sim_dir, body, processed)
     synthetic, inputs, data = _flags(processed)
-    viewer = build_viewer(reports, reports / VIEWER_FILE, processed=processed, sim_dir=sim_dir)
-    data = {**data, "viewer": viewer.name}  # the first page names it
+    data = {**data, **_viewer(reports, processed, sim_dir)}  # the first page names it
     cfg = {**methods_config(spec, result, processed, body), **(config or {})}
     prov = make_provenance(cfg, inputs=inputs, synthetic_data=synthetic,
                            reference_is_paper_summary=spec.compare.reference == "paper")

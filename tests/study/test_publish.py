@@ -1,5 +1,6 @@
 """reachlab.study.publish: what the study report draws (legends of non-converged strategies)."""
 import pandas as pd
+import pytest
 
 import reachlab as rl
 from reachlab.stats import write_table
@@ -63,3 +64,11 @@ def test_a_comparison_handed_over_gives_the_report_it_would_recompute(small_stud
     assert handed.data["viewer"] == "viewer.html"
     page = (reports / "viewer.html").read_text(encoding="utf-8")
     assert '"kind":"trial"' in page and '"kind":"sim"' in page and '"cost":"power+com"' in page
+
+
+def test_a_study_the_viewer_cannot_show_warns_and_the_report_goes_on(tmp_path):
+    from reachlab.study.publish import _viewer
+
+    with pytest.warns(UserWarning, match="study viewer not written: PATH"):
+        assert _viewer(tmp_path, None, None) == {}
+    assert not (tmp_path / "viewer.html").exists()
