@@ -18,6 +18,7 @@ nav:
       - Your own cost function: guide/cost-functions.md
       - Which cost explains each subject (fit): guide/fitting.md
       - Sweeps and clusters: guide/sweeps.md
+      - The study viewer and trial plots: guide/viewer.md
   - File formats: formats.md
   - Methods and what reproduces: methods.md
   - API reference:

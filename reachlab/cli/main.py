@@ -27,6 +27,8 @@ COMMANDS = {
     "demo": "demo_cmd",
     "init": "init_cmd",
     "export": "export_cmd",
+    "view": "view_cmd",
+    "plot": "plot_cmd",
 }
 
 

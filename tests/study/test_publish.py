@@ -1,5 +1,6 @@
 """reachlab.study.publish: what the study report draws (legends of non-converged strategies)."""
 import pandas as pd
+import pytest
 
 import reachlab as rl
 from reachlab.stats import write_table
@@ -59,3 +60,15 @@ def test_a_comparison_handed_over_gives_the_report_it_would_recompute(small_stud
         pd.testing.assert_frame_equal(handed.tables[name], again.tables[name], obj=name)
     assert handed.figures == again.figures and len(handed.figures) >= 5
     assert dict(handed.statistics) == dict(again.statistics)
+    # the study viewer beside the report, named on the first page, with the comparison's trials and simulations
+    assert handed.data["viewer"] == "viewer.html"
+    page = (reports / "viewer.html").read_text(encoding="utf-8")
+    assert '"kind":"trial"' in page and '"kind":"sim"' in page and '"cost":"power+com"' in page
+
+
+def test_a_study_the_viewer_cannot_show_warns_and_the_report_goes_on(tmp_path):
+    from reachlab.study.publish import _viewer
+
+    with pytest.warns(UserWarning, match="study viewer not written: PATH"):
+        assert _viewer(tmp_path, None, None) == {}
+    assert not (tmp_path / "viewer.html").exists()
