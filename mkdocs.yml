@@ -33,6 +33,7 @@ nav:
       - reachlab.stats: api/stats.md
       - reachlab.figures: api/figures.md
       - reachlab.report: api/report.md
+      - reachlab.viewer: api/viewer.md
   - Architecture: architecture.md
   - Internal contracts: CONTRACTS.md
   - Benchmarks: benchmarks.md

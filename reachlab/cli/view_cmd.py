@@ -22,7 +22,7 @@ def command(
                                   "standing stature)."),
 ):
     """Write one HTML file (no server, no internet) that animates the body with its curves, and open it."""
-    from reachlab.study.fit import FIT_FILE, read_fit_table
+    from reachlab.study.fit_subjects import FIT_FILE, read_fit_table
     from reachlab.viewer import build_viewer
 
     with user_errors():

@@ -4,7 +4,7 @@ The renderer is a hand-written canvas-2D orthographic projection (``static/viewe
 body is 13 line segments, a head, a hand marker, the COM and its ground projection per clip, so a
 library's scene graph buys nothing; the choice was measured against three.js and plotly.js
 (``benchmarks/bench_viewer.py``, docs/viewer.md).  Colours, labels and line dashes come from
-:mod:`reachlab.figures.style`, the synthetic-data label from the figures too.
+:mod:`reachlab.figures.strategy_style`, the synthetic-data label from the figures too.
 
 Units
 -----
@@ -18,7 +18,7 @@ from importlib import resources
 from pathlib import Path
 
 from reachlab.figures.layout import SYNTHETIC_LABEL
-from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.figures.strategy_style import DEFAULT_STYLES
 from reachlab.io.atomic import write_text
 from reachlab.viewer.clips import CURVES, GROUP_LABELS, POINTS, SEGMENT_INDEX
 from reachlab.viewer.pack import POINT_STEP_M, pack

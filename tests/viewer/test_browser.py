@@ -12,7 +12,7 @@ import pytest
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
 
-from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.figures.strategy_style import DEFAULT_STYLES
 from reachlab.ingest.layout import load_trajectory, load_trials
 from reachlab.simulation.runner import read_run_trajectory
 from reachlab.io.force_plates import read_grf_mot

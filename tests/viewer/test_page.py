@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 import re
 
-from reachlab.figures.style import DEFAULT_STYLES
+from reachlab.figures.strategy_style import DEFAULT_STYLES
 from reachlab.viewer.page import render, write_page
 from reachlab.viewer.pack import unpack
 from reachlab.viewer.source import Source, study_clips
