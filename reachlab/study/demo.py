@@ -1,8 +1,9 @@
 """``reachlab demo``: the whole study in one command, on a synthetic cohort.
 
 Stages: synthetic 15-subject cohort (with force plates under both feet) → ingest (top-down ankle moment
-checked against the plates) → 12 simulations (+ min jerk) from 4 starts each, and
-the paper's strategies under both formulations and target planes for its claims → statistics against
+checked against the plates) → 12 simulations (+ min jerk) from 4 starts each, the paper's
+strategies under both formulations and target planes for its claims, and from 4 starts at each
+robustness noise level (1e-4, 1e-2 rad) in both formulations (each claim's share of starts) → statistics against
 the ingested data and against the paper's published summary → figures → PDF.  Each stage is
 timed; the workspace is laid out like ``reachlab init`` makes it, so every later command can be
 re-run by hand.
