@@ -7,14 +7,14 @@ from pathlib import Path
 import typer
 from rich.markup import escape
 
-from reachlab.cli.common import console, status, user_errors
+from reachlab.cli.common import console, flag_option, status, user_errors
 
 
 def command(
     path: Path = typer.Argument(..., help="A processed folder, a simulations folder, a comparison's reports "
                                 "folder (or its workspace) or a fit folder."),
     out: Path = typer.Option(None, "--out", help="HTML file to write (default PATH/viewer.html)."),
-    no_open: bool = typer.Option(False, "--no-open", help="Write the file only; do not open it in a browser."),
+    open_file: bool = flag_option(True, "open", "Open the file in the default web browser (--no-open: write it only)."),
     processed: Path = typer.Option(None, "--processed", help="Processed folder whose trials to show (default: the "
                                    "comparison's reference; required for a fit folder)."),
     subjects: Path = typer.Option(None, "--subjects", help="subjects.csv for the trials' bodies (their targets; "
@@ -33,5 +33,5 @@ def command(
                                    fit_file=FIT_FILE)
     size_mb = written.stat().st_size / 1e6
     console.print(f"viewer: {escape(str(written))} ({size_mb:.1f} MB)")
-    if not no_open:
+    if open_file:
         webbrowser.open(written.resolve().as_uri())
