@@ -62,9 +62,10 @@ IMPORTLIB_OK = {
 #: modules without a mirrored test file, each with where it is tested instead (docs/architecture.md)
 UNMIRRORED_OK = {
     "__main__": "three lines: `python -m reachlab` runs cli.main (tests/cli)",
-    "_version": "the version string (tests/trajectory/test_metadata.py, tests/study/test_fit.py)",
+    "_version": "the version string (tests/trajectory/test_metadata.py, tests/study/test_fit_subjects.py)",
     "rotations": "every joint and sensor rotation goes through it: tests/kinematics/test_angles.py, tests/body",
     "vocabulary": "names only; tests/test_architecture.py checks they are defined once",
+    "viewer.plates": "the GRF at the COP: tests/viewer/test_browser.py (the arrow where the plate file puts it), tests/viewer/test_study.py, and the quality pages, tests/figures/test_trial.py (plate curves against trials.parquet)",
     "body.geometry": "measured segment geometry: tests/kinematics/test_markers.py, test_ik.py, test_tracking.py",
     "body.pinocchio_backend": "the Pinocchio wrapper: tests/body/test_model.py, tests/dynamics/*, "
                               "tests/body/test_protocols.py (the BodyBackend protocol)",
@@ -83,7 +84,6 @@ UNMIRRORED_OK = {
     "study.fit_tables": "the fit's tables: tests/study/test_fit.py (heldout_table, summary_table)",
     "study.selfcheck": "the demo's self-check: tests/study/test_demo.py, tests/cli/test_demo_cmd.py",
     "synth.posture": "synthetic postures: tests/synth/test_cohort.py, tests/inverse/*",
-    "synth.sensors": "virtual sensors: tests/synth/test_cohort.py (ingested back to the true angles)",
     "synth.truth": "the ground-truth files: tests/inverse/test_fit.py, tests/inverse/test_reference.py",
     "trajectory.schema": "the table schema: tests/trajectory/test_curves.py, test_metadata.py",
 }

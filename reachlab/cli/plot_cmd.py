@@ -7,11 +7,12 @@ import typer
 from rich.markup import escape
 
 from reachlab.cli.common import console, err_console, split_values, user_errors
+from reachlab.study.workspace import PROCESSED_DIR  # light: names only
 
 
 def command(
     trial: list[str] = typer.Argument(..., help="Trial id(s) of the processed folder (e.g. S01_high_1), or 'all'."),
-    processed: Path = typer.Option(Path("data/processed"), "--processed", help="Ingest output directory."),
+    processed: Path = typer.Option(PROCESSED_DIR, "--processed", help="Ingest output directory."),
     raw: Path = typer.Option(None, "--raw", help="The ingest's input directory (subjects.csv, plate files): draws "
                              "the ankle moment bottom-up (plates) vs top-down; without it that panel is left out."),
     out: Path = typer.Option(None, "--out", help="Output directory (default PROCESSED/plots)."),

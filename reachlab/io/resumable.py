@@ -35,7 +35,7 @@ import numpy as np
 
 from reachlab.errors import FileFormatError
 from reachlab.io.atomic import remove_stale_temporaries, write_text
-from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, worker_pool
+from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, replay_warnings, worker_pool
 
 #: the field of a stored record that holds its content digest
 DIGEST_FIELD = "digest"
@@ -195,6 +195,7 @@ def run_missing(items, folder, /, *, key, load, compute, store, mapper=None, pro
         results = iter((mapper or local_map(1))(compute, todo))
         try:
             for rec, payload in results:
+                replay_warnings(rec.pop("warnings", ()))   # what the worker warned, said here once
                 if not rec.get("error"):
                     store(unique[rec["key"]], rec, payload)
                 out[rec["key"]] = {**rec, "cached": False}

@@ -217,7 +217,7 @@ def robustness_specs(spec: ComparisonSpec, *, postures=None) -> dict[tuple, list
     for formulation in FORMULATIONS:
         for level in spec.compare.robustness_noise_rad:
             sim = dataclasses.replace(spec.simulation, formulation=formulation, start_noise_rad=level)
-            out[("starts", formulation, level)] = with_starts(_specs(spec, sim, PAPER_STRATEGIES, q0))
+            out[("starts", formulation, level)] = with_starts(_specs(spec, sim, PAPER_STRATEGIES, q0, (MIN_JERK_MOTION,)))
     return out
 
 

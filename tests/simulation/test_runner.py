@@ -167,4 +167,5 @@ def test_every_field_of_a_run_spec_changes_its_key_and_the_label_does_not(tmp_pa
     spec = dataclasses.replace(base, cost=f"error+{plugin}:T")
     before = spec.key()
     plugin.write_text(plugin.read_text().replace("return ev.qd", "return 2 * ev.qd"))
-    assert spec.key() != before, "an edited plug-in is another run"
+    # the cost is parsed (and its plug-in file digested) when the spec is made: a spec made after the edit differs
+    assert dataclasses.replace(base, cost=f"error+{plugin}:T").key() != before, "an edited plug-in is another run"

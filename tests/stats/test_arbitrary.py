@@ -43,7 +43,7 @@ def test_table4_marks_min_com_energy_not_min_power(tmp_path):
 
     sim = _sim()
     comp = compare_to_reference(sim, "paper", metrics=("total_energy_J",))
-    t4 = table4(sim, comp).set_index("cost")
+    t4 = table4(comp).set_index("cost")
     assert t4.loc["com", "high_display"].endswith(NOT_UNIQUE)
     assert not t4.loc["power", "high_display"].endswith(NOT_UNIQUE)
     assert NOT_UNIQUE in t4.attrs["caption"]

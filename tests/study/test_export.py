@@ -188,7 +188,7 @@ def test_index_names_every_file_with_its_run_or_trial(processed, sims, tmp_path)
         assert set(rows["file"]) == {p.name for p in paths} and set(rows["kind"]) == {"run"}
         assert set(rows["cost"]) == {rec["cost"]} and set(rows["target"]) == {"high"}
         assert set(rows["formulation"]) == {rec["formulation"]} and set(rows["start"].astype(int)) == {0}
-    assert set(index["cost"]) == {"error", "jerk"} and set(index["frame"]) == {"reachlab"}
+    assert set(index["cost"]) == {"error", "min-jerk"} and set(index["frame"]) == {"reachlab"}
     assert set(index.loc[index["cost"] == "error", "formulation"]) == {"paper"}
     export(processed, out_dir=tmp_path / "p", fmt="csv")
     trials = load_trials(processed)
