@@ -11,6 +11,9 @@ rad, rad/s, rad/s², N·m, m, kg.
 """
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
+
 import numpy as np
 import pinocchio as pin
 
@@ -81,6 +84,41 @@ def rnea(model, data, q, v, a):
     f = pin.rnea
     for t in range(n):
         tau[t] = f(model, data, q[t], v[t], a[t])
+    return tau
+
+
+_POOLS = threading.local()  # per thread: OrderedDict id(model) -> (model, ModelPool), a small LRU
+_POOL_CACHE_SIZE = 8
+
+
+def _pool(model):
+    """A one-Data ``pinocchio.ModelPool`` for ``model``, cached per thread; rebuilt if ``model`` has changed."""
+    cache = getattr(_POOLS, "cache", None)
+    if cache is None:
+        cache = _POOLS.cache = OrderedDict()
+    entry = cache.get(id(model))
+    if entry is not None and entry[0] is model and entry[1].getModel(0) == model:
+        cache.move_to_end(id(model))
+        return entry[1]
+    pool = pin.ModelPool(model, 1)
+    cache[id(model)] = (model, pool)
+    if len(cache) > _POOL_CACHE_SIZE:
+        cache.popitem(last=False)
+    return pool
+
+
+def rnea_batch(model, q, v, a):
+    """RNEA torques ``(T, nv)``, the same numbers as :func:`rnea`, with the loop over samples in C++.
+
+    ``pinocchio.rneaInParallel`` on one thread: Pinocchio's own batch loop over the columns of
+    ``q.T`` (no per-sample Python call, no per-sample array).  Falls back to :func:`rnea` where the
+    Pinocchio build has no batch RNEA.
+    """
+    if not hasattr(pin, "rneaInParallel"):
+        return rnea(model, model.createData(), q, v, a)
+    q, v, a = (np.ascontiguousarray(x, dtype=float) for x in (q, v, a))
+    tau = np.empty((q.shape[0], model.nv))
+    pin.rneaInParallel(1, _pool(model), q.T, v.T, a.T, tau.T)
     return tau
 
 

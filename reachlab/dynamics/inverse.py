@@ -92,7 +92,8 @@ def inverse_dynamics(body, q, qd, qdd, /, *, data=None, loads=()) -> InverseDyna
     ----------
     body : :class:`reachlab.body.Body`.
     q, qd, qdd : (T, 36) anatomical joint angles, velocities and accelerations.
-    data : optional Pinocchio Data to reuse (scratch space).
+    data : optional Pinocchio Data to reuse as scratch space when there are ``loads`` (without loads the
+        samples go through Pinocchio's batch RNEA, which keeps its own).
     loads : external :class:`~reachlab.dynamics.external.PointLoad` s (world frame), e.g. on the hands.
 
     Examples
@@ -111,10 +112,13 @@ def inverse_dynamics(body, q, qd, qdd, /, *, data=None, loads=()) -> InverseDyna
     rad, rad/s, rad/s² in; N·m, W, m out.
     """
     q, qd, qdd = _check_inputs(body, q, qd, qdd)
-    data = backend.create_data(body.model) if data is None else data
     Q, V, A = body.to_tree(q), body.to_tree(qd), body.to_tree(qdd)
     ext = backend_loads(body, q, loads)
-    tau_tree = backend.rnea_external(body.model, data, Q, V, A, ext)[0] if ext else backend.rnea(body.model, data, Q, V, A)
+    if ext:
+        data = backend.create_data(body.model) if data is None else data
+        tau_tree = backend.rnea_external(body.model, data, Q, V, A, ext)[0]
+    else:
+        tau_tree = backend.rnea_batch(body.model, Q, V, A)
     tau_passive = q * body.stiffness + qd * body.damping
     tau = body.from_tree(tau_tree) + tau_passive
     power = tau * qd

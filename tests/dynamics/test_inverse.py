@@ -159,3 +159,44 @@ def test_mismatched_and_nonfinite(body):
     bad[3, 7] = np.inf
     with pytest.raises(ValueError, match="q: expected finite"):
         rl.inverse_dynamics(body, bad, z, z)
+
+
+def _straightforward_inverse_dynamics(body, q, qd, qdd):
+    """Per sample, Pinocchio only: RNEA, frame placements and centre of mass, mapped with the signed
+    permutation matrix P (q_tree = P q, τ = Pᵀ τ_tree) — no batching, no vectorised kinematics."""
+    import pinocchio as pin
+    model, data, P = body.model, body.model.createData(), body.tree_matrix
+    ids = [body.frame_ids[n] for n in body.landmark_names]
+    n = q.shape[0]
+    tau, com, lm = np.empty((n, 36)), np.empty((n, 3)), np.empty((n, len(ids), 3))
+    for t in range(n):
+        qt = P @ q[t]
+        rigid = pin.rnea(model, data, qt, P @ qd[t], P @ qdd[t])
+        tau[t] = P.T @ rigid + body.stiffness * q[t] + body.damping * qd[t]
+        pin.framesForwardKinematics(model, data, qt)
+        lm[t] = [data.oMf[i].translation for i in ids]
+        com[t] = pin.centerOfMass(model, data, qt)
+    return tau, com, lm
+
+
+def test_equals_straightforward_per_sample_computation(body):
+    """Random states: τ, power, Σ|power|, COM, hand and landmarks to 1e-12 relative."""
+    rng = np.random.default_rng(11)
+    q, qd, qdd = rng.uniform(-1.2, 1.2, (37, 36)), rng.uniform(-3, 3, (37, 36)), rng.uniform(-20, 20, (37, 36))
+    res = rl.inverse_dynamics(body, q, qd, qdd)
+    tau, com, lm = _straightforward_inverse_dynamics(body, q, qd, qdd)
+
+    def close(got, ref):
+        np.testing.assert_allclose(got, ref, rtol=0, atol=1e-12 * np.abs(ref).max())
+
+    close(res.tau, tau)
+    close(res.tau_passive, body.stiffness * q + body.damping * qd)
+    close(res.power, tau * qd)
+    close(res.total_abs_power, np.abs(tau * qd).sum(axis=1))
+    close(res.com, com)
+    close(res.landmarks, lm)
+    close(res.hand, lm[:, body.landmark_names.index(body.end_effector)])
+    # and a single sample goes through the same path
+    one = rl.inverse_dynamics(body, q[5:6], qd[5:6], qdd[5:6])
+    close(one.tau, tau[5:6])
+    close(one.landmarks, lm[5:6])
