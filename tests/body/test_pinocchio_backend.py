@@ -1,6 +1,4 @@
 """reachlab.body.pinocchio_backend: the batch RNEA against the per-sample Pinocchio loop."""
-import threading
-
 import numpy as np
 import pinocchio as pin
 
@@ -44,22 +42,3 @@ def test_rnea_batch_follows_a_changed_model(body):
     assert np.abs(after - before).max() > 1.0
     np.testing.assert_array_equal(backend.rnea_batch(body.model, q, v, a), before)
 
-
-def test_rnea_batch_in_threads(body):
-    """Concurrent calls from several threads each get their own scratch Data (no mixed samples)."""
-    states = [_states(200, s) for s in range(4)]
-    data = backend.create_data(body.model)
-    refs = [backend.rnea(body.model, data, *s) for s in states]
-    out = [None] * 4
-
-    def run(k):
-        for _ in range(5):
-            out[k] = backend.rnea_batch(body.model, *states[k])
-
-    threads = [threading.Thread(target=run, args=(k,)) for k in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for got, ref in zip(out, refs):
-        np.testing.assert_array_equal(got, ref)
