@@ -181,15 +181,15 @@ def rnea_derivatives(model, data, q, v, a):
     n, nv = q.shape[0], model.nv
     dq, dv, da = (np.empty((n, nv, nv)) for _ in range(3))
     tau = np.empty((n, nv))
-    iu = np.triu_indices(nv, 1)
+    derivatives = pin.computeRNEADerivatives
     for t in range(n):
-        pin.computeRNEADerivatives(model, data, q[t], v[t], a[t])
+        derivatives(model, data, q[t], v[t], a[t])
         dq[t] = data.dtau_dq
         dv[t] = data.dtau_dv
-        m = data.M
-        m[iu[1], iu[0]] = m[iu]
-        da[t] = m
+        da[t] = data.M
         tau[t] = data.tau
+    lower = np.tril_indices(nv, -1)
+    da[:, lower[0], lower[1]] = da[:, lower[1], lower[0]]  # all nodes at once
     return tau, dq, dv, da
 
 

@@ -42,3 +42,24 @@ def test_rnea_batch_follows_a_changed_model(body):
     assert np.abs(after - before).max() > 1.0
     np.testing.assert_array_equal(backend.rnea_batch(body.model, q, v, a), before)
 
+
+
+def test_rnea_derivatives_against_finite_differences_and_crba(body):
+    """τ equals RNEA; ∂τ/∂q and ∂τ/∂v equal central differences of RNEA; ∂τ/∂a is the full (symmetric)
+    mass matrix of CRBA — at every node of a batch."""
+    model, data = body.model, backend.create_data(body.model)
+    q, v, a = _states(4, 4)
+    tau, dq, dv, da = backend.rnea_derivatives(model, data, q, v, a)
+    np.testing.assert_allclose(tau, backend.rnea(model, data, q, v, a), rtol=0, atol=1e-10)
+    h = 1e-6
+    for t in range(q.shape[0]):
+        mass = pin.crba(model, data, q[t])
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        np.testing.assert_allclose(da[t], mass, rtol=0, atol=1e-12)
+        for k in range(0, 36, 5):
+            e = np.zeros(36)
+            e[k] = h
+            fd_q = (pin.rnea(model, data, q[t] + e, v[t], a[t]) - pin.rnea(model, data, q[t] - e, v[t], a[t])) / (2 * h)
+            fd_v = (pin.rnea(model, data, q[t], v[t] + e, a[t]) - pin.rnea(model, data, q[t], v[t] - e, a[t])) / (2 * h)
+            np.testing.assert_allclose(dq[t][:, k], fd_q, rtol=0, atol=1e-6 * max(1.0, np.abs(fd_q).max()))
+            np.testing.assert_allclose(dv[t][:, k], fd_v, rtol=0, atol=1e-6 * max(1.0, np.abs(fd_v).max()))
