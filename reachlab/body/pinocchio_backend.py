@@ -175,8 +175,8 @@ def gravity_torque(model, data, q):
 def rnea_derivatives(model, data, q, v, a):
     """∂τ/∂q, ∂τ/∂v, ∂τ/∂a (each ``(T, nv, nv)``) and τ ``(T, nv)``.
 
-    ``data.M`` from ``computeRNEADerivatives`` holds only its upper triangle; it is
-    symmetrised here.
+    ``data.M`` from ``computeRNEADerivatives`` may hold only its upper triangle (Pinocchio 3; 4.1
+    fills both); the lower triangle is copied from the upper one here, for all nodes at once.
     """
     n, nv = q.shape[0], model.nv
     dq, dv, da = (np.empty((n, nv, nv)) for _ in range(3))
