@@ -37,8 +37,8 @@ _REWRITES = (("from reachlab.body import pinocchio_backend as backend", "backend
              ("from reachlab.body.forward_kinematics import ", "from _old_forward_kinematics import "))
 
 
-def old_inverse_dynamics(rev: str):
-    """``inverse_dynamics`` of revision ``rev`` (its inverse, forward kinematics and backend modules)."""
+def old_modules(rev: str) -> dict[str, types.ModuleType]:
+    """Revision ``rev``'s backend, forward kinematics and inverse modules, by short name."""
     loaded: dict[str, types.ModuleType] = {}
     for name, path in _OLD:
         src = subprocess.run(["git", "-C", str(ROOT), "show", f"{rev}:{path}"], check=True,
@@ -50,7 +50,12 @@ def old_inverse_dynamics(rev: str):
         sys.modules[mod.__name__] = mod  # dataclasses and `from _old_x import` resolve through it
         exec(compile(src, f"{rev}:{path}", "exec"), mod.__dict__)
         loaded[name] = mod
-    return loaded["inverse"].inverse_dynamics
+    return loaded
+
+
+def old_inverse_dynamics(rev: str):
+    """``inverse_dynamics`` of revision ``rev`` (its inverse, forward kinematics and backend modules)."""
+    return old_modules(rev)["inverse"].inverse_dynamics
 
 
 def max_relative_difference(a, b) -> float:

@@ -8,6 +8,11 @@ to the polynomial parameters (``Evaluation.d_tau``, ``_to_anatomical``), the COM
 Jacobians, the normal equations, the final 1 ms trajectory and metrics, ``threadpoolctl``'s
 set-up, and the rest.  Prints seconds per simulation and fractions, and the machine load.
 
+``--against REV`` (default ``cd678fd``; ``''`` to skip) then times the simulation alternately with
+this checkout's kernels and with revision ``REV``'s ``rnea_derivatives``, forward kinematics and
+``inverse_dynamics`` swapped in (the simulation code itself is this checkout's in both), so the
+effect of the kernels on the paper simulation is measured side by side.
+
     python benchmarks/profile_simulate.py --runs 20
 """
 from __future__ import annotations
@@ -21,7 +26,13 @@ import time
 import numpy as np
 import pinocchio as pin
 
+from _timing import interleaved
+from bench_dynamics import old_modules
+
 import reachlab as rl
+import reachlab.simulation.outcome as outcome
+import reachlab.simulation.problem as problem
+from reachlab.body import forward_kinematics as forward
 from reachlab.body import pinocchio_backend as backend
 
 #: category → functions (file suffix, name, "cum" or "own" time); categories do not overlap (the
@@ -71,9 +82,48 @@ def bare_derivatives_s(model, calls, repeats: int = 5) -> float:
     return best
 
 
+def _kernels(backend_mod, forward_mod, inverse_mod) -> dict:
+    """(module, attribute) → function: the kernels the simulation reaches, taken from the given modules."""
+    return {(backend, "rnea_derivatives"): backend_mod.rnea_derivatives,
+            (forward, "landmarks_and_coms"): forward_mod.landmarks_and_coms,
+            (forward, "whole_body_com"): forward_mod.whole_body_com,
+            (problem, "landmarks_and_coms"): forward_mod.landmarks_and_coms,
+            (problem, "whole_body_com"): forward_mod.whole_body_com,
+            (outcome, "landmark_positions"): forward_mod.landmark_positions,
+            (outcome, "inverse_dynamics"): inverse_mod.inverse_dynamics}
+
+
+def _install(kernels: dict) -> None:
+    for (mod, name), fn in kernels.items():
+        setattr(mod, name, fn)
+
+
+def against(body, rev: str, rounds: int) -> None:
+    """Time the simulation with this checkout's kernels and with ``rev``'s, alternately."""
+    import reachlab.dynamics.inverse as inverse
+    new, old = _kernels(backend, forward, inverse), _kernels(*(old_modules(rev)[k] for k in
+                                                               ("pinocchio_backend", "forward_kinematics", "inverse")))
+
+    def run(kernels):
+        _install(kernels)
+        return rl.simulate(body, "high", "power+com")
+
+    try:
+        x_new, x_old = run(new).x, run(old).x
+        (n_best, n_med), (o_best, o_med) = interleaved([lambda: run(new), lambda: run(old)], repeats=rounds)
+    finally:
+        _install(new)
+    print(f"\nkernels of this checkout vs {rev} ({rounds} alternating rounds, load average {os.getloadavg()[0]:.1f}):")
+    print(f"   this checkout: best {n_best:.4f} s, median {n_med:.4f} s")
+    print(f"   {rev:13s}: best {o_best:.4f} s, median {o_med:.4f} s")
+    print(f"   ratio: best {n_best / o_best:.2f}×, median {n_med / o_med:.2f}×; "
+          f"solutions differ by ≤ {np.abs(x_new - x_old).max():.1e} (parameters)")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=20)
+    ap.add_argument("--against", default="cd678fd", metavar="REV", help="git revision whose kernels to time side by side")
     a = ap.parse_args()
     body = rl.build_body(rl.Subject(68.59, 1.6912, "mixed"))
     res = rl.simulate(body, "high", "power+com")  # warm-up: imports, caches
@@ -114,6 +164,8 @@ def main() -> None:
         print(f"{label:80s} {t * 1e3:8.2f} ms  {t / total:6.1%}")
     print(f"RNEA-derivative work (the C++ call) under cProfile: {bare / total:.1%} of the simulation; without the "
           f"profiler {bare / np.median(walls):.1%} of the median wall ({bare / min(walls):.1%} of the best)")
+    if a.against:
+        against(body, a.against, a.runs)
 
 
 if __name__ == "__main__":
