@@ -116,7 +116,7 @@ def _compose(body, Rj, local, child_cols):
             origins.append(np.asarray(spec.offset_m, dtype=float)[:, None])
         else:
             pj, col = child_cols[j]
-            R.append((R[pj][:, :, None] * Rj[None, :, :, j]).sum(axis=1))
+            R.append(np.einsum("ilt,lkt->ikt", R[pj], Rj[:, :, j]))
             origins.append(world[pj][:, col])
         w = np.matmul(local[j], R[j])  # (3, m_j, T): point k of row i is Σ_l local[k, l] R[i, l]
         w += origins[j][:, None]
