@@ -64,8 +64,6 @@ UNMIRRORED_OK = {
     "rotations": "every joint and sensor rotation goes through it: tests/kinematics/test_angles.py, tests/body",
     "vocabulary": "names only; tests/test_architecture.py checks they are defined once",
     "body.geometry": "measured segment geometry: tests/kinematics/test_markers.py, test_ik.py, test_tracking.py",
-    "body.pinocchio_backend": "the Pinocchio wrapper: tests/body/test_model.py, tests/dynamics/*, "
-                              "tests/body/test_protocols.py (the BodyBackend protocol)",
     "figures.paths": "hand/COM path panels: tests/figures/test_output.py",
     "figures.timeseries": "time-series panels: tests/figures/test_output.py (every figure drawn)",
     "ingest.manifest": "the ingest manifest: tests/ingest/test_batch.py, tests/report/test_methods.py",
