@@ -104,8 +104,8 @@ def inverse_dynamics(body, q, qd, qdd, /, *, data=None, loads=()) -> InverseDyna
     >>> body = rl.build_body(rl.Subject(mass_kg=68.59, height_m=1.6912, sex="mixed"))
     >>> q = np.zeros((3, 36))
     >>> dyn = rl.inverse_dynamics(body, q, q, q)
-    >>> dyn.tau.shape, float(np.abs(dyn.power).max()), dyn.com[0].round(2)
-    ((3, 36), 0.0, array([ 0.  , -0.  ,  0.98]))
+    >>> dyn.tau.shape, float(np.abs(dyn.power).max()), dyn.com[0].round(2) + 0.0  # + 0.0: no signed zeros
+    ((3, 36), 0.0, array([0.  , 0.  , 0.98]))
 
     Units
     -----
