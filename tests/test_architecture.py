@@ -67,8 +67,6 @@ UNMIRRORED_OK = {
     "vocabulary": "names only; tests/test_architecture.py checks they are defined once",
     "viewer.plates": "the GRF at the COP: tests/viewer/test_browser.py (the arrow where the plate file puts it), tests/viewer/test_study.py, and the quality pages, tests/figures/test_trial.py (plate curves against trials.parquet)",
     "body.geometry": "measured segment geometry: tests/kinematics/test_markers.py, test_ik.py, test_tracking.py",
-    "body.pinocchio_backend": "the Pinocchio wrapper: tests/body/test_model.py, tests/dynamics/*, "
-                              "tests/body/test_protocols.py (the BodyBackend protocol)",
     "figures.paths": "hand/COM path panels: tests/figures/test_output.py",
     "figures.timeseries": "time-series panels: tests/figures/test_output.py (every figure drawn)",
     "ingest.manifest": "the ingest manifest: tests/ingest/test_batch.py, tests/report/test_methods.py",

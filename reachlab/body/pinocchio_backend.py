@@ -11,6 +11,9 @@ rad, rad/s, rad/s², N·m, m, kg.
 """
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
+
 import numpy as np
 import pinocchio as pin
 
@@ -84,6 +87,41 @@ def rnea(model, data, q, v, a):
     return tau
 
 
+_POOLS = threading.local()  # per thread: OrderedDict id(model) -> (model, ModelPool), a small LRU
+_POOL_CACHE_SIZE = 8
+
+
+def _pool(model):
+    """A one-Data ``pinocchio.ModelPool`` for ``model``, cached per thread; rebuilt if ``model`` has changed."""
+    cache = getattr(_POOLS, "cache", None)
+    if cache is None:
+        cache = _POOLS.cache = OrderedDict()
+    entry = cache.get(id(model))
+    if entry is not None and entry[0] is model and entry[1].getModel(0) == model:
+        cache.move_to_end(id(model))
+        return entry[1]
+    pool = pin.ModelPool(model, 1)
+    cache[id(model)] = (model, pool)
+    if len(cache) > _POOL_CACHE_SIZE:
+        cache.popitem(last=False)
+    return pool
+
+
+def rnea_batch(model, q, v, a):
+    """RNEA torques ``(T, nv)``, the same numbers as :func:`rnea`, with the loop over samples in C++.
+
+    ``pinocchio.rneaInParallel`` on one thread: Pinocchio's own batch loop over the columns of
+    ``q.T`` (no per-sample Python call, no per-sample array).  Falls back to :func:`rnea` where the
+    Pinocchio build has no batch RNEA.
+    """
+    if not hasattr(pin, "rneaInParallel"):
+        return rnea(model, model.createData(), q, v, a)
+    q, v, a = (np.ascontiguousarray(x, dtype=float) for x in (q, v, a))
+    tau = np.empty((q.shape[0], model.nv))
+    pin.rneaInParallel(1, _pool(model), q.T, v.T, a.T, tau.T)
+    return tau
+
+
 def _external(model, data, q_t, loads, t, fext):
     """Fill ``fext`` (joint-local spatial forces) with the loads ``[(joint id, force (T, 3), point (T, 3))]`` at
     sample ``t``; ``data.oMi`` must hold the placements of ``q_t``."""
@@ -137,21 +175,21 @@ def gravity_torque(model, data, q):
 def rnea_derivatives(model, data, q, v, a):
     """∂τ/∂q, ∂τ/∂v, ∂τ/∂a (each ``(T, nv, nv)``) and τ ``(T, nv)``.
 
-    ``data.M`` from ``computeRNEADerivatives`` holds only its upper triangle; it is
-    symmetrised here.
+    ``data.M`` from ``computeRNEADerivatives`` may hold only its upper triangle (Pinocchio 3; 4.1
+    fills both); the lower triangle is copied from the upper one here, for all nodes at once.
     """
     n, nv = q.shape[0], model.nv
     dq, dv, da = (np.empty((n, nv, nv)) for _ in range(3))
     tau = np.empty((n, nv))
-    iu = np.triu_indices(nv, 1)
+    derivatives = pin.computeRNEADerivatives
     for t in range(n):
-        pin.computeRNEADerivatives(model, data, q[t], v[t], a[t])
+        derivatives(model, data, q[t], v[t], a[t])
         dq[t] = data.dtau_dq
         dv[t] = data.dtau_dv
-        m = data.M
-        m[iu[1], iu[0]] = m[iu]
-        da[t] = m
+        da[t] = data.M
         tau[t] = data.tau
+    lower = np.tril_indices(nv, -1)
+    da[:, lower[0], lower[1]] = da[:, lower[1], lower[0]]  # all nodes at once
     return tau, dq, dv, da
 
 
