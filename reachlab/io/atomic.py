@@ -185,12 +185,12 @@ def atomic_path(path, *, suffix: str | None = None):
         fd, tmp = tempfile.mkstemp(prefix=f".{os.getpid()}.{path.name}.", suffix=suffix or ".tmp", dir=path.parent)
     except OSError as exc:
         raise output_error(exc, path) from None
-    try:
-        os.fchmod(fd, FILE_MODE & ~current_umask())   # mkstemp's 0600 → what open() would give (0644 under 022)
-    finally:
-        os.close(fd)
     tmp = Path(tmp)
-    try:
+    try:   # one try from the temporary's creation on: a signal (SIGTERM → exit) at any point removes it
+        try:
+            os.fchmod(fd, FILE_MODE & ~current_umask())   # mkstemp's 0600 → what open() would give (0644 under 022)
+        finally:
+            os.close(fd)
         yield tmp
         os.replace(tmp, path)
     except OSError as exc:
