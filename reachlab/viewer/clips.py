@@ -53,13 +53,15 @@ GROUP_LABELS = {"angle_deg": "joint angles (deg)", "moment_Nm": "joint moments (
 class Clip:
     """One motion: ``points`` ``(T, P, 3)`` m (:data:`POINTS`), ``curves`` key → ``(T,)`` (:data:`CURVES` units),
     ``t0_s`` its start on the viewer's clock, ``dt_s`` its sample interval and ``info`` (kind, subject,
-    target, trial, cost, label, colour, events, warnings, …) shown and used by the pickers."""
+    target, trial, cost, label, colour, events, warnings, …) shown and used by the pickers; ``markers``, for a
+    marker trial, ``{labels, measured, model}`` with ``(T, M, 3)`` m arrays (:mod:`reachlab.viewer.markers`)."""
 
     points: np.ndarray
     curves: dict
     dt_s: float
     info: dict = field(default_factory=dict)
     t0_s: float = 0.0
+    markers: dict = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:

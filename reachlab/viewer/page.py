@@ -21,7 +21,7 @@ from reachlab.figures.layout import SYNTHETIC_LABEL
 from reachlab.figures.strategy_style import DEFAULT_STYLES
 from reachlab.io.atomic import write_text
 from reachlab.viewer.clips import CURVES, GROUP_LABELS, POINTS, SEGMENT_INDEX
-from reachlab.viewer.pack import POINT_STEP_M, pack
+from reachlab.viewer.pack import MISSING, POINT_STEP_M, pack
 from reachlab.vocabulary import EXPERIMENT, TARGETS
 
 SCENE_W, SCENE_H = 640, 560
@@ -30,6 +30,11 @@ HAND_MARKER_PX = 4
 #: drawn length of the ground reaction per newton, m (1 m per kN) and its colour
 GRF_M_PER_N = 1e-3
 GRF_COLOR = "#7B3294"
+#: a marker trial's markers: the measured ones as rings (cyan), the model's as discs (brown), radius px and colours
+#: (outside the strategies' Okabe-Ito palette and the GRF's purple)
+MARKER_PX = 4
+MEASURED_MARKER_COLOR = "#17BECF"
+MODEL_MARKER_COLOR = "#8C510A"
 
 
 def _static(name: str) -> str:
@@ -66,7 +71,9 @@ def page_meta(clips, clip_meta, /, *, title: str, synthetic: bool, end_effector:
             "styles": _styles(costs), "points": list(POINTS), "segments": SEGMENT_INDEX,
             "point_step_m": POINT_STEP_M, "targets": list(TARGETS), "groups": _groups(clips),
             "curve_labels": {k: v[3] for k, v in CURVES.items()}, "end_effector": end_effector,
-            "hand_marker_px": HAND_MARKER_PX, "grf_m_per_N": GRF_M_PER_N, "grf_color": GRF_COLOR}
+            "hand_marker_px": HAND_MARKER_PX, "grf_m_per_N": GRF_M_PER_N, "grf_color": GRF_COLOR,
+            "marker_px": MARKER_PX, "marker_missing": MISSING, "measured_marker_color": MEASURED_MARKER_COLOR,
+            "model_marker_color": MODEL_MARKER_COLOR}
 
 
 def render(clips, /, *, title: str, synthetic: bool = False, footer: str = "") -> str:

@@ -31,6 +31,7 @@ from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, load_trajectory,
 from reachlab.io.subjects import read_subjects
 from reachlab.simulation.runner import read_run_trajectory
 from reachlab.viewer.clips import POINTS, VIEW_COLUMNS, Clip, mean_clip, table_clip
+from reachlab.viewer.markers import MARKER_KIND, MarkerSolver, trial_markers
 from reachlab.viewer.plates import grf_curves, ingest_config
 from reachlab.vocabulary import REFERENCE_MOTIONS
 
@@ -87,7 +88,8 @@ def _trial_info(row, body_key, estimated: bool, plane: str) -> dict:
             "peak_idx": int(row.peak_idx), "warnings": str(row.warnings or ""), "synthetic": bool(row.synthetic),
             "final_error_mm": float(row.final_error_mm), "movement_time_s": float(row.movement_time_s),
             "target_m": target.tolist(), "height_m": h, "sex": sex, "bos": base_of_support(h, sex),
-            "body": f"{'stature from the standing posture' if estimated else 'subjects.csv'}: {h:.3f} m, {sex}"}
+            "body": f"{'stature from the standing posture' if estimated else 'subjects.csv'}: {h:.3f} m, {sex}",
+            "marker_rmse_mm": float(getattr(row, "marker_rmse_mm", np.nan))}
 
 
 def _trial_clip(processed_dir: Path, trial_id: str) -> Clip:
@@ -107,7 +109,8 @@ def _trial_clip(processed_dir: Path, trial_id: str) -> Clip:
 
 def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "protocol") -> list[Clip]:
     """Clips of the ok reach trials of ``processed_dir``, then the means (per subject × target, per target);
-    with ``subjects_csv`` (in the ingest's input folder) the trials' plates too (:mod:`reachlab.viewer.plates`)."""
+    with ``subjects_csv`` (in the ingest's input folder) the trials' plates too (:mod:`reachlab.viewer.plates`) and,
+    for marker trials, their measured and model markers (:mod:`reachlab.viewer.markers`)."""
     processed_dir = Path(processed_dir)
     if not (processed_dir / TRIALS_FILE).is_file():
         raise ParameterError(f"{processed_dir}: expected a processed folder ({TRIALS_FILE}, {TRAJECTORY_DIR}/), "
@@ -117,6 +120,7 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
     bodies = _subject_bodies(subjects_csv, set(trials["subject"].astype(str)))
     raw_dir = Path(subjects_csv).parent if subjects_csv is not None else None  # the ingest's input folder
     cfg = ingest_config(processed_dir)
+    solver = MarkerSolver(raw_dir, cfg) if raw_dir is not None and cfg.get("kind") == MARKER_KIND else None
     clips = []
     for row in trials.itertuples(index=False):
         clip = _trial_clip(processed_dir, str(row.trial_id))
@@ -124,6 +128,8 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
             grf, note = grf_curves(raw_dir, str(row.source), clip.dt_s * np.arange(clip.n_frames), cfg)
             clip.curves.update(grf)
             clip.info["plates_note"] = note
+            markers, clip.info["markers_note"] = trial_markers(solver, str(row.source), clip.n_frames)
+            clip.markers.update(markers)
         key = bodies.get(str(row.subject))
         if key is None:
             key = (round(float(clip.points[0, _VERTEX, 2]), 3), 70.0, "mixed")  # mass does not move a target

@@ -22,19 +22,22 @@
   }
 
   function build(i, v) {  // running sum of one clip's channels → Float32Arrays
-    const m = META.clips[i], n = m.n, k = NPT + m.curves.length;
+    const m = META.clips[i], n = m.n, k = NPT + m.curves.length, M3 = 3 * (m.markers || []).length;
     const pts = new Float32Array(n * NPT), curves = {};
-    for (let ch = 0; ch < k; ch++) {
-      const base = ch * n, step = ch < NPT ? META.point_step_m : m.steps[ch - NPT];
-      const out = ch < NPT ? null : new Float32Array(n);
+    const mk = M3 ? { measured: new Float32Array(n * M3), model: new Float32Array(n * M3), M3 } : null;
+    for (let ch = 0; ch < k + 2 * M3; ch++) {
+      const base = ch * n, step = ch < NPT || ch >= k ? META.point_step_m : m.steps[ch - NPT];
+      const out = ch < NPT || ch >= k ? null : new Float32Array(n);
+      const dst = ch < k ? null : (ch < k + M3 ? mk.measured : mk.model), j = (ch - k) % M3;
       let acc = 0;
       for (let f = 0; f < n; f++) {
         acc = ((acc + v[base + f]) << 16) >> 16;  // differences are modulo 2^16 (pack.py)
-        if (out) out[f] = acc * step; else pts[f * NPT + ch] = acc * step;
+        if (dst) dst[f * M3 + j] = acc === META.marker_missing ? NaN : acc * step;
+        else if (out) out[f] = acc * step; else pts[f * NPT + ch] = acc * step;
       }
       if (out) curves[m.curves[ch - NPT]] = out;
     }
-    return { pts, curves, m };
+    return { pts, curves, m, mk };
   }
   async function load(i) {
     if (st.cache.has(i)) return st.cache.get(i);
@@ -214,6 +217,22 @@
     const hand = project(point(d, f, META.end_effector), B);  // the end effector, in the clip's colour, on top
     g.beginPath(); g.arc(hand[0], hand[1], META.hand_marker_px, 0, 2 * Math.PI); g.fill();
   }
+  function drawMarkers(g, B, d, f, style) {  // a marker trial: measured hollow, the model's filled (META.marker_px)
+    if (!d.mk) return;
+    const { M3 } = d.mk, r = META.marker_px;
+    g.setLineDash([]); g.lineWidth = 1.5; g.globalAlpha = 1;
+    for (let j = 0; j < M3; j += 3) {
+      const o = f * M3 + j, a = d.mk.model, b = d.mk.measured;
+      if (!isNaN(a[o])) {
+        const s = project([a[o], a[o + 1], a[o + 2]], B);
+        g.fillStyle = META.model_marker_color; g.beginPath(); g.arc(s[0], s[1], r - 1, 0, 2 * Math.PI); g.fill();
+      }
+      if (!isNaN(b[o])) {
+        const s = project([b[o], b[o + 1], b[o + 2]], B);
+        g.strokeStyle = META.measured_marker_color; g.beginPath(); g.arc(s[0], s[1], r + 1, 0, 2 * Math.PI); g.stroke();
+      }
+    }
+  }
   function drawTarget(g, B, tg, color) {
     const p = project(tg, B);
     g.strokeStyle = color; g.lineWidth = 1.5; g.setLineDash([]);
@@ -228,6 +247,7 @@
     drawFloor(g, B, p ? p.bos : null);
     vis.forEach((v) => { const m = META.clips[v.i]; if (m.target_m) drawTarget(g, B, m.target_m, styleOf(m).color); });
     vis.forEach((v) => drawBody(g, B, clipData(v.i), frameOf(v, st.t), styleOf(META.clips[v.i])));
+    vis.forEach((v) => drawMarkers(g, B, clipData(v.i), frameOf(v, st.t), styleOf(META.clips[v.i])));
     $("scrub").value = String(Math.round(st.t * 1000));
     $("clock").textContent = st.t.toFixed(3) + " s / " + st.T.toFixed(3) + " s";
     drawCurves();
@@ -288,6 +308,9 @@
       if (m.kind === "sim") text += (m.converged ? "" : " — NOT CONVERGED") + (m.hand_only ? "; a hand path (no body motion)" : `; body ${m.body}`);
       else text += `; body ${m.body}`;
       if (m.kind === "trial" && clipData(v.i).curves.grf_z_N) text += `; <span style="color:${META.grf_color}">↑</span> ground reaction at the COP (${META.grf_m_per_N * 1000} m per kN)`;
+      if (m.kind === "trial" && clipData(v.i).mk) text += `; markers: <span style="color:${META.measured_marker_color}">○</span> measured, <span style="color:${META.model_marker_color}">●</span> the model's (${m.markers.length})`;
+      if (m.kind === "trial" && m.marker_rmse_mm != null) text += `; marker RMSE ${m.marker_rmse_mm.toFixed(1)} mm`;
+      if (m.markers_note) text += `<br><span class="warn">${m.markers_note}</span>`;
       if (m.plates_note) text += `<br><span class="warn">${m.plates_note}</span>`;
       if (m.warnings) text += `<br><span class="warn">warnings: ${m.warnings}</span>`;
       lines.push(text);
@@ -348,7 +371,7 @@
   api.settled = () => st.pending;
   api.clipData = async (id) => {  // a clip's decoded points and curves (for checks against the source tables)
     const d = await load(META.clips.findIndex((m) => m.id === id));
-    return { points: Array.from(d.pts), curves: Object.fromEntries(Object.entries(d.curves).map(([k, v]) => [k, Array.from(v)])) };
+    return { points: Array.from(d.pts), markers: d.mk ? { measured: Array.from(d.mk.measured), model: Array.from(d.mk.model) } : null, curves: Object.fromEntries(Object.entries(d.curves).map(([k, v]) => [k, Array.from(v)])) };
   };
   api.setCamera = setCamera;
   api.play = setPlaying;
