@@ -37,12 +37,16 @@ MARKER_KIND = "markers"
 
 @dataclass(frozen=True, eq=False)
 class TrialMarkers:
-    """``labels`` (M,), ``measured_m`` and ``model_m`` ``(T, M, 3)`` m (NaN: occluded), the solved ``q`` ``(T, 36)`` rad."""
+    """``labels`` (M,), ``measured_m`` and ``model_m`` ``(T, M, 3)`` m (NaN: occluded), the solved ``q`` ``(T, 36)``
+    rad, the trial's :class:`~reachlab.kinematics.lab.LabFrame` (lab → model world) and its ``subject``'s
+    :class:`~reachlab.ingest.markers.MarkerSubject` (calibration, scaled body, marker sites)."""
 
     labels: tuple[str, ...]
     measured_m: np.ndarray
     model_m: np.ndarray
     q: np.ndarray
+    lab: object
+    subject: object
 
 
 class MarkerSolver:
@@ -69,7 +73,8 @@ class MarkerSolver:
         angles, tracking = solve_angles(trial, ms, method=s.marker_method, max_gap_samples=s.max_gap_samples, leg=s.leg)
         labels = [n for n in trial.labels if n in ms.sites]
         measured = tracking.markers[:, [trial.labels.index(n) for n in labels]]
-        return TrialMarkers(tuple(labels), measured, model_markers(ms.body, angles.q, ms.calibration, labels), angles.q)
+        model = model_markers(ms.body, angles.q, ms.calibration, labels)
+        return TrialMarkers(tuple(labels), measured, model, angles.q, tracking.lab, ms)
 
 
 def trial_markers(solver: MarkerSolver | None, source: str, n_frames: int, /) -> tuple[dict, str]:

@@ -21,3 +21,18 @@ def view_study(tmp_path_factory):
     assert not ingest(root / "raw", root / "processed", settings=IngestSettings(force_plates=PLATE_PATTERN)).failed
     run_specs([RunSpec(68.59, 1.6912, "mixed", "middle", c) for c in ("error", MIN_JERK_MOTION)], root / "sims")
     return root / "raw", root / "processed", root / "sims"
+
+
+@pytest.fixture(scope="session")
+def marker_study(tmp_path_factory):
+    """(raw, processed) folders of a marker ingest: 1 synthetic subject × middle × 1 trial as noise-free virtual
+    Plug-in Gait markers (``reachlab synth --markers plug-in-gait``), ingested with the folder's settings."""
+    from reachlab.synth.marker_cohort import MarkerOptions
+
+    root = tmp_path_factory.mktemp("view_markers")
+    synth_cohort(root / "cohort", subjects=1, seed=4, trials=1, targets=("middle",), markers=MarkerOptions())
+    raw = root / "cohort" / "markers" / "c3d"
+    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d")
+    failed = ingest(raw, root / "processed", settings=cfg).failed
+    assert all(name.endswith("_grf.mot") for name, _ in failed), failed   # only the plate files: not trial files
+    return raw, root / "processed"
