@@ -208,3 +208,56 @@ def test_camera_presets_change_the_projection(page):
     page.click("#cam-frontal")
     front = page.evaluate("rlViewer.camera()")
     assert front["right"] == pytest.approx([0, 1, 0], abs=1e-9) and front["up"] == pytest.approx([0, 0, 1], abs=1e-9)
+
+
+@pytest.fixture(scope="module")
+def marker_page(browser, marker_study, tmp_path_factory):
+    from reachlab.viewer.study import trial_clips
+
+    raw, processed = marker_study
+    clips = trial_clips(processed, subjects_csv=raw / "subjects.csv")
+    path = write_page(clips, tmp_path_factory.mktemp("view_markers") / "viewer.html", title="markers", synthetic=True)
+    pg = browser.new_page(viewport={"width": 1200, "height": 900}, device_scale_factor=1)
+    pg.problems = []
+    pg.on("console", lambda m: pg.problems.append(f"{m.type}: {m.text}") if m.type in ("error", "warning") else None)
+    pg.on("pageerror", lambda e: pg.problems.append(f"pageerror: {e}"))
+    pg.goto(path.as_uri())
+    pg.wait_for_function("window.rlViewer && window.rlViewer.ready", timeout=30000)
+    yield pg, next(c for c in clips if c.info["id"] == "S01_middle_1")
+    pg.close()
+
+
+def _isolated(screen: np.ndarray) -> int:
+    """The marker whose screen position is furthest from every other marker's (of either set)."""
+    others = np.concatenate([screen, screen])                     # measured then model, (2M, 2)
+    d = np.linalg.norm(screen[:, None] - others[None], axis=2)
+    m = len(screen)
+    d[np.arange(m), np.arange(m)] = d[np.arange(m), m + np.arange(m)] = np.inf   # itself and its model twin
+    return int(np.argmax(d.min(axis=1)))
+
+
+def test_a_measured_marker_is_drawn_where_the_data_puts_it(marker_page):
+    from reachlab.viewer.page import MARKER_PX, MEASURED_MARKER_COLOR, MODEL_MARKER_COLOR
+
+    pg, clip = marker_page
+    f = clip.info["onset_idx"] + 40                               # mid-reach: the arm away from the trunk
+    pg.evaluate(f"rlViewer.setTime({f * clip.dt_s})")
+    assert pg.evaluate("rlViewer.visible()")[0]["frame"] == f
+    cam, origin, img = pg.evaluate("rlViewer.camera()"), _canvas_origin(pg), _screen(pg)
+    measured = np.array([_project(cam, p) for p in clip.markers["measured"][f]])
+    model = np.array([_project(cam, p) for p in clip.markers["model"][f]])
+    k = _isolated(measured)
+    ring = [measured[k] + (MARKER_PX + 1) * np.array(u) for u in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+    assert sum(_has_colour(img, xy, origin, MEASURED_MARKER_COLOR, tol=0.2) for xy in ring) >= 3, clip.markers["labels"][k]
+    assert _has_colour(img, model[k], origin, MODEL_MARKER_COLOR, tol=0.1)     # the model's disc at its own place
+    far = measured[k] + np.array([3 * MARKER_PX + 6, 0.0])          # beyond the ring: not its colour
+    assert not _has_colour(img, far, origin, MEASURED_MARKER_COLOR, tol=0.2)
+    assert "marker RMSE" in pg.inner_text("#info") and pg.problems == []
+
+
+def test_the_page_decodes_the_markers_as_written(marker_page):
+    pg, clip = marker_page
+    got = pg.evaluate("rlViewer.clipData('S01_middle_1')")["markers"]
+    for kind in ("measured", "model"):
+        np.testing.assert_allclose(np.reshape(got[kind], clip.markers[kind].shape), clip.markers[kind],
+                                   atol=POINT_STEP_M / 2 + 1e-6)
