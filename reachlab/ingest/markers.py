@@ -25,7 +25,9 @@ from reachlab.ingest.trial_warnings import DEFAULT_KIND, TrialWarning, kinded
 from reachlab.kinematics.angles import JointAngles
 from reachlab.kinematics.ik import marker_ik
 from reachlab.kinematics.markers import MarkerCalibration, calibrate_markers
-from reachlab.kinematics.tracking import MarkerTracking, model_marker_residuals, model_marker_sites, track_markers
+from reachlab.kinematics.tracking import (
+    MarkerTracking, model_marker_residuals, model_marker_sites, model_markers, track_markers,
+)
 from reachlab.signals.smoothing import savgol
 from reachlab.units import DEG_PER_RAD, m_to_cm, m_to_mm
 from reachlab.vocabulary import DOF_NAMES
@@ -115,6 +117,16 @@ def solve_angles(trial, ms: MarkerSubject, /, *, method: str = "global", max_gap
                    and seg.endswith(("thigh", "shank")) for m in names}
     q = marker_ik(ms.body, ms.sites, trial.labels, tracking.markers, a.q, weights=weights).q
     return JointAngles(a.time_s, q, a.zero_joints, a.leg, a.sides), tracking
+
+
+def measured_and_model(trial, ms: MarkerSubject, angles: JointAngles,
+                       tracking: MarkerTracking) -> tuple[list[str], np.ndarray, np.ndarray]:
+    """``(labels, measured (T, M, 3), model (T, M, 3))`` m, model world, of the trial's markers with a site on the body:
+    as the tracking placed them (NaN: occluded) and where the body at ``angles`` puts them (the pair that
+    ``marker_rmse_mm`` compares; read-only, used by :mod:`reachlab.viewer.markers`)."""
+    labels = [n for n in trial.labels if n in ms.sites]
+    measured = tracking.markers[:, [trial.labels.index(n) for n in labels]]
+    return labels, measured, model_markers(ms.body, angles.q, ms.calibration, labels)
 
 
 def marker_notes(trial, ms: MarkerSubject, angles: JointAngles, tracking: MarkerTracking,

@@ -8,7 +8,8 @@ set and scales the body (:func:`reachlab.ingest.markers.calibrate_subject`), and
 markers are the trial's markers placed in the model's world as the tracking placed them
 (:attr:`reachlab.kinematics.tracking.MarkerTracking.markers`: lab → model axes, then the shift that puts the
 mid-ankle above the model's origin); the **model's** markers are where the scaled body at the solved angles puts
-each marker's site (:func:`reachlab.kinematics.tracking.model_markers`), the posture the trial's
+each marker's site (:func:`reachlab.ingest.markers.measured_and_model`, through
+:func:`reachlab.kinematics.tracking.model_markers`), the posture the trial's
 ``marker_rmse_mm`` is measured at (the body drawn is the same angles after the Savitzky-Golay filter).  Only the
 markers with a site on the model (those the marker set tracks) are returned.
 
@@ -25,10 +26,9 @@ import numpy as np
 
 from reachlab.errors import ReachlabError
 from reachlab.ingest.inputs import read_trial
-from reachlab.ingest.markers import solve_angles
+from reachlab.ingest.markers import measured_and_model, solve_angles
 from reachlab.ingest.worker import Worker
 from reachlab.io import lookup_subject
-from reachlab.kinematics.tracking import model_markers
 from reachlab.settings import IngestSettings
 
 #: the ``[ingest] kind`` of marker trials
@@ -71,9 +71,7 @@ class MarkerSolver:
         trial = read_trial(path, self.worker.inputs, s)
         ms = self.worker.marker_subject(trial.subject, lookup_subject(self.worker.subjects, trial.subject, source=path))
         angles, tracking = solve_angles(trial, ms, method=s.marker_method, max_gap_samples=s.max_gap_samples, leg=s.leg)
-        labels = [n for n in trial.labels if n in ms.sites]
-        measured = tracking.markers[:, [trial.labels.index(n) for n in labels]]
-        model = model_markers(ms.body, angles.q, ms.calibration, labels)
+        labels, measured, model = measured_and_model(trial, ms, angles, tracking)
         return TrialMarkers(tuple(labels), measured, model, angles.q, tracking.lab, ms)
 
 

@@ -130,6 +130,9 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
             clip.info["plates_note"] = note
             markers, clip.info["markers_note"] = trial_markers(solver, str(row.source), clip.n_frames)
             clip.markers.update(markers)
+        elif cfg.get("kind") == MARKER_KIND:
+            clip.info["markers_note"] = ("markers not shown: the ingest's input folder is not known (give --subjects "
+                                         "<input folder>/subjects.csv)")
         key = bodies.get(str(row.subject))
         if key is None:
             key = (round(float(clip.points[0, _VERTEX, 2]), 3), 70.0, "mixed")  # mass does not move a target

@@ -81,3 +81,9 @@ def test_no_markers_for_other_trials_and_a_reason_when_they_cannot_be_solved(mar
     assert markers == {} and note.startswith("markers not shown:") and "S09_middle_1.c3d" in note
     markers, note = trial_markers(solver, f"{TRIAL}.c3d", 599)
     assert markers == {} and "expected 599 frames" in note
+
+
+def test_without_the_input_folder_the_page_says_why_no_markers(marker_study):
+    _, processed = marker_study
+    clip = next(c for c in trial_clips(processed) if c.info["id"] == TRIAL)
+    assert clip.markers == {} and "--subjects" in clip.info["markers_note"]
