@@ -3,7 +3,8 @@
 Layers: :mod:`~reachlab.viewer.clips` (a trajectory table → the body's points and curves),
 :mod:`~reachlab.viewer.study` (a processed folder's trials and means, a simulations folder's runs),
 :mod:`~reachlab.viewer.plates` and :mod:`~reachlab.viewer.markers` (a trial's force plates; a marker trial's measured
-and model markers, solved again by the ingest's code), :mod:`~reachlab.viewer.source` (what a folder is), :mod:`~reachlab.viewer.pack` (compressed data) and
+and model markers, solved again by the ingest's code), :mod:`~reachlab.viewer.source` (what a folder is),
+:mod:`~reachlab.viewer.pack` (compressed data) and
 :mod:`~reachlab.viewer.page` (the HTML page with the inlined script).
 """
 from __future__ import annotations

@@ -103,7 +103,8 @@ def unpack_markers(meta: list[dict], data: str) -> list[dict]:
             out.append({})
             continue
         mk = np.where(block[k:] == MISSING, np.nan, block[k:] * POINT_STEP_M)
-        out.append({kind: mk[j * n_mk:(j + 1) * n_mk].T.reshape(m["n"], -1, 3) for j, kind in enumerate(("measured", "model"))})
+        out.append({kind: mk[j * n_mk:(j + 1) * n_mk].T.reshape(m["n"], -1, 3)
+                    for j, kind in enumerate(("measured", "model"))})
     return out
 
 

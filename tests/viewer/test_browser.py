@@ -247,8 +247,11 @@ def test_a_measured_marker_is_drawn_where_the_data_puts_it(marker_page):
     measured = np.array([_project(cam, p) for p in clip.markers["measured"][f]])
     model = np.array([_project(cam, p) for p in clip.markers["model"][f]])
     k = _isolated(measured)
+    others = np.delete(np.concatenate([measured, model]), [k, len(measured) + k], axis=0)
+    assert np.linalg.norm(others - measured[k], axis=1).min() > 4 * MARKER_PX + 8   # its ring is its own
     ring = [measured[k] + (MARKER_PX + 1) * np.array(u) for u in ((1, 0), (-1, 0), (0, 1), (0, -1))]
-    assert sum(_has_colour(img, xy, origin, MEASURED_MARKER_COLOR, tol=0.2) for xy in ring) >= 3, clip.markers["labels"][k]
+    drawn = sum(_has_colour(img, xy, origin, MEASURED_MARKER_COLOR, tol=0.2) for xy in ring)
+    assert drawn >= 3, clip.markers["labels"][k]
     assert _has_colour(img, model[k], origin, MODEL_MARKER_COLOR, tol=0.1)     # the model's disc at its own place
     far = measured[k] + np.array([3 * MARKER_PX + 6, 0.0])          # beyond the ring: not its colour
     assert not _has_colour(img, far, origin, MEASURED_MARKER_COLOR, tol=0.2)
