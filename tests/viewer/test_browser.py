@@ -50,14 +50,20 @@ def browser():
         b.close()
 
 
-@pytest.fixture
-def page(browser, page_file):
+def _open(browser, path):
+    """A 1200 × 900 page of ``path``, ready, collecting console errors/warnings in ``.problems``."""
     pg = browser.new_page(viewport={"width": 1200, "height": 900}, device_scale_factor=1)
     pg.problems = []
     pg.on("console", lambda m: pg.problems.append(f"{m.type}: {m.text}") if m.type in ("error", "warning") else None)
     pg.on("pageerror", lambda e: pg.problems.append(f"pageerror: {e}"))
-    pg.goto(page_file.as_uri())
+    pg.goto(path.as_uri())
     pg.wait_for_function("window.rlViewer && window.rlViewer.ready", timeout=30000)
+    return pg
+
+
+@pytest.fixture
+def page(browser, page_file):
+    pg = _open(browser, page_file)
     yield pg
     pg.close()
 
@@ -217,12 +223,7 @@ def marker_page(browser, marker_study, tmp_path_factory):
     raw, processed = marker_study
     clips = trial_clips(processed, subjects_csv=raw / "subjects.csv")
     path = write_page(clips, tmp_path_factory.mktemp("view_markers") / "viewer.html", title="markers", synthetic=True)
-    pg = browser.new_page(viewport={"width": 1200, "height": 900}, device_scale_factor=1)
-    pg.problems = []
-    pg.on("console", lambda m: pg.problems.append(f"{m.type}: {m.text}") if m.type in ("error", "warning") else None)
-    pg.on("pageerror", lambda e: pg.problems.append(f"pageerror: {e}"))
-    pg.goto(path.as_uri())
-    pg.wait_for_function("window.rlViewer && window.rlViewer.ready", timeout=30000)
+    pg = _open(browser, path)
     yield pg, next(c for c in clips if c.info["id"] == "S01_middle_1")
     pg.close()
 
