@@ -26,6 +26,7 @@ Seconds (lock timeout).
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import warnings
@@ -35,7 +36,7 @@ import numpy as np
 
 from reachlab.errors import FileFormatError
 from reachlab.io.atomic import remove_stale_temporaries, write_text
-from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, replay_warnings, worker_pool
+from reachlab.processes import LOCK_TIMEOUT_S, folder_lock, recording_warnings, replay_warnings, worker_pool
 
 #: the field of a stored record that holds its content digest
 DIGEST_FIELD = "digest"
@@ -157,6 +158,13 @@ def local_map(jobs: int, /, *, preload=()):
     return _map
 
 
+def _recorded(compute, item):
+    """``compute(item)`` with the warnings it raised recorded in the record's ``warnings`` (not shown where it ran:
+    a worker's warnings travel back with its result and :func:`run_missing` raises them again, each once)."""
+    (rec, payload), caught = recording_warnings(compute, item)
+    return {**rec, "warnings": caught}, payload
+
+
 def run_missing(items, folder, /, *, key, load, compute, store, mapper=None, progress=None,
                 lock_timeout: float = LOCK_TIMEOUT_S) -> dict[str, dict]:
     """Load every finished item of ``folder``, compute the others, store each as it arrives.
@@ -168,7 +176,8 @@ def run_missing(items, folder, /, *, key, load, compute, store, mapper=None, pro
     key : ``key(item) -> str``.
     load : ``load(item) -> record | None`` (None: compute it).
     compute : a picklable ``compute(item) -> (record, payload)``; the record holds ``"key"`` and
-        ``"error"`` (empty when it succeeded) and never raises for a bad item.
+        ``"error"`` (empty when it succeeded) and never raises for a bad item.  The warnings it raises
+        (on whichever worker) are recorded there and raised again here, once per item.
     store : ``store(item, record, payload)``, called for the successful ones only (failed items are
         kept in memory and retried next time).
     mapper : ``mapper(fn, items)`` yielding results in any order (default :func:`local_map` (1)).
@@ -192,7 +201,7 @@ def run_missing(items, folder, /, *, key, load, compute, store, mapper=None, pro
             out[k] = {**rec, "cached": True}
             if progress is not None:
                 progress(out[k])
-        results = iter((mapper or local_map(1))(compute, todo))
+        results = iter((mapper or local_map(1))(functools.partial(_recorded, compute), todo))
         try:
             for rec, payload in results:
                 replay_warnings(rec.pop("warnings", ()))   # what the worker warned, said here once

@@ -31,7 +31,6 @@ from reachlab.body.model import build_body
 from reachlab.errors import FileFormatError
 from reachlab.io.atomic import atomic_path
 from reachlab.io.resumable import CacheWarning, file_digest, local_map, read_record, run_missing, unusable, write_record
-from reachlab.processes import recording_warnings
 from reachlab.settings import SimulationSettings
 from reachlab.signals.smoothing import LAZY_MODULES
 from reachlab.simulation.costspec import CLOSED_FORM, CostSpec, ReferenceMotion, parse_strategy
@@ -118,15 +117,10 @@ def _failure(spec: RunSpec, exc: Exception) -> dict:
 def compute(spec: RunSpec, keep_trajectory: bool = True):
     """Run one spec; returns ``(record, trajectory DataFrame or None)``. Never raises for a bad run.
 
-    Pure (writes nothing), so it can run on any worker — a local process or a Dask cluster.  The
-    warnings the run raised travel back in the record's ``warnings`` (``[[category, message], …]``);
-    :func:`run_specs` raises them again where the results are collected.
+    Pure (writes nothing), so it can run on any worker — a local process or a Dask cluster.  Under
+    :func:`run_specs` the warnings the run raises travel back with the record and are raised again
+    where the results are collected (:func:`reachlab.io.resumable.run_missing`).
     """
-    (rec, traj), caught = recording_warnings(_compute, spec, keep_trajectory)
-    return {**rec, "warnings": caught}, traj
-
-
-def _compute(spec: RunSpec, keep_trajectory: bool):
     try:
         q0 = None if spec.initial_posture is None else np.asarray(spec.initial_posture)
         res = simulate(_body(spec), spec.target, spec.cost, settings=spec.settings, initial_posture=q0,

@@ -47,7 +47,6 @@ from reachlab.inverse.weight_fit import fit_weights, grid_start
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.resumable import jsonable, local_map, read_record, run_missing, write_record
-from reachlab.processes import recording_warnings
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.simulate import simulate
 from reachlab.vocabulary import DOF_NAMES
@@ -242,13 +241,8 @@ def _compute(unit: FitUnit) -> dict:
 
 
 def compute_unit(unit: FitUnit) -> dict:
-    """The record of one unit (pure: writes nothing). Never raises for a bad unit: ``error`` says why.  The
-    warnings it raised travel back in ``warnings`` (raised again by :func:`run_units`)."""
-    rec, caught = recording_warnings(_compute_unit, unit)
-    return {**rec, "warnings": caught}
-
-
-def _compute_unit(unit: FitUnit) -> dict:
+    """The record of one unit (pure: writes nothing). Never raises for a bad unit: ``error`` says why.  Under
+    :func:`run_units` the warnings it raises travel back and are raised again where the records are collected."""
     t0 = time.perf_counter()
     head = {"key": unit.key(), "kind": unit.kind, "subject": unit.subject, "target": unit.target, "fold": unit.fold}
     try:
