@@ -28,6 +28,7 @@ SI inside (s, m, N, N·m); mm only in ``cop_com_rmse_mm`` (via :mod:`reachlab.un
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -134,7 +135,7 @@ def _on_trial_clock(result, plates, *, time_offset_s, shift_m):
         raise ParameterError(f"trial {result.trial_id} plates: expected one or more ForcePlate, got {plates!r}")
     out = []
     for p in plates:
-        moved = ForcePlate(p.name, p.time_s + time_offset_s, p.grf_N, p.cop_m + shift_m, p.free_moment_Nm, p.origin)
+        moved = replace(p.delayed(time_offset_s), cop_m=p.cop_m + shift_m)
         try:
             out.append(moved.resampled(time_s))
         except ParameterError as exc:

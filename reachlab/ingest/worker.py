@@ -166,9 +166,7 @@ class Worker:
             metrics = plate_metrics(res, body, plates, time_offset_s=self.cfg.plate_time_offset_s,
                                     foot_com_m=foot_com, loads=loads)
             t = res.table["time_s"].to_numpy(float)
-            on_clock = [p.resampled(t) for p in (p.__class__(p.name, p.time_s + self.cfg.plate_time_offset_s,
-                                                              p.grf_N, p.cop_m, p.free_moment_Nm, p.origin)
-                                                 for p in plates)]
+            on_clock = [p.delayed(self.cfg.plate_time_offset_s).resampled(t) for p in plates]
             quiet = slice(None) if res.events is None else slice(0, max(res.events.onset, 2))
             metrics["plate_mass_kg"] = plate_mass_kg(on_clock, gravity_m_s2=body.gravity_m_s2, samples=quiet)
             res.row["notes"] = join_notes(res.row.get("notes", ""), *notes)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import re
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -87,6 +87,10 @@ class ForcePlate:
     def rate_hz(self) -> float:
         """Mean sampling rate, Hz."""
         return float((self.time_s.size - 1) / (self.time_s[-1] - self.time_s[0]))
+
+    def delayed(self, offset_s: float, /) -> "ForcePlate":
+        """This plate with ``offset_s`` added to its sample times (its file's clock put on the trial's), s."""
+        return replace(self, time_s=self.time_s + float(offset_s))
 
     def resampled(self, time_s, /) -> "ForcePlate":
         """This plate linearly interpolated onto ``time_s`` (must lie within the plate's time span).

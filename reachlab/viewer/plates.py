@@ -49,8 +49,7 @@ def trial_plates(raw_dir, source: str, time_s, cfg: dict, /) -> list | None:
                               names=tuple(cfg.get("plates") or ()), source=path)
     offset = float(cfg.get("plate_time_offset_s") or 0.0)
     t = np.asarray(time_s, dtype=float)
-    return [p.__class__(p.name, p.time_s + offset, p.grf_N, p.cop_m, p.free_moment_Nm, p.origin).resampled(t)
-            for p in plates]
+    return [p.delayed(offset).resampled(t) for p in plates]
 
 
 def grf_curves(raw_dir, source: str, time_s, cfg: dict, /) -> tuple[dict, str]:

@@ -217,3 +217,12 @@ def test_write_grf_mot_refuses_plates_on_different_clocks(tmp_path):
     with pytest.raises(ParameterError, match="one time base"):
         write_grf_mot(tmp_path / "x.mot", [a, b])
     assert not list(tmp_path.iterdir())
+
+
+def test_delayed_moves_the_clock_and_keeps_the_signals():
+    p = plate(n=5)
+    late = p.delayed(0.25)
+    assert np.array_equal(late.time_s, p.time_s + 0.25) and late.name == p.name and late.origin == p.origin
+    for attr in ("grf_N", "cop_m", "free_moment_Nm"):
+        assert np.array_equal(getattr(late, attr), getattr(p, attr))
+    assert np.allclose(late.resampled([0.26, 0.27]).grf_N, p.resampled([0.01, 0.02]).grf_N)   # the same, 0.25 s later
