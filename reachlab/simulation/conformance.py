@@ -33,7 +33,7 @@ from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.evaluate import Evaluation
-from reachlab.simulation.problem import Problem, term_values
+from reachlab.simulation.problem import Problem, chain_partials, term_values
 from reachlab.simulation.protocols import TERM_KINDS, VARIABLE_DIMS
 from reachlab.simulation.quadrature import gauss_legendre
 
@@ -134,8 +134,7 @@ def _gradient(term, problem, x, u, rtol: float, rng) -> tuple[list[str], float]:
     bad = [msg for var, p in parts.items() if (msg := _partials_shape(var, p, n, m))]
     if bad:
         return bad, np.nan
-    jac = sum(p[..., None] * ev.jacobian(var) if p.ndim == 2 else np.matmul(p, ev.jacobian(var))
-              for var, p in parts.items())
+    jac = chain_partials(parts, ev)
     worst = 0.0
     for _ in range(N_DIRECTIONS):
         d = rng.normal(size=x.size)

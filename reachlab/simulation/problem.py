@@ -106,13 +106,18 @@ def term_values(term, ev) -> np.ndarray:
 _WARNED: set = set()
 
 
+def chain_partials(partials: dict, ev) -> np.ndarray:
+    """∂u/∂x ``(N, m, n)`` from a term's partials ``{variable: (N, m, dim)}`` chained through ``ev``'s Jacobians;
+    a 2-D partial ``(N, dim)`` is diagonal (u_i depends on variable_i only): it scales the Jacobian's rows."""
+    return sum(p[..., None] * ev.jacobian(var) if p.ndim == 2 else np.matmul(p, ev.jacobian(var))
+               for var, p in partials.items())
+
+
 def _term_jacobian(term, ev, problem):
     """∂u/∂x ``(N, m, n)`` of one term: chained partials, or numerical if it gives none."""
     partials = _call(term, "partials", ev) if hasattr(term, "partials") else None
     if partials is not None:
-        # a 2-D partial (N, dim) is diagonal (u_i depends on var_i only): scale rows
-        return sum(p[..., None] * ev.jacobian(var) if p.ndim == 2 else np.matmul(p, ev.jacobian(var))
-                   for var, p in partials.items())
+        return chain_partials(partials, ev)
     if term.name not in _WARNED:
         warnings.warn(f"cost term {term.name!r} gives no partial derivatives: differentiating it numerically",
                       stacklevel=3)
