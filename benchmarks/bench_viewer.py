@@ -17,7 +17,13 @@ Candidates, on the same 600-frame trial (body and five simulated bodies, 13 segm
 into a temporary folder (or taken from ``--libs DIR``); the page size of a candidate is its library plus the
 same inlined data as reachlab's page.  Aim: ≤ 10 MB and ≤ 2 s to the first frame for the demo.
 
-    python benchmarks/bench_viewer.py --workspace /path/to/demo-workspace
+``--marker-subjects N`` (default 3; 0: skip) also measures a marker study: ``synth --markers plug-in-gait``
+(N subjects × 3 targets × 1 trial, noise-free, their two force plates in the lab), ingested with the folder's
+settings, and its viewer with the measured vs model markers and the lab-frame plates' GRF at the COP (the
+marker trials are solved again from the raw files, so this build is the expensive one): size, build time,
+first frame and ms per frame, in the same table.
+
+    python benchmarks/bench_viewer.py --workspace /path/to/demo-workspace [--marker-subjects 3]
 """
 from __future__ import annotations
 
@@ -140,12 +146,47 @@ def measure_page(browser, url: str, *, viewer: bool, rounds: int, n_frames: int)
     return {"first_ms": med(first), "ms_per_frame": med(per_frame), "raf_fps": med(raf) if raf else None}
 
 
+def marker_study(root: Path, subjects: int) -> tuple[Path, Path]:
+    """``(processed, subjects.csv)`` of a synthetic marker study with lab-frame plates (module docstring)."""
+    from reachlab.ingest import ingest
+    from reachlab.settings import IngestSettings
+    from reachlab.synth import synth_cohort
+    from reachlab.synth.marker_cohort import MarkerOptions
+
+    synth_cohort(root / "cohort", subjects=subjects, seed=4, trials=1, markers=MarkerOptions())
+    raw = root / "cohort" / "markers" / "c3d"
+    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d", force_plates="{stem}_grf.mot")
+    failed = ingest(raw, root / "processed", settings=cfg).failed
+    if failed:
+        raise SystemExit(f"marker study: ingest failed for {failed}")
+    return root / "processed", raw / "subjects.csv"
+
+
+def marker_row(browser, tmp: Path, subjects: int, rounds: int) -> tuple[str, tuple]:
+    """The table row of the marker study's viewer, and what it shows (trials with markers, with the GRF)."""
+    processed, subjects_csv = marker_study(tmp / "markers", subjects)
+    t0 = time.perf_counter()
+    html = build_viewer(processed, tmp / "markers.html", subjects_csv=subjects_csv)
+    build_s = time.perf_counter() - t0
+    text = html.read_text(encoding="utf-8")
+    meta = json.loads(text.split('id="rl-meta">', 1)[1].split("</script>", 1)[0].replace("<\\/", "</"))
+    trials = [c for c in meta["clips"] if c.get("kind") == "trial"]
+    with_markers = sum(bool(c.get("markers")) for c in trials)
+    with_grf = sum("grf_z_N" in (c.get("curves") or {}) for c in trials)
+    frames, _ = trial_frames(html, trials[0]["id"], n_sims=0)
+    m = measure_page(browser, html.as_uri(), viewer=True, rounds=rounds, n_frames=len(frames[0]))
+    label = (f"marker study: {len(trials)} trials ({with_markers} with markers, {with_grf} with the GRF), built in "
+             f"{build_s:.1f} s ({build_s / max(len(trials), 1):.2f} s per trial)")
+    return label, (0, html.stat().st_size, m)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--workspace", type=Path, required=True, help="a 'reachlab demo' workspace")
     ap.add_argument("--libs", type=Path, default=None, help="folder with three.js.js / plotly.js.js (else npm pack)")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--trial", default="S01_high_1", help="the 600-frame trial drawn by every candidate")
+    ap.add_argument("--marker-subjects", type=int, default=3, help="subjects of the marker study (0: skip it)")
     args = ap.parse_args()
     from playwright.sync_api import sync_playwright
 
@@ -169,6 +210,8 @@ def main() -> None:
             browser = p.chromium.launch(executable_path=shutil.which("chromium") or "/usr/bin/chromium", args=ARGS)
             rows = {"canvas-2D (reachlab)": (0, size, measure_page(browser, html.as_uri(), viewer=True,
                                                                     rounds=args.rounds, n_frames=n_frames))}
+            # before the candidates: a closed plotly.js page can keep the browser busy for seconds
+            marker = marker_row(browser, tmp, args.marker_subjects, args.rounds) if args.marker_subjects else None
             for name, (path, lib_size) in pages.items():
                 rows[name] = (lib_size, lib_size + size, measure_page(browser, path.as_uri(), viewer=False,
                                                                      rounds=args.rounds, n_frames=n_frames))
@@ -185,6 +228,10 @@ def main() -> None:
         raf = "–" if m["raf_fps"] is None else f"{m['raf_fps']:.0f}"
         print(f"{name:<22}{lic:>9}{lib_size / 1e6:>12.2f}{page_size / 1e6:>9.2f}{m['first_ms']:>16.0f}"
               f"{m['ms_per_frame']:>10.2f}{1000 / m['ms_per_frame']:>13.0f}{raf:>9}")
+    if marker is not None:
+        label, (_, page_size, m) = marker
+        print(f"{'canvas-2D, markers':<22}{'(ours)':>9}{0:>12.2f}{page_size / 1e6:>9.2f}{m['first_ms']:>16.0f}"
+              f"{m['ms_per_frame']:>10.2f}{1000 / m['ms_per_frame']:>13.0f}{m['raf_fps']:>9.0f}   {label}")
     ref = rows["canvas-2D (reachlab)"][2]
     for name, (_, _, m) in rows.items():
         if "error" not in m and name != "canvas-2D (reachlab)":

@@ -65,7 +65,6 @@ UNMIRRORED_OK = {
     "_version": "the version string (tests/trajectory/test_metadata.py, tests/study/test_fit_subjects.py)",
     "rotations": "every joint and sensor rotation goes through it: tests/kinematics/test_angles.py, tests/body",
     "vocabulary": "names only; tests/test_architecture.py checks they are defined once",
-    "viewer.plates": "the GRF at the COP: tests/viewer/test_browser.py (the arrow where the plate file puts it), tests/viewer/test_study.py, and the quality pages, tests/figures/test_trial.py (plate curves against trials.parquet)",
     "body.geometry": "measured segment geometry: tests/kinematics/test_markers.py, test_ik.py, test_tracking.py",
     "figures.paths": "hand/COM path panels: tests/figures/test_output.py",
     "figures.timeseries": "time-series panels: tests/figures/test_output.py (every figure drawn)",

@@ -36,7 +36,8 @@ from reachlab.io.processed import (  # the folder's names and readers live in io
     load_trials,
     trajectory_path,
 )
-from reachlab.trajectory.metadata import TRIAL, arrow_table
+from reachlab.kinematics.lab import LabFrame
+from reachlab.trajectory.metadata import TRIAL, arrow_table, read_metadata
 from reachlab.vocabulary import DOF_NAMES, FORCE_PLATE_METRICS, METRIC_NAMES, TARGETS
 
 #: the ``movement`` column: a reach (events and metrics), quiet standing (none: the hand never moved), or a
@@ -123,20 +124,33 @@ def target_summary(means: pd.DataFrame, /) -> pd.DataFrame:
 
 
 def write_trajectory(df: pd.DataFrame, path, /, *, subject: str | None = None, synthetic: bool | None = None,
-                     rate_hz: float | None = None) -> Path:
+                     rate_hz: float | None = None, lab_frame: dict | None = None) -> Path:
     """Write a trajectory table (all-float columns) to Parquet atomically, fast.
 
     The frame goes to Arrow as one float block (no pandas metadata; the default index is not
     stored) and is written without dictionary encoding or statistics — five times faster than
     ``DataFrame.to_parquet`` for these 250-column tables; :func:`load_trajectory` reads it back
     identically.  The schema carries the trajectory metadata (units per column, ``subject``,
-    ``synthetic``, ``rate_hz`` — default from ``time_s`` —, the reachlab version; see
-    :mod:`reachlab.trajectory.metadata`).
+    ``synthetic``, ``rate_hz`` — default from ``time_s`` —, the reachlab version and, for a trial
+    placed in a lab, ``lab_frame``; see :mod:`reachlab.trajectory.metadata`).
     """
-    table = arrow_table(df, kind=TRIAL, subject=subject, synthetic=synthetic, rate_hz=rate_hz)
+    table = arrow_table(df, kind=TRIAL, subject=subject, synthetic=synthetic, rate_hz=rate_hz, lab_frame=lab_frame)
     with atomic.atomic_path(path, suffix=".parquet.tmp") as tmp:
         pq.write_table(table, tmp, use_dictionary=False, write_statistics=False)
     return Path(path)
+
+
+def trial_lab_frame(processed_dir, trial_id: str, /) -> LabFrame | None:
+    """The lab frame the ingest placed trial ``trial_id`` of ``processed_dir`` with (recorded in its trajectory
+    file's metadata: marker trials, ``ingest.ankle_lab_m``), None when the trial was not placed in a lab.
+
+    Raises
+    ------
+    FileFormatError
+        The trajectory file is unreadable or its recorded lab frame is not a rotation and an origin.
+    """
+    frame = read_metadata(trajectory_path(processed_dir, trial_id)).lab_frame
+    return None if frame is None else LabFrame.from_dict(frame)
 
 
 def mean_initial_posture(processed_dir, /, *, target: str | None = None, subject=None) -> np.ndarray:

@@ -227,7 +227,8 @@ class Worker:
             if self.cfg.strict and (found := parse_warnings(res.row["warnings"])):
                 raise strict_error(src.path, found, where=self.cfg.where("strict"))
             out = trajectory_path(self.out, tid)
-            write_trajectory(res.table, out, subject=str(trial.subject), synthetic=bool(res.row["synthetic"]))
+            write_trajectory(res.table, out, subject=str(trial.subject), synthetic=bool(res.row["synthetic"]),
+                             lab_frame=None if lab is None else lab.as_dict())
             return res.row, {"sha256": src.sha256, "trial_id": tid, "ok": True,
                              "output": out.relative_to(self.out).as_posix(), "error": ""}
         except OutputError:   # an output that cannot be written stops the batch (one line, exit code 2)

@@ -113,6 +113,15 @@ class LabFrame:
         R = np.asarray(rotation, dtype=float)
         return cls(R, np.asarray(ankle_lab_m, dtype=float) - ankle_height_m * R[2])
 
+    def as_dict(self) -> dict:
+        """``{"rotation": 3×3 list, "origin_lab_m": [x, y, z]}`` (what a trajectory file records)."""
+        return {"rotation": self.rotation.tolist(), "origin_lab_m": self.origin_lab_m.tolist()}
+
+    @classmethod
+    def from_dict(cls, d: dict, /) -> "LabFrame":
+        """The frame :meth:`as_dict` wrote."""
+        return cls(d["rotation"], d["origin_lab_m"])
+
     def points(self, p_lab) -> np.ndarray:
         """Lab points ``(..., 3)`` → model world (NaN stays NaN)."""
         return (np.asarray(p_lab, dtype=float) - self.origin_lab_m) @ self.rotation.T

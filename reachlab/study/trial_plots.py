@@ -3,10 +3,13 @@
 For each trial of a processed folder: :func:`reachlab.figures.trial.trial_page` with the trial's trajectory
 table and its ``trials.parquet`` row, the ingest's settings as recorded in its manifest (the onset/contact
 threshold, the plate-file pattern and time offset), and — where the raw folder is given and the trial has a
-plate file in the model's frame (``.mot`` files, the synthetic plates) — the ankle flexion moment bottom-up
-from the plates (:func:`reachlab.dynamics.ground.bottom_up_ankle_moment`) and top-down from the recorded
-angles (:func:`reachlab.dynamics.ground.top_down_ankle_wrench`), with the subject's body from ``subjects.csv``.
-A plate file the page cannot place (lab frame: C3D with markers) is named in the page's note instead.
+plate file — the ankle flexion moment bottom-up from the plates
+(:func:`reachlab.dynamics.ground.bottom_up_ankle_moment`) and top-down from the recorded angles
+(:func:`reachlab.dynamics.ground.top_down_ankle_wrench`).  The body is the one the ingest used: from
+``subjects.csv`` (de Leva), or for marker trials the subject's body scaled by its static trial (calibrated again
+as the ingest did, :class:`reachlab.viewer.markers.MarkerSolver`).  Lab-frame plates (a C3D's FORCE_PLATFORM)
+are placed with the lab frame the trial's file records (:func:`reachlab.ingest.layout.trial_lab_frame`); a plate file
+the page cannot place is named in the page's note instead.
 
 Pages go to ``<processed>/plots/<trial_id>.<fmt>`` by default, written atomically.
 
@@ -29,8 +32,9 @@ from reachlab.errors import ParameterError, ReachlabError
 from reachlab.figures.layout import figure_rc
 from reachlab.figures.output import save_figure
 from reachlab.figures.trial import trial_page
-from reachlab.ingest.layout import load_trajectory, load_trials
+from reachlab.ingest.layout import load_trajectory, load_trials, trial_lab_frame
 from reachlab.io.subjects import lookup_subject, read_subjects
+from reachlab.viewer.markers import MARKER_KIND, MarkerSolver
 from reachlab.viewer.plates import ingest_config as _ingest_config
 from reachlab.viewer.plates import trial_plates
 from reachlab.vocabulary import DOF_NAMES
@@ -47,20 +51,29 @@ class PlotReport:
     failed: list = field(default_factory=list)
 
 
-def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects) -> dict | None:
-    """The ankle flexion moment bottom-up and top-down, ``(T,)`` N·m each, or None without a plate file.
+def _trial_body(row: dict, raw_dir, cfg: dict, subjects):
+    """The body the ingest processed the trial with (module docstring)."""
+    s = lookup_subject(subjects, row["subject"], source=row["source"])
+    if cfg.get("kind") == MARKER_KIND:
+        return MarkerSolver(raw_dir, cfg).worker.marker_subject(str(row["subject"]), s).body
+    return build_body(Subject(float(s["mass_kg"]), float(s["height_m"]), str(s["sex"])))
+
+
+def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects, *, lab=None) -> dict | None:
+    """The ankle flexion moment bottom-up and top-down, ``(T,)`` N·m each, or None without a plate file;
+    ``lab``: the trial's :class:`~reachlab.kinematics.lab.LabFrame` for lab-frame plates.
 
     Raises
     ------
     ReachlabError
-        The plate file cannot be read, placed in the model's frame or does not cover the trial.
+        The plate file cannot be read, placed in the model's frame or does not cover the trial; a marker
+        trial's static trial cannot be calibrated.
     """
     t = table["time_s"].to_numpy(float)
-    plates = trial_plates(raw_dir, str(row["source"]), t, cfg)
+    plates = trial_plates(raw_dir, str(row["source"]), t, cfg, lab=lab)
     if plates is None:
         return None
-    s = lookup_subject(subjects, row["subject"], source=row["source"])
-    body = build_body(Subject(float(s["mass_kg"]), float(s["height_m"]), str(s["sex"])))
+    body = _trial_body(row, raw_dir, cfg, subjects)
     m_f, c_f = feet_mass_properties(body)
     bottom_up = bottom_up_ankle_moment(plates, ankle_position_m(body), foot_mass_kg=m_f, foot_com_m=c_f,
                                        gravity_m_s2=body.gravity_m_s2)
@@ -89,7 +102,7 @@ def trial_figure(processed_dir, trial_id: str, /, *, raw_dir=None):
     if raw_dir is not None:
         try:
             subjects = read_subjects(Path(raw_dir) / (cfg.get("subjects_file") or "subjects.csv"))
-            plate = plate_moments(table, row, raw_dir, cfg, subjects)
+            plate = plate_moments(table, row, raw_dir, cfg, subjects, lab=trial_lab_frame(processed, str(trial_id)))
         except ReachlabError as exc:
             note = f"plates not drawn: {exc}"
     if note:

@@ -18,6 +18,11 @@ puts these keys into the Parquet schema (bytes → bytes):
 ``reachlab.synthetic``
     ``true`` (synthetic cohort or simulation: not measured on a person), ``false``, or empty
     when the writer was not told.
+``reachlab.lab_frame``
+    Only in trials whose ingest placed the body in a lab (marker trials; ``ingest.ankle_lab_m``):
+    JSON ``{"rotation": 3×3 lab → model, "origin_lab_m": [x, y, z]}`` with ``model = R (lab −
+    origin)`` (:class:`reachlab.kinematics.lab.LabFrame`), so what was measured in the lab (force
+    plates in a C3D) can be put in the model's world again later (the viewer, the trial pages).
 
 The metadata depends on nothing but the table and these arguments (no clock, no host), so a file
 written twice is the same byte for byte.  Readers that ignore it (``pandas.read_parquet``) are
@@ -45,6 +50,7 @@ SUBJECT_KEY = b"reachlab.subject"
 RATE_KEY = b"reachlab.rate_hz"
 VERSION_KEY = b"reachlab.version"
 SYNTHETIC_KEY = b"reachlab.synthetic"
+LAB_FRAME_KEY = b"reachlab.lab_frame"
 #: the values of ``reachlab.kind``
 TRIAL, SIMULATION = "trial", "simulation"
 
@@ -87,7 +93,7 @@ def nominal_rate_hz(time_s, /) -> float:
 
 
 def schema_metadata(df: pd.DataFrame, /, *, kind: str, subject: str | None = None, synthetic: bool | None = None,
-                    rate_hz: float | None = None) -> dict[bytes, bytes]:
+                    rate_hz: float | None = None, lab_frame: dict | None = None) -> dict[bytes, bytes]:
     """The key-value metadata of a trajectory table (see the module docstring).
 
     Parameters
@@ -101,11 +107,14 @@ def schema_metadata(df: pd.DataFrame, /, *, kind: str, subject: str | None = Non
         Empty in the file when not given.
     rate_hz : float, keyword-only, optional
         Default: :func:`nominal_rate_hz` of ``time_s`` (if the table has that column).
+    lab_frame : dict, keyword-only, optional
+        ``{"rotation": (3, 3), "origin_lab_m": (3,)}``; the key is left out when not given.
 
     Raises
     ------
     ParameterError
-        Unknown ``kind``; ``rate_hz`` not a positive finite number.
+        Unknown ``kind``; ``rate_hz`` not a positive finite number; a ``lab_frame`` that is not a
+        finite 3×3 rotation and a finite 3-vector.
 
     Units
     -----
@@ -123,11 +132,27 @@ def schema_metadata(df: pd.DataFrame, /, *, kind: str, subject: str | None = Non
             RATE_KEY: "" if not math.isfinite(rate_hz) else f"{float(rate_hz):.12g}",
             VERSION_KEY: __version__,
             SYNTHETIC_KEY: "" if synthetic is None else ("true" if synthetic else "false")}
+    if lab_frame is not None:
+        meta[LAB_FRAME_KEY] = json.dumps(_checked_lab_frame(lab_frame, where="lab_frame"))
     return {k: v.encode("utf-8") for k, v in meta.items()}
 
 
+def _checked_lab_frame(frame, *, where: str) -> dict:
+    """``{"rotation": 3×3 list, "origin_lab_m": 3 list}`` of ``frame``, checked (ParameterError naming ``where``)."""
+    try:
+        R = np.asarray(frame["rotation"], dtype=float)
+        o = np.asarray(frame["origin_lab_m"], dtype=float)
+    except (KeyError, TypeError, ValueError):
+        raise ParameterError(f"{where}: expected {{'rotation': 3×3, 'origin_lab_m': [x, y, z]}}, got {frame!r}") from None
+    if R.shape != (3, 3) or o.shape != (3,) or not (np.isfinite(R).all() and np.isfinite(o).all()) \
+            or not np.allclose(R @ R.T, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+        raise ParameterError(f"{where}: expected a finite 3×3 rotation and a finite 3-vector (m), got rotation "
+                             f"{R.tolist()} and origin {o.tolist()}")
+    return {"rotation": R.tolist(), "origin_lab_m": o.tolist()}
+
+
 def arrow_table(df: pd.DataFrame, /, *, kind: str, subject: str | None = None, synthetic: bool | None = None,
-                rate_hz: float | None = None) -> pa.Table:
+                rate_hz: float | None = None, lab_frame: dict | None = None) -> pa.Table:
     """A trajectory table (all-float columns) as one float Arrow table carrying :func:`schema_metadata`.
 
     No pandas metadata is stored (the default index is not kept), so ``pandas.read_parquet``
@@ -135,7 +160,7 @@ def arrow_table(df: pd.DataFrame, /, *, kind: str, subject: str | None = None, s
     """
     arr = df.to_numpy(dtype=float)
     table = pa.Table.from_arrays([pa.array(arr[:, k]) for k in range(arr.shape[1])], names=[str(c) for c in df.columns])
-    meta = schema_metadata(df, kind=kind, subject=subject, synthetic=synthetic, rate_hz=rate_hz)
+    meta = schema_metadata(df, kind=kind, subject=subject, synthetic=synthetic, rate_hz=rate_hz, lab_frame=lab_frame)
     return table.replace_schema_metadata(meta)
 
 
@@ -145,7 +170,8 @@ class TrajectoryMetadata:
 
     Units
     -----
-    ``rate_hz`` in Hz; ``units`` maps each column to its unit (``""``: none known).
+    ``rate_hz`` in Hz; ``units`` maps each column to its unit (``""``: none known); ``lab_frame``
+    ``{"rotation", "origin_lab_m"}`` in m.
     """
 
     units: dict = field(default_factory=dict)
@@ -154,6 +180,7 @@ class TrajectoryMetadata:
     rate_hz: float | None = None
     version: str | None = None
     synthetic: bool | None = None
+    lab_frame: dict | None = None
 
 
 def read_metadata(path, /) -> TrajectoryMetadata:
@@ -162,7 +189,8 @@ def read_metadata(path, /) -> TrajectoryMetadata:
     Raises
     ------
     FileFormatError
-        Not a readable Parquet file, or a ``reachlab.units`` entry that is not a JSON object.
+        Not a readable Parquet file, a ``reachlab.units`` entry that is not a JSON object, or a
+        ``reachlab.lab_frame`` that is not a rotation and an origin.
     """
     path = Path(path)
     try:
@@ -185,4 +213,14 @@ def read_metadata(path, /) -> TrajectoryMetadata:
     rate, synthetic = get(RATE_KEY), get(SYNTHETIC_KEY)
     return TrajectoryMetadata(units=units, kind=get(KIND_KEY), subject=get(SUBJECT_KEY),
                               rate_hz=None if rate is None else float(rate), version=get(VERSION_KEY),
-                              synthetic=None if synthetic is None else synthetic == "true")
+                              synthetic=None if synthetic is None else synthetic == "true",
+                              lab_frame=_read_lab_frame(get(LAB_FRAME_KEY), path))
+
+
+def _read_lab_frame(text: str | None, path: Path) -> dict | None:
+    if text is None:
+        return None
+    try:
+        return _checked_lab_frame(json.loads(text), where=f"metadata {LAB_FRAME_KEY.decode()}")
+    except ValueError as exc:  # invalid JSON, or ParameterError (a ValueError) from the check
+        raise FileFormatError(str(exc), path=path) from None

@@ -3,8 +3,10 @@
 The plate file is found and read as the ingest found and read it (the ``force_plates`` pattern, time offset and
 plate names recorded in the processed folder's manifest; :func:`reachlab.ingest.plates.find_plate_file`,
 :func:`~reachlab.ingest.plates.read_plate_file`, :func:`reachlab.ingest.lab_plates.select_plates`).  Plates in
-a lab frame (C3D) need the lab's placement that only the ingest of the markers knows: they are not shown, and
-the reason is returned instead.  Used by the viewer (the GRF vector at the COP) and the per-trial pages
+a lab frame (a C3D's FORCE_PLATFORM) are put in the model's world with the lab frame the ingest placed the body
+with (marker trials, ``ingest.ankle_lab_m``), which the processed trial's file records
+(:func:`reachlab.ingest.layout.trial_lab_frame`); a lab-frame plate without it is not shown, and the reason is
+returned instead.  Used by the viewer (the GRF vector at the COP) and the per-trial pages
 (:mod:`reachlab.study.trial_plots`).
 
 Units
@@ -33,30 +35,32 @@ def ingest_config(processed_dir, /) -> dict:
     return dict((manifest.get("config") or {}).get("ingest") or {})
 
 
-def trial_plates(raw_dir, source: str, time_s, cfg: dict, /) -> list | None:
-    """The plates of the trial file ``source`` (in ``raw_dir``) resampled to ``time_s``, model world; None when
-    the trial has no plate file.
+def trial_plates(raw_dir, source: str, time_s, cfg: dict, /, *, lab=None) -> list | None:
+    """The plates of the trial file ``source`` (in ``raw_dir``) resampled to ``time_s``, model world (lab-frame
+    plates through ``lab``, the trial's :class:`~reachlab.kinematics.lab.LabFrame`:
+    :func:`reachlab.ingest.layout.trial_lab_frame`); None when the trial has no plate file.
 
     Raises
     ------
     ReachlabError
-        The file cannot be read, is in a lab frame, names no loaded plate, or does not cover the trial.
+        The file cannot be read, is in a lab frame and ``lab`` is None, names no loaded plate, or does not
+        cover the trial.
     """
     path = find_plate_file(Path(raw_dir) / str(source), pattern=cfg.get("force_plates") or DEFAULT_PATTERN)
     if path is None:
         return None
-    plates, _ = select_plates(place_plates(read_plate_file(path), None, source=path),
+    plates, _ = select_plates(place_plates(read_plate_file(path), lab, source=path),
                               names=tuple(cfg.get("plates") or ()), source=path)
     offset = float(cfg.get("plate_time_offset_s") or 0.0)
     t = np.asarray(time_s, dtype=float)
     return [p.delayed(offset).resampled(t) for p in plates]
 
 
-def grf_curves(raw_dir, source: str, time_s, cfg: dict, /) -> tuple[dict, str]:
+def grf_curves(raw_dir, source: str, time_s, cfg: dict, /, *, lab=None) -> tuple[dict, str]:
     """``({cop_x_m, cop_y_m, grf_x_N, grf_y_N, grf_z_N} → (T,), note)``: the net ground reaction at the net COP
-    (``{}`` and the reason when not shown; the COP held where unloaded)."""
+    (``{}`` and the reason when not shown; the COP held where unloaded); ``lab`` as :func:`trial_plates`."""
     try:
-        plates = trial_plates(raw_dir, source, time_s, cfg)
+        plates = trial_plates(raw_dir, source, time_s, cfg, lab=lab)
     except ReachlabError as exc:
         return {}, f"force plates not shown: {exc}"
     if plates is None:

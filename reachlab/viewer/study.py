@@ -27,7 +27,8 @@ from reachlab.body.anthropometry import Subject, _relative_params
 from reachlab.body.model import build_body
 from reachlab.body.targets import target_position
 from reachlab.errors import FileFormatError, ParameterError
-from reachlab.ingest.layout import TRAJECTORY_DIR, TRIALS_FILE, load_trajectory, load_trials, reaches, trajectory_path
+from reachlab.ingest.layout import (TRAJECTORY_DIR, TRIALS_FILE, load_trajectory, load_trials, reaches,
+                                    trajectory_path, trial_lab_frame)
 from reachlab.io.subjects import read_subjects
 from reachlab.simulation.runner import read_run_trajectory
 from reachlab.viewer.clips import POINTS, VIEW_COLUMNS, Clip, mean_clip, table_clip
@@ -125,7 +126,8 @@ def trial_clips(processed_dir, /, *, subjects_csv=None, target_plane: str = "pro
     for row in trials.itertuples(index=False):
         clip = _trial_clip(processed_dir, str(row.trial_id))
         if raw_dir is not None:  # the GRF at the COP, where the trial has plates
-            grf, note = grf_curves(raw_dir, str(row.source), clip.dt_s * np.arange(clip.n_frames), cfg)
+            grf, note = grf_curves(raw_dir, str(row.source), clip.dt_s * np.arange(clip.n_frames), cfg,
+                                   lab=trial_lab_frame(processed_dir, str(row.trial_id)))
             clip.curves.update(grf)
             clip.info["plates_note"] = note
             markers, clip.info["markers_note"] = trial_markers(solver, str(row.source), clip.n_frames)

@@ -8,8 +8,10 @@ import pytest
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import load_trajectory, load_trials
 from reachlab.io.subjects import read_subjects
-from reachlab.study.trial_plots import _ingest_config, plate_moments, trial_figure, write_trial_plots
-from tests.viewer.conftest import view_study  # noqa: F401  (a tiny synthetic study with plates)
+from reachlab.study.trial_plots import _ingest_config, _trial_body, plate_moments, trial_figure, write_trial_plots
+from reachlab.viewer.markers import MarkerSolver
+from reachlab.ingest.layout import trial_lab_frame
+from tests.viewer.conftest import marker_study, view_study  # noqa: F401  (tiny synthetic studies with plates)
 
 
 def test_plate_moments_agree_with_the_ingest_plate_check(view_study):
@@ -38,3 +40,31 @@ def test_without_the_raw_folder_the_plate_panel_says_so(view_study):
     assert any("no force plates" in t.get_text() for t in fig.axes[3].texts)
     with pytest.raises(ParameterError, match="TRIAL"):
         trial_figure(processed, "S99_high_1")
+
+
+def test_a_marker_trials_lab_frame_plates_agree_with_the_ingest_plate_check(marker_study):
+    """Plates measured in the lab (the marker cohort's) are placed by the recorded lab frame, about the ankle of
+    the body the static trial scaled: the same bottom-up vs top-down r as the ingest's."""
+    raw, processed = marker_study
+    row = load_trials(processed).iloc[0].to_dict()
+    table = load_trajectory(processed, row["trial_id"])
+    cfg = _ingest_config(processed)
+    got = plate_moments(table, row, raw, cfg, read_subjects(raw / "subjects.csv"),
+                        lab=trial_lab_frame(processed, row["trial_id"]))
+    w = slice(int(row["onset_idx"]), int(row["contact_idx"]) + 1)
+    r = np.corrcoef(got["bottom_up_Nm"][w], got["top_down_Nm"][w])[0, 1]
+    assert r == pytest.approx(row["ankle_moment_r"], abs=1e-6)
+    fig = trial_figure(processed, row["trial_id"], raw_dir=raw)   # the page draws them, with no note
+    texts = [t.get_text() for ax in fig.axes for t in ax.texts] + [t.get_text() for t in fig.texts]
+    assert not any("plates not drawn" in t or "no force plates" in t for t in texts), texts
+
+
+def test_a_marker_trials_page_uses_the_body_its_static_trial_scaled(marker_study):
+    raw, processed = marker_study
+    row = load_trials(processed).iloc[0].to_dict()
+    cfg, subjects = _ingest_config(processed), read_subjects(raw / "subjects.csv")
+    scaled = MarkerSolver(raw, cfg).trial(str(row["source"])).subject.body
+    got = _trial_body(row, raw, cfg, subjects)
+    for a, b in zip(got.segments, scaled.segments):
+        np.testing.assert_array_equal(a.offset_m, b.offset_m)
+        assert a.mass_kg == b.mass_kg

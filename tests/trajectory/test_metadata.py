@@ -17,6 +17,7 @@ from reachlab.settings import SimulationSettings
 from reachlab.simulation.runner import RUNS_DIR, RunSpec, load_cached, read_run_trajectory, run_specs
 from reachlab.trajectory.metadata import (
     KIND_KEY,
+    LAB_FRAME_KEY,
     RATE_KEY,
     SUBJECT_KEY,
     SYNTHETIC_KEY,
@@ -127,3 +128,30 @@ def test_files_without_metadata_and_bad_files(tmp_path):
 def test_bad_arguments(kwargs, match):
     with pytest.raises(ParameterError, match=match):
         schema_metadata(pd.DataFrame({"time_s": [0.0, 1.0]}), **kwargs)
+
+
+def test_a_lab_frame_is_recorded_only_when_given_and_read_back(table, tmp_path):
+    c, s = np.cos(0.3), np.sin(0.3)
+    frame = {"rotation": [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], "origin_lab_m": [0.6, 0.8, 0.0]}
+    path = write_trajectory(table.iloc[:5], tmp_path / "lab.parquet", lab_frame=frame)
+    got = read_metadata(path).lab_frame
+    np.testing.assert_array_equal(got["rotation"], frame["rotation"])
+    np.testing.assert_array_equal(got["origin_lab_m"], frame["origin_lab_m"])
+    plain = write_trajectory(table.iloc[:5], tmp_path / "plain.parquet")
+    assert read_metadata(plain).lab_frame is None and LAB_FRAME_KEY not in pq.read_schema(plain).metadata
+
+
+@pytest.mark.parametrize("frame, match", [
+    ({"rotation": np.eye(3).tolist()}, "lab_frame: expected"),                                 # no origin
+    ({"rotation": (2 * np.eye(3)).tolist(), "origin_lab_m": [0, 0, 0]}, "3×3 rotation"),      # not orthonormal
+    ({"rotation": np.diag([1.0, 1.0, -1.0]).tolist(), "origin_lab_m": [0, 0, 0]}, "rotation"),  # a reflection
+    ({"rotation": np.eye(3).tolist(), "origin_lab_m": [0, float("nan"), 0]}, "finite 3-vector")])
+def test_a_bad_lab_frame_is_refused_when_written_and_when_read(frame, match, tmp_path):
+    df = pd.DataFrame({"time_s": [0.0, 1.0]})
+    with pytest.raises(ParameterError, match=match):
+        schema_metadata(df, kind="trial", lab_frame=frame)
+    table = pq.read_table(write_trajectory(df, tmp_path / "t.parquet"))
+    meta = {**table.schema.metadata, LAB_FRAME_KEY: json.dumps(frame).encode()}
+    pq.write_table(table.replace_schema_metadata(meta), tmp_path / "bad.parquet")
+    with pytest.raises(FileFormatError, match=f"bad.parquet.*reachlab.lab_frame"):
+        read_metadata(tmp_path / "bad.parquet")

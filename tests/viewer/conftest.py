@@ -26,13 +26,14 @@ def view_study(tmp_path_factory):
 @pytest.fixture(scope="session")
 def marker_study(tmp_path_factory):
     """(raw, processed) folders of a marker ingest: 1 synthetic subject × middle × 1 trial as noise-free virtual
-    Plug-in Gait markers (``reachlab synth --markers plug-in-gait``), ingested with the folder's settings."""
+    Plug-in Gait markers (``reachlab synth --markers plug-in-gait``) with its two force plates in the lab, ingested
+    with the folder's settings (the plates placed by the lab frame the markers give)."""
     from reachlab.synth.marker_cohort import MarkerOptions
 
     root = tmp_path_factory.mktemp("view_markers")
     synth_cohort(root / "cohort", subjects=1, seed=4, trials=1, targets=("middle",), markers=MarkerOptions())
     raw = root / "cohort" / "markers" / "c3d"
-    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d")
+    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d", force_plates="{stem}_grf.mot")
     failed = ingest(raw, root / "processed", settings=cfg).failed
-    assert all(name.endswith("_grf.mot") for name, _ in failed), failed   # only the plate files: not trial files
+    assert not failed, failed
     return raw, root / "processed"
