@@ -1,9 +1,14 @@
+import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import reachlab as rl
+from reachlab.settings import IngestSettings
+
+#: the real quiet-standing Plug-in Gait trial and its plates (tests/data/README.md)
+VUA_DIR = Path(__file__).resolve().parent / "data" / "vua-static"
 
 
 @pytest.fixture(scope="session")
@@ -80,3 +85,20 @@ def result(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("compare")
     return run_comparison(ComparisonSpec(CompareSettings(costs=(PLUGIN,), correction="holm")), out_dir=out), out
+
+
+@pytest.fixture(scope="session")
+def vua(tmp_path_factory):
+    """``(raw folder, IngestSettings)``: the real quiet-standing Plug-in Gait trial of tests/data/vua-static as a lab
+    would name it — a static (calibration) copy and the trial — with its plates as the described CSV (lab frame)."""
+    raw = tmp_path_factory.mktemp("vua")
+    shutil.copy2(VUA_DIR / "neu_t169_f250f350.c3d", raw / "vua_static.c3d")
+    shutil.copy2(VUA_DIR / "neu_t169_f250f350.c3d", raw / "vua_stand_1.c3d")
+    shutil.copy2(VUA_DIR / "neu_t169_f250f350_F1Cop1F2Cop2.csv", raw / "vua_stand_1_plates.csv")
+    (raw / "subjects.csv").write_text("subject,sex,age_yr,mass_kg,height_m\nvua,male,,81.0,1.74\n")
+    plates = {"delimiter": ",", "header_line": 0, "time_column": 1,
+              "plates": [{"name": "1", "force": [2, 3, 4], "cop": [5, 6, 7]},
+                         {"name": "2", "force": [8, 9, 10], "cop": [11, 12, 13]}]}
+    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d", force_plates="{stem}_plates.csv",
+                       plate_format=plates, plate_time_offset_s=-5.0)   # the C3D starts at 0, the CSV at 5.0 s
+    return raw, cfg

@@ -47,6 +47,7 @@ from reachlab.errors import FileFormatError, ParameterError, check_finite_array
 from reachlab.ingest.layout import PLATE_PEAK_COLUMN
 from reachlab.io.c3d import read_c3d
 from reachlab.io.force_plates import ForcePlate, read_grf_mot
+from reachlab.io.plate_table import PlateFormat, read_plate_table
 from reachlab.units import m_to_mm
 from reachlab.vocabulary import DOF_NAMES, FORCE_PLATE_METRICS
 
@@ -107,8 +108,11 @@ def read_trial_plates(trial_path, /, *, pattern: str, reader: Callable) -> list[
     return plates
 
 
-def read_plate_file(path, /, *, allow_truncated: bool = False) -> tuple[ForcePlate, ...]:
-    """The force plates of one file: a C3D's force platforms (lab axes) or a GRF ``.mot`` (OpenSim axes → z up).
+def read_plate_file(path, /, *, allow_truncated: bool = False,
+                    plate_format: PlateFormat | None = None) -> tuple[ForcePlate, ...]:
+    """The force plates of one file: a C3D's force platforms (lab axes), a GRF ``.mot`` (OpenSim axes → z up)
+    or, with ``plate_format`` (``ingest.plate_format``), any other file as the described table
+    (:func:`reachlab.io.plate_table.read_plate_table`) — as the ingest reads a trial's plate file.
 
     ``allow_truncated``: a C3D shorter than its header says is read as far as it goes, with a warning
     (:func:`reachlab.io.read_c3d`).
@@ -116,9 +120,12 @@ def read_plate_file(path, /, *, allow_truncated: bool = False) -> tuple[ForcePla
     Raises
     ------
     FileFormatError
-        Not a C3D or a ground-reaction ``.mot``/``.sto``, or a C3D without force platforms.
+        Not a C3D or a ground-reaction ``.mot``/``.sto`` (nor a described table), or a C3D without force
+        platforms.
     """
     path = Path(path)
+    if plate_format is not None and path.suffix.lower() not in (".c3d", ".mot", ".sto"):
+        return read_plate_table(path, plate_format)
     if path.suffix.lower() == ".c3d":
         plates = read_c3d(path, allow_truncated=allow_truncated).force_plates
         if not plates:

@@ -42,7 +42,6 @@ from reachlab.ingest.trial_warnings import (
 from reachlab.io import FileFormatWarning, lookup_subject, read_subjects
 from reachlab.io.atomic import OutputError
 from reachlab.io.hand_loads import read_hand_loads
-from reachlab.io.plate_table import read_plate_table
 from reachlab.kinematics import calibrate
 from reachlab.kinematics.lab import LabFrame, lab_to_model, parse_lab_axes
 from reachlab.settings import IngestSettings
@@ -145,10 +144,8 @@ class Worker:
 
     def _read_plates(self, path: Path, row: dict):
         """The plates of ``path``; the reader's warnings go to the trial's ``row`` (``data`` warnings)."""
-        if self.inputs.plate_format is not None and path.suffix.lower() not in (".c3d", ".mot", ".sto"):
-            plates, found = recorded(read_plate_table, path, self.inputs.plate_format)
-        else:
-            plates, found = recorded(lambda p: read_plate_file(p, allow_truncated=self.cfg.allow_truncated_c3d), path)
+        plates, found = recorded(lambda p: read_plate_file(p, allow_truncated=self.cfg.allow_truncated_c3d,
+                                                            plate_format=self.inputs.plate_format), path)
         row["warnings"] = join_warnings(row["warnings"], *found)
         return plates
 

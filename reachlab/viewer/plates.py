@@ -24,6 +24,7 @@ from reachlab.errors import ReachlabError
 from reachlab.ingest.lab_plates import place_plates, select_plates
 from reachlab.ingest.manifest import read_manifest
 from reachlab.ingest.plates import find_plate_file, read_plate_file
+from reachlab.io.plate_table import plate_format
 
 #: the plate-file pattern when the manifest records none (the synthetic plates' layout)
 DEFAULT_PATTERN = "plates/{stem}_grf.mot"
@@ -49,7 +50,9 @@ def trial_plates(raw_dir, source: str, time_s, cfg: dict, /, *, lab=None) -> lis
     path = find_plate_file(Path(raw_dir) / str(source), pattern=cfg.get("force_plates") or DEFAULT_PATTERN)
     if path is None:
         return None
-    plates, _ = select_plates(place_plates(read_plate_file(path), lab, source=path),
+    described = None if not cfg.get("plate_format") else plate_format(cfg["plate_format"])
+    raw = read_plate_file(path, allow_truncated=bool(cfg.get("allow_truncated_c3d")), plate_format=described)
+    plates, _ = select_plates(place_plates(raw, lab, source=path),
                               names=tuple(cfg.get("plates") or ()), source=path)
     offset = float(cfg.get("plate_time_offset_s") or 0.0)
     t = np.asarray(time_s, dtype=float)

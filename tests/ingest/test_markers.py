@@ -2,7 +2,6 @@
 markers with known truth, and on the real quiet-standing Plug-in Gait trial of tests/data/vua-static."""
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -13,7 +12,6 @@ from reachlab.settings import IngestSettings
 from reachlab.io import read_subjects
 from reachlab.study.recovery import truth_errors
 
-VUA = Path(__file__).resolve().parents[1] / "data" / "vua-static"
 MARKERS = dict(kind="markers", static_file="{subject}_static.c3d", force_plates="{stem}_grf.mot",
                hand_loads="{stem}_hands.mot")
 #: a short filter: the paper's 0.51 s window flattens the reach's accelerations (README, "Findings"): the top-down
@@ -81,22 +79,6 @@ def test_segment_fits_alone(marker_cohort, tmp_path):
     angles, _ = _truth_errors(marker_cohort, tmp_path / "p", load_kg=10.0)
     assert all(v <= 2.0 for v in angles.values()), angles
     assert all("segment-wise rigid fits" in n for n in load_trials(tmp_path / "p")["notes"])
-
-
-@pytest.fixture(scope="module")
-def vua(tmp_path_factory):
-    """The real quiet-standing trial as a lab would name it: a static (calibration) copy and the trial."""
-    raw = tmp_path_factory.mktemp("vua")
-    shutil.copy2(VUA / "neu_t169_f250f350.c3d", raw / "vua_static.c3d")
-    shutil.copy2(VUA / "neu_t169_f250f350.c3d", raw / "vua_stand_1.c3d")
-    shutil.copy2(VUA / "neu_t169_f250f350_F1Cop1F2Cop2.csv", raw / "vua_stand_1_plates.csv")
-    (raw / "subjects.csv").write_text("subject,sex,age_yr,mass_kg,height_m\nvua,male,,81.0,1.74\n")
-    plates = {"delimiter": ",", "header_line": 0, "time_column": 1,
-              "plates": [{"name": "1", "force": [2, 3, 4], "cop": [5, 6, 7]},
-                         {"name": "2", "force": [8, 9, 10], "cop": [11, 12, 13]}]}
-    cfg = IngestSettings(kind="markers", static_file="{subject}_static.c3d", force_plates="{stem}_plates.csv",
-                       plate_format=plates, plate_time_offset_s=-5.0)   # the C3D starts at 0, the CSV at 5.0 s
-    return raw, cfg
 
 
 def test_the_real_standing_trial_agrees_with_its_force_plates(vua, tmp_path):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from reachlab.errors import ParameterError
+from reachlab.ingest import ingest
 from reachlab.ingest.layout import load_trajectory, load_trials
 from reachlab.io.subjects import read_subjects
 from reachlab.study.trial_plots import _ingest_config, _trial_body, plate_moments, trial_figure, write_trial_plots
@@ -68,3 +69,20 @@ def test_a_marker_trials_page_uses_the_body_its_static_trial_scaled(marker_study
     for a, b in zip(got.segments, scaled.segments):
         np.testing.assert_array_equal(a.offset_m, b.offset_m)
         assert a.mass_kg == b.mass_kg
+
+
+def test_the_real_standing_trials_page_draws_its_lab_plates_as_the_ingest_checked_them(vua, tmp_path):
+    """Real data: the quiet-standing Plug-in Gait trial (tests/data/vua-static) with its plates as a described CSV
+    in the lab (a 5 s clock offset) — the page reads, places and compares them as the ingest did."""
+    raw, cfg = vua
+    assert ingest(raw, tmp_path / "p", settings=cfg).exit_code == 0
+    row = load_trials(tmp_path / "p").iloc[0].to_dict()
+    table = load_trajectory(tmp_path / "p", row["trial_id"])
+    got = plate_moments(table, row, raw, _ingest_config(tmp_path / "p"), read_subjects(raw / "subjects.csv"),
+                        lab=trial_lab_frame(tmp_path / "p", row["trial_id"]))
+    diff = got["bottom_up_Nm"] - got["top_down_Nm"]
+    assert np.sqrt(np.mean(diff ** 2)) <= row["ankle_moment_rmse_Nm"] + 1e-9   # the flexion part of the 3-D RMSE
+    lever_m = np.median(np.abs(got["bottom_up_Nm"])) / (row["plate_mass_kg"] * 9.81)
+    assert 0.02 < lever_m < 0.15                        # quiet standing: the COP a few cm in front of the ankles
+    r = np.corrcoef(got["bottom_up_Nm"], got["top_down_Nm"])[0, 1]
+    assert r == pytest.approx(row["ankle_moment_r"], abs=1e-6)
