@@ -42,7 +42,12 @@ class LinearRows:
 
     @classmethod
     def create(cls, linear, n: int) -> "LinearRows":
-        """From ``None``, a ``(G, lower, upper)`` triple or a :class:`LinearRows`, validated."""
+        """From ``None``, a ``(G, lower, upper)`` triple or a :class:`LinearRows`, validated.
+
+        A :class:`LinearRows` that this method has already validated for ``n`` columns is returned
+        as it is (with its CSR form, if computed)."""
+        if isinstance(linear, cls) and linear.__dict__.get("_validated_n") == n:
+            return linear
         if linear is None:
             return cls(np.zeros((0, n)), np.zeros(0), np.zeros(0))
         p = linear.n_series if isinstance(linear, cls) else None
@@ -59,12 +64,26 @@ class LinearRows:
                                  f"in row {bad}")
         if p is not None and (isinstance(p, bool) or int(p) != p or p < 1 or m % p):
             raise ParameterError(f"linear.n_series: expected a divisor of the {m} rows, got {p!r}")
-        return cls(G, lo, hi, None if p is None else int(p))
+        out = cls(G, lo, hi, None if p is None else int(p))
+        if isinstance(linear, cls) and G is linear.G and "sparse" in linear.__dict__:
+            out = out.with_sparse(linear.sparse)
+        out.__dict__["_validated_n"] = n
+        return out
+
+    def with_sparse(self, S) -> "LinearRows":
+        """These rows with their CSR form ``S`` given (it must equal G, without explicit zeros)."""
+        self.__dict__["sparse"] = S
+        return self
 
     @cached_property
     def sparse(self):
         """G as a CSR matrix (the joint-range rows have n_basis non-zeros in 72)."""
         return sp.csr_matrix(self.G)
+
+    @cached_property
+    def row_nnz(self) -> np.ndarray:
+        """Non-zeros of every row of G, ``(m,)``."""
+        return np.diff(self.sparse.indptr)
 
     def slacks(self, x) -> tuple[np.ndarray, np.ndarray]:
         """(G x − lower, upper − G x): both ≥ 0 when x satisfies every row."""
@@ -82,7 +101,7 @@ class LinearRows:
 def split_bounds(rows: LinearRows):
     """Rows with one non-zero → variable bounds (lb, ub); a mask of the other (general) rows."""
     n = rows.G.shape[1]
-    nnz = np.count_nonzero(rows.G, axis=1)
+    nnz = rows.row_nnz
     zero_bad = (nnz == 0) & ((rows.lower > 0) | (rows.upper < 0))
     if zero_bad.any():
         raise ParameterError(f"linear: expected satisfiable rows, got row {int(np.flatnonzero(zero_bad)[0])} "

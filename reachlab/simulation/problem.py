@@ -19,11 +19,14 @@ SI; residuals in m·(1 or √(λJ)).
 """
 from __future__ import annotations
 
+import hashlib
 import inspect
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from reachlab.body import pinocchio_backend as backend
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
@@ -226,6 +229,10 @@ def analytic_model(problem):
 
 
 # --- the constrained formulation as callables for solve_constrained --------------------------
+_ROWS: OrderedDict = OrderedDict()   # content key → LinearRows, a small LRU (per process)
+_ROWS_CACHE_SIZE = 4
+
+
 def range_rows(projector):
     """The joint ranges at every sample as linear rows ``lower ≤ G x ≤ upper``.
 
@@ -234,21 +241,45 @@ def range_rows(projector):
     basis spread over the DoFs, kron(basis, I), exactly.  Rows at t = 0 are zero; rows at t_f
     hold θ_f alone (the solver turns those into bounds).
 
+    The rows (~25 000 × 72, and their CSR form) depend only on the basis, the ranges and θ₀, and
+    building them costs more than a paper simulation's solve: the last few are kept (read-only)
+    and shared by every simulation, uniqueness test and tie-break with the same ones.
+
     Returns
     -------
     :class:`~reachlab.simulation.kkt.LinearRows` (G (K·n_dof, n), lower, upper,
-    ``n_series = n_dof``); it unpacks as ``G, lower, upper = rows.G, rows.lower, rows.upper``.
+    ``n_series = n_dof``; read-only arrays); it unpacks as ``G, lower, upper = rows.G, rows.lower,
+    rows.upper``.
 
     Units
     -----
     rad.
     """
-    ctrl, basis = projector.ctrl, projector.basis
+    ctrl, basis = projector.ctrl, np.ascontiguousarray(projector.basis, dtype=float)
+    key = hashlib.sha256(b"".join(np.ascontiguousarray(a, dtype=float).tobytes() for a in
+                                  (basis, projector.lower, projector.upper, ctrl.q0))).hexdigest()
+    key = (key, basis.shape, ctrl.n_dof)
+    rows = _ROWS.get(key)
+    if rows is None:
+        rows = _ROWS[key] = _build_range_rows(ctrl, basis, projector.lower, projector.upper)
+        if len(_ROWS) > _ROWS_CACHE_SIZE:
+            _ROWS.popitem(last=False)
+    _ROWS.move_to_end(key)
+    return rows
+
+
+def _build_range_rows(ctrl, basis, lower, upper):
+    """:func:`range_rows` computed: G = kron(basis, I) built sparse, then densified once."""
     offset = ctrl.from_basis(np.zeros(ctrl.n_params), basis).ravel()   # (1 − s)θ₀ per row
-    G = np.kron(basis, np.eye(ctrl.n_dof))
+    S = sp.kron(sp.csr_matrix(basis), sp.identity(ctrl.n_dof, format="csr"), format="csr")
+    S.eliminate_zeros()
+    S.sort_indices()
     k = basis.shape[0]
-    return LinearRows(G, np.tile(projector.lower, k) - offset, np.tile(projector.upper, k) - offset,
-                      n_series=ctrl.n_dof)
+    rows = LinearRows.create(LinearRows(S.toarray(), np.tile(lower, k) - offset, np.tile(upper, k) - offset,
+                                        n_series=ctrl.n_dof), ctrl.n_params)
+    for a in (rows.G, rows.lower, rows.upper, S.data, S.indices, S.indptr):
+        a.flags.writeable = False
+    return rows.with_sparse(S)
 
 
 class _ConstrainedObjective:

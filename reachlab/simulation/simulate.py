@@ -30,7 +30,6 @@ import dataclasses
 import time
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import check_target, movement_duration_s, target_position
 from reachlab.errors import ParameterError, check_finite_array
@@ -51,6 +50,7 @@ from reachlab.simulation.problem import (
     unweighted_terms,
 )
 from reachlab.simulation.quadrature import gauss_legendre, uniform
+from reachlab.simulation.threads import one_blas_thread
 from reachlab.simulation.tiebreak import tie_break
 from reachlab.simulation.uniqueness import assess
 
@@ -217,10 +217,10 @@ def simulate(body, target="high", cost="power+com", *, settings: SimulationSetti
     x0 = start_parameters(ctrl, projector, settings, int(start)) if x0 is None else projector.project(
         check_finite_array("x0", x0, shape=(ctrl.n_params,)))
     solve = _solve_constrained if settings.formulation == "constrained" and terms else _solve_lm
-    # The solver's matrices are small (~10³ × 72): multi-threaded BLAS only adds synchronisation
-    # (measured 6× slower on 2 cores), so the solve runs on one BLAS thread.
-    with threadpool_limits(limits=1, user_api="blas"):
+    # small matrices: the solve, the tie-break and the 1 ms evaluation (its uniqueness test) run on
+    # one BLAS thread (:mod:`~reachlab.simulation.threads`)
+    with one_blas_thread():
         outcome = solve(problem, projector, x0, settings)
         outcome = _tie_break(problem, projector, outcome, settings)
-    return final_trajectory(problem, projector, outcome, target=name, cost=cost_name, settings=settings,
-                            lambda0=lam, start=int(start), t_cpu=t_cpu)
+        return final_trajectory(problem, projector, outcome, target=name, cost=cost_name, settings=settings,
+                                lambda0=lam, start=int(start), t_cpu=t_cpu)
