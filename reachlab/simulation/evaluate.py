@@ -23,19 +23,26 @@ import numpy as np
 
 from reachlab.body import forward_kinematics as forward
 from reachlab.body import pinocchio_backend as backend
+from reachlab.errors import ParameterError
 
 Q_VARS = {"q": 0, "qd": 1, "qdd": 2, "qddd": 3}
 VARIABLES = (*Q_VARS, "tau", "tau_dot", "com", "hand", "hand_jerk")
+#: values an evaluation without Jacobians may be given instead of computing them
+KNOWN = frozenset({"q", "qd", "qdd", "tau", "com", "hand"})
 
 
 class Evaluation:
     """Quantities at the grid times for parameters ``x`` (see module docstring)."""
 
-    def __init__(self, problem, x, grid, *, jacobian: bool = True):
+    def __init__(self, problem, x, grid, *, jacobian: bool = True, known=None):
         self.problem, self.x, self.grid = problem, np.asarray(x, dtype=float), grid
         self.body, self.ctrl = problem.body, problem.controller
         self.t = grid.t
         self.with_jacobian = jacobian
+        if known:  # values already computed at x on this grid (e.g. by inverse_dynamics): not recomputed
+            if jacobian or not set(known) <= KNOWN:
+                raise ParameterError(f"known: only {sorted(KNOWN)} and only without Jacobians, got {sorted(known)}")
+            self.__dict__.update(known)
 
     # --- joint kinematics (linear in x) -------------------------------------------------
     @cached_property

@@ -154,9 +154,9 @@ def _status(outcome, err_m, violation, tol_m):
     return False, "not converged: " + "; ".join(why) + f" ({outcome.reason})"
 
 
-def _solution_metrics(problem, projector, outcome, grid, lam) -> tuple[dict, dict]:
-    """Cost-term values on the 1 ms grid and the solver-derived metrics."""
-    terms = evaluate_terms(problem, outcome.x, grid) if problem.terms else {}
+def _solution_metrics(problem, projector, outcome, grid, lam, known) -> tuple[dict, dict]:
+    """Cost-term values on the 1 ms grid (from the trajectory's ``known`` values) and the solver-derived metrics."""
+    terms = evaluate_terms(problem, outcome.x, grid, known=known) if problem.terms else {}
     flat = assess(problem, projector, outcome.x)
     extra = {"n_flat": flat.n_flat, "unique": flat.unique, "flat_min_ratio": flat.min_ratio,
              "p6_norm": float(np.linalg.norm(problem.controller.paper_coefficients(outcome.x)[0])),
@@ -180,7 +180,8 @@ def final_trajectory(problem, projector, outcome, *, target, cost, settings, lam
                             hand_acceleration=acc, hand_jerk=jerk)
     metrics = movement_metrics(grid.t, dyn.power, dyn.com, dyn.hand, problem.target,
                                hand_speed=np.linalg.norm(vel, axis=1))
-    terms, extra = _solution_metrics(problem, projector, outcome, grid, lambda0)
+    known = {"q": q, "qd": qd, "qdd": qdd, "tau": dyn.tau, "com": dyn.com, "hand": dyn.hand}
+    terms, extra = _solution_metrics(problem, projector, outcome, grid, lambda0, known)
     metrics.update(extra)
     converged, message = _status(outcome, metrics["final_error_mm"] / MM_PER_M, extra["range_violation_rad"],
                                  settings.error_tol_m)

@@ -50,6 +50,7 @@ class Problem:
     data: object = field(repr=False)
     com0: np.ndarray = field(repr=False)
     _basis: dict = field(default_factory=dict, repr=False)
+    _recent: OrderedDict = field(default_factory=OrderedDict, repr=False)   # x bytes → _pieces (with Jacobians)
 
     def basis(self, grid, deriv: int) -> np.ndarray:
         """Controller basis on ``grid`` (memoised per grid and derivative order)."""
@@ -151,9 +152,10 @@ def term_rows(problem, ev_int, ev_fin, *, jacobian: bool):
     return rows, jacs, values
 
 
-def evaluate_terms(problem, x, grid=None) -> dict[str, float]:
-    """J_k of every term at ``x`` (on ``grid``, default the problem's)."""
-    ev = Evaluation(problem, x, grid or problem.grid, jacobian=False)
+def evaluate_terms(problem, x, grid=None, *, known=None) -> dict[str, float]:
+    """J_k of every term at ``x`` (on ``grid``, default the problem's); ``known``: values at ``x`` on
+    ``grid`` already computed (:data:`~reachlab.simulation.evaluate.KNOWN`, e.g. from inverse dynamics)."""
+    ev = Evaluation(problem, x, grid or problem.grid, jacobian=False, known=known)
     ev_f = Evaluation(problem, x, problem.final_grid, jacobian=False)
     return dict(zip((t.name for t in problem.terms), term_rows(problem, ev, ev_f, jacobian=False)[2]))
 
@@ -171,19 +173,37 @@ def hand_error(problem, x, *, jacobian: bool = False):
     return (e, ev.d_hand[0]) if jacobian else (e, None)
 
 
-def _pieces(problem, x, grid, jacobian: bool):
-    """Hand error e (and E = ∂e/∂x), and the weighted term rows (and their Jacobians)."""
+_RECENT = 2
+"""Evaluations with Jacobians on the problem's grid kept per problem: the last accepted iterate is
+evaluated again by the stop test's neighbours (the uniqueness test at the reported x, the
+constrained objective's gradient after its value) — the same numbers, so not recomputed."""
+
+
+def pieces(problem, x, grid, jacobian: bool):
+    """Hand error e (and E = ∂e/∂x), and the weighted term rows (and their Jacobians).
+
+    With Jacobians on the problem's own grid the result is shared with later calls at the same x
+    (:data:`_RECENT`); callers must not modify it.
+    """
+    x = np.asarray(x, dtype=float)
+    key = x.tobytes() if grid is None and jacobian else None
+    if key is not None and key in problem._recent:
+        return problem._recent[key]
     ev_int = Evaluation(problem, x, grid or problem.grid, jacobian=jacobian)
     ev_fin = Evaluation(problem, x, problem.final_grid, jacobian=jacobian)
     e = ev_fin.hand[0] - problem.target
     E = ev_fin.d_hand[0] if jacobian else None
     rows, jacs, _ = term_rows(problem, ev_int, ev_fin, jacobian=jacobian)
+    if key is not None:
+        problem._recent[key] = (e, E, rows, jacs)
+        if len(problem._recent) > _RECENT:
+            problem._recent.popitem(last=False)
     return e, E, rows, jacs
 
 
 def residual(problem, x, *, jacobian: bool = True, grid=None):
     """Residual vector r = e ⊗ s (and Jacobian J, or None) with ‖r‖² the paper's objective (Eq. 2)."""
-    e, E, rows, jacs = _pieces(problem, x, grid, jacobian)
+    e, E, rows, jacs = pieces(problem, x, grid, jacobian)
     s = np.concatenate([[1.0], *rows])
     r = np.outer(e, s).ravel()
     if not jacobian:
@@ -199,7 +219,7 @@ def normal_equations(problem, x):
     For the paper's form JᵀJ = (EᵀE)(sᵀs) + (eᵀe)(SᵀS) + (Eᵀe)(Sᵀs)ᵀ + (Sᵀs)(Eᵀe)ᵀ and
     Jᵀr = (Eᵀe)(sᵀs) + (eᵀe)(Sᵀs), with E = ∂e/∂x and S = ∂s/∂x.
     """
-    e, E, rows, jacs = _pieces(problem, x, None, True)
+    e, E, rows, jacs = pieces(problem, x, None, True)
     s = np.concatenate(rows) if rows else np.zeros(0)
     S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
     ee, ss = float(e @ e), float(s @ s)
@@ -295,7 +315,7 @@ class _ConstrainedObjective:
         x = np.asarray(x, dtype=float)
         key = x.tobytes()
         if key != self._key:
-            e, E, rows, jacs = _pieces(self.problem, x, None, True)
+            e, E, rows, jacs = pieces(self.problem, x, None, True)
             s = np.concatenate(rows) if rows else np.zeros(0)
             S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
             self._key, self._last = key, (float(s @ s), 2.0 * (S.T @ s), e, E, S)
@@ -307,7 +327,7 @@ class _ConstrainedObjective:
     def value(self, x) -> float:
         if np.asarray(x, dtype=float).tobytes() == self._key:
             return self._last[0]
-        _, _, rows, _ = _pieces(self.problem, x, None, False)
+        _, _, rows, _ = pieces(self.problem, x, None, False)
         return float(sum(r @ r for r in rows))
 
     def gauss_newton(self, x) -> np.ndarray:

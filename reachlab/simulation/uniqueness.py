@@ -40,9 +40,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import qr
 
-from reachlab.simulation.evaluate import Evaluation
 from reachlab.simulation.kkt import kkt_residual
-from reachlab.simulation.problem import hand_error, range_rows, term_rows
+from reachlab.simulation.problem import pieces as problem_pieces
+from reachlab.simulation.problem import range_rows
 
 #: an eigenvalue of the reduced Hessian at or below this × the largest is a flat direction
 FLAT_RTOL = 1e-12
@@ -78,9 +78,7 @@ class Uniqueness:
 
 
 def _pieces(problem, x):
-    ev, ev_f = Evaluation(problem, x, problem.grid), Evaluation(problem, x, problem.final_grid)
-    rows, jacs, _ = term_rows(problem, ev, ev_f, jacobian=True)
-    e, E = hand_error(problem, x, jacobian=True)
+    e, E, rows, jacs = problem_pieces(problem, x, None, True)   # the solver's last evaluation, usually
     s = np.concatenate(rows) if rows else np.zeros(0)
     S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
     return s, S, e, E

@@ -42,7 +42,8 @@ def trajectory_table(time_s, q, qd, qdd, dyn, target, /, *, hand_velocity, hand_
     for j, name in enumerate(dyn.landmark_names):
         for k, a in enumerate(XYZ):
             cols[f"lm_{name}_{a}_m"] = dyn.landmarks[:, j, k]
-    return pd.DataFrame(cols)
+    # one float block (not ~250 single columns to consolidate): the same table, ~10× faster to build
+    return pd.DataFrame(np.column_stack(list(cols.values())).astype(float, copy=False), columns=list(cols))
 
 
 def columns(df: pd.DataFrame, prefix: str) -> np.ndarray:
