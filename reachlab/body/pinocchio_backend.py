@@ -175,22 +175,42 @@ def gravity_torque(model, data, q):
 def rnea_derivatives(model, data, q, v, a):
     """∂τ/∂q, ∂τ/∂v, ∂τ/∂a (each ``(T, nv, nv)``) and τ ``(T, nv)``.
 
+    Views into :func:`rnea_derivatives_stacked`'s one array.
+    """
+    tau, D = rnea_derivatives_stacked(model, data, q, v, a)
+    return tau, D[:, 0], D[:, 1], D[:, 2]
+
+
+def rnea_derivatives_stacked(model, data, q, v, a):
+    """τ ``(T, nv)`` and ``D (T, 3, nv, nv)`` = [∂τ/∂q, ∂τ/∂v, ∂τ/∂a = M] at every sample, in one array.
+
     ``data.M`` from ``computeRNEADerivatives`` may hold only its upper triangle (Pinocchio 3; 4.1
     fills both); the lower triangle is copied from the upper one here, for all nodes at once.
     """
     n, nv = q.shape[0], model.nv
-    dq, dv, da = (np.empty((n, nv, nv)) for _ in range(3))
+    D = np.empty((n, 3, nv, nv))
     tau = np.empty((n, nv))
     derivatives = pin.computeRNEADerivatives
     for t in range(n):
         derivatives(model, data, q[t], v[t], a[t])
-        dq[t] = data.dtau_dq
-        dv[t] = data.dtau_dv
-        da[t] = data.M
+        Dt = D[t]
+        Dt[0] = data.dtau_dq
+        Dt[1] = data.dtau_dv
+        Dt[2] = data.M
         tau[t] = data.tau
-    lower = np.tril_indices(nv, -1)
-    da[:, lower[0], lower[1]] = da[:, lower[1], lower[0]]  # all nodes at once
-    return tau, dq, dv, da
+    lower = _tril(nv)
+    D[:, 2, lower[0], lower[1]] = D[:, 2, lower[1], lower[0]]  # all nodes at once
+    return tau, D
+
+
+_TRIL: dict = {}
+
+
+def _tril(n: int):
+    """Strict lower-triangle indices of an n×n matrix (memoised)."""
+    if n not in _TRIL:
+        _TRIL[n] = np.tril_indices(n, -1)
+    return _TRIL[n]
 
 
 def com_and_jacobian(model, data, q):

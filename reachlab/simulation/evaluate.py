@@ -31,6 +31,22 @@ VARIABLES = (*Q_VARS, "tau", "tau_dot", "com", "hand", "hand_jerk")
 KNOWN = frozenset({"q", "qd", "qdd", "tau", "com", "hand"})
 
 
+_GATHERS: dict = {}
+
+
+def _gather(body):
+    """Indices and signs taking a node's stacked tree-coordinate matrices ``(3, 36, 36)`` (flattened)
+    to anatomical ``(36, 3, 36)``: ``out[I, k, J] = s_a s_c D[k, a, c]`` with ``perm[a] = I``, ``perm[c] = J``."""
+    key = (body.pin_perm.tobytes(), body.pin_sign.tobytes())
+    if key not in _GATHERS:
+        nd = body.pin_perm.size
+        inv = np.argsort(body.pin_perm)
+        s = body.pin_sign[inv]
+        idx = np.arange(3)[None, :, None] * nd * nd + inv[:, None, None] * nd + inv[None, None, :]
+        _GATHERS[key] = (idx, (s[:, None] * s[None, :])[:, None, :])
+    return _GATHERS[key]
+
+
 class Evaluation:
     """Quantities at the grid times for parameters ``x`` (see module docstring)."""
 
@@ -69,17 +85,11 @@ class Evaluation:
     # --- dynamics -----------------------------------------------------------------------
     @cached_property
     def _rnea(self):
+        """Rigid-body τ (anatomical) and the tree-coordinate derivatives ``(N, 3, 36, 36)``."""
         b = self.body
-        tau_t, dq, dv, da = backend.rnea_derivatives(
+        tau_t, D = backend.rnea_derivatives_stacked(
             b.model, self.problem.data, b.to_tree(self.q), b.to_tree(self.qd), b.to_tree(self.qdd))
-        return b.from_tree(tau_t), [self._to_anatomical(m) for m in (dq, dv, da)]
-
-    def _to_anatomical(self, m):
-        """Pᵀ M P for a stack of (36×36) tree-coordinate matrices."""
-        b = self.body
-        out = np.empty_like(m)
-        out[:, b.pin_perm[:, None], b.pin_perm[None, :]] = m * np.outer(b.pin_sign, b.pin_sign)
-        return out
+        return b.from_tree(tau_t), D
 
     @cached_property
     def tau(self):
@@ -93,15 +103,27 @@ class Evaluation:
 
     @cached_property
     def d_tau(self):
+        """∂τ/∂x ``(N, 36, n)``: Σₖ Pᵀ Dₖ P φₖ (k = q, q̇, q̈; P the signed tree permutation) plus K, B.
+
+        One gather maps the three tree-coordinate matrices to anatomical order as ``(N, 36, 3, 36)``;
+        the three products with the basis are summed in a fixed order, k = q, q̇, then q̈ (the same
+        numbers, bit for bit, as chaining each matrix separately).
+        """
         b = self.body
-        dq, dv, da = self._rnea[1]
-        dq = dq + np.diag(b.stiffness)
-        dv = dv + np.diag(b.damping)
-        out = 0.0
-        for m, phi in zip((dq, dv, da), self._phi[:3]):
-            # (N, 36, 36_j) × (N, nb) → (N, 36, nb, 36_j)
-            out = out + m[:, :, None, :] * phi[:, None, :, None]
-        return out.reshape(m.shape[0], m.shape[1], -1)
+        D = self._rnea[1]
+        n, nd = D.shape[0], D.shape[-1]
+        idx, sign = _gather(b)
+        M = D.reshape(n, -1)[:, idx]           # (N, 36, 3, 36) anatomical
+        M *= sign
+        diag = np.arange(nd)
+        M[:, diag, 0, diag] += b.stiffness
+        M[:, diag, 1, diag] += b.damping
+        phi = self._phi
+        out = np.multiply(M[:, :, 0, None, :], phi[0][:, None, :, None])   # (N, 36, nb, 36)
+        term = np.empty_like(out)
+        for k in (1, 2):
+            out += np.multiply(M[:, :, k, None, :], phi[k][:, None, :, None], out=term)
+        return out.reshape(n, nd, -1)
 
     tau_dot = cached_property(lambda self: self.grid.D @ self.tau)
     d_tau_dot = cached_property(lambda self: np.tensordot(self.grid.D, self.d_tau, axes=(1, 0)))
