@@ -16,13 +16,28 @@ Prints, measured side by side in one run:
    to the analytic Jacobian (aim ≥ 50×).
 
 ``--quick`` skips the 1e-2 constrained spread.
+
+``--against REV`` instead times only points 1 and 2 (the 12 paper and the 12 constrained
+simulations, after a warm-up) with this checkout and with git revision ``REV`` (checked out in a
+temporary worktree), each in its own interpreter, alternating for ``--rounds`` rounds, and prints
+the medians side by side with the ratio new/old, the machine load, and whether the two give the
+same parameters (largest difference).
+
+    python benchmarks/bench_simulate.py --against 583b614 --rounds 3
 """
 from __future__ import annotations
 
+import argparse
+import json
+import os
 import statistics
+import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
+
+import numpy as np
 
 import pandas as pd
 
@@ -103,7 +118,69 @@ def spreads(starts: pd.DataFrame, what: str):
         print(f"   NOT within: {r.target} {r.cost} {r.metric}: {r.rel_dev * 100:.2f} % ({r.max_abs_dev:.3g})")
 
 
+ROOT = Path(__file__).resolve().parents[1]
+CHILD = """
+import json, sys, time
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+import reachlab as rl
+body = rl.build_body(rl.Subject(68.59, 1.6912, "mixed"))
+rl.simulate(body, "high", "power")
+rl.simulate(body, "high", "power", formulation="constrained")
+out = {}
+for form in ("paper", "constrained"):
+    walls, xs = [], []
+    for t in rl.TARGETS:
+        for c in ("error", "power", "com", "power+com"):
+            t0 = time.perf_counter()
+            r = rl.simulate(body, t, c, formulation=form)
+            walls.append(time.perf_counter() - t0)
+            xs.append(r.x.tolist())
+    out[form] = {"walls": walls, "x": xs}
+print(json.dumps(out))
+"""
+
+
+def _child(root: Path) -> dict:
+    res = subprocess.run([sys.executable, "-c", CHILD, str(root)], check=True, capture_output=True, text=True,
+                         cwd=tempfile.gettempdir())
+    return json.loads(res.stdout.strip().splitlines()[-1])
+
+
+def against(rev: str, rounds: int) -> None:
+    """Points 1 and 2 timed with this checkout and with ``rev``, alternately (see the module docstring)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        old = Path(tmp) / "old"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", "-q", str(old), rev], check=True)
+        runs = {rev: [], "this checkout": []}
+        loads = []
+        try:
+            for _ in range(rounds):
+                for name, root in ((rev, old), ("this checkout", ROOT)):
+                    loads.append(os.getloadavg()[0])
+                    runs[name].append(_child(root))
+        finally:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(old)], check=False)
+    print(f"12 paper simulations and 12 constrained, {rounds} alternating round(s), load average "
+          f"{min(loads):.1f}–{max(loads):.1f} on {os.cpu_count()} cores")
+    print(f"  {'formulation':<13}{rev:>16}{'this checkout':>16}   new/old   (median over runs and rounds)")
+    for form in ("paper", "constrained"):
+        med = {n: statistics.median(w for r in runs[n] for w in r[form]["walls"]) for n in runs}
+        dx = max(float(np.abs(np.subtract(a, b)).max()) for a, b in
+                 zip(runs[rev][0][form]["x"], runs["this checkout"][0][form]["x"]))
+        print(f"  {form:<13}{med[rev]:14.4f} s{med['this checkout']:14.4f} s   {med['this checkout'] / med[rev]:6.2f}×"
+              f"   parameters differ by ≤ {dx:.1e}")
+
+
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip the 1e-2 constrained spread")
+    ap.add_argument("--against", metavar="REV", help="time points 1-2 side by side with git revision REV")
+    ap.add_argument("--rounds", type=int, default=3)
+    a = ap.parse_args()
+    if a.against:
+        against(a.against, a.rounds)
+        return
     body = rl.build_body(rl.Subject(68.59, 1.6912, "mixed"))
     simulate(body, "high", "power")  # warm-up (imports, caches)
     paper = load_paper_simulations().set_index(["target", "cost", "metric"])["value"]
@@ -111,7 +188,7 @@ def main():
     constrained(body)
     st = starts_run(SimulationSettings(starts=8, start_noise_rad=1e-4), "--starts 8, paper formulation, 1e-4 rad")
     spreads(st, "paper formulation, 8 starts, 1e-4 rad")
-    if "--quick" not in sys.argv:
+    if not a.quick:
         cs = starts_run(SimulationSettings(formulation="constrained", starts=8, start_noise_rad=1e-2),
                         "--starts 8, constrained, 1e-2 rad")
         w = weighted_cost_spread(cs[cs["cost"] != "error"])
