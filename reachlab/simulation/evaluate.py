@@ -96,9 +96,8 @@ class Evaluation:
         b = self.body
         if self.with_jacobian:
             rigid = self._rnea[0]
-        else:  # plain RNEA: no derivatives needed (finite-difference mode, reporting)
-            rigid = b.from_tree(backend.rnea(b.model, self.problem.data, b.to_tree(self.q),
-                                             b.to_tree(self.qd), b.to_tree(self.qdd)))
+        else:  # plain RNEA, the loop over nodes in C++ (the same numbers): value-only and reporting evaluations
+            rigid = b.from_tree(backend.rnea_batch(b.model, b.to_tree(self.q), b.to_tree(self.qd), b.to_tree(self.qdd)))
         return rigid + self.q * b.stiffness + self.qd * b.damping
 
     @cached_property
