@@ -3,13 +3,13 @@
 Runs the simulation ``--runs`` times under cProfile and splits its wall time into: Pinocchio's
 ``computeRNEADerivatives`` itself (timed separately, alone, on the very states the simulation
 evaluated — cProfile cannot see inside the C++ call), the Python around it in
-``backend.rnea_derivatives`` (per-node copies, symmetrising M), the chain rule of those derivatives
-to the polynomial parameters (``Evaluation.d_tau``, ``_to_anatomical``), the COM and hand
+``backend.rnea_derivatives_stacked`` (per-node copies, symmetrising M), the chain rule of those derivatives
+to the polynomial parameters (``Evaluation.d_tau``: the gather to anatomical order and the basis products), the COM and hand
 Jacobians, the normal equations, the final 1 ms trajectory and metrics, ``threadpoolctl``'s
 set-up, and the rest.  Prints seconds per simulation and fractions, and the machine load.
 
 ``--against REV`` (default ``cd678fd``; ``''`` to skip) then times the simulation alternately with
-this checkout's kernels and with revision ``REV``'s ``rnea_derivatives``, forward kinematics and
+this checkout's kernels and with revision ``REV``'s RNEA derivatives, forward kinematics and
 ``inverse_dynamics`` swapped in (the simulation code itself is this checkout's in both), so the
 effect of the kernels on the paper simulation is measured side by side.
 
@@ -38,9 +38,8 @@ from reachlab.body import pinocchio_backend as backend
 #: category → functions (file suffix, name, "cum" or "own" time); categories do not overlap (the
 #: derivative chain rule's callers are counted by their own time only)
 CATEGORIES = (
-    ("RNEA derivatives: Python around the C++ call", (("pinocchio_backend.py", "rnea_derivatives", "cum"),)),
-    ("chain rule of ∂τ to the parameters (d_tau, Pᵀ M P)", (("evaluate.py", "d_tau", "own"),
-                                                          ("evaluate.py", "_to_anatomical", "own"))),
+    ("RNEA derivatives: Python around the C++ call", (("pinocchio_backend.py", "rnea_derivatives_stacked", "cum"),)),
+    ("chain rule of ∂τ to the parameters (d_tau: Pᵀ M P and the basis)", (("evaluate.py", "d_tau", "own"),)),
     ("COM and hand Jacobians (per-node Pinocchio)", (("pinocchio_backend.py", "com_and_jacobian", "cum"),
                                                    ("pinocchio_backend.py", "frame_position_and_jacobian", "cum"))),
     ("normal equations, term rows and Jacobians (problem.py, own)", (("problem.py", "normal_equations", "own"),
@@ -50,7 +49,7 @@ CATEGORIES = (
     ("final 1 ms trajectory: inverse_dynamics", (("inverse.py", "inverse_dynamics", "cum"),)),
     ("final 1 ms trajectory: per-sample RNEA for the metrics", (("pinocchio_backend.py", "rnea", "cum"),)),
     ("final 1 ms trajectory: the pandas table", (("schema.py", "trajectory_table", "cum"),)),
-    ("threadpoolctl set-up", (("threadpoolctl.py", "__init__", "cum"),)),
+    ("threadpoolctl set-up", (("threadpoolctl.py", "__init__", "cum"), ("threads.py", "one_blas_thread", "cum"))),
 )
 
 
@@ -60,10 +59,10 @@ def _time(stats, file_suffix, name, kind):
 
 
 class Recorder:
-    """Wraps ``backend.rnea_derivatives`` to keep the states it is called on."""
+    """Wraps ``backend.rnea_derivatives_stacked`` to keep the states it is called on."""
 
     def __init__(self):
-        self.calls, self._orig = [], backend.rnea_derivatives
+        self.calls, self._orig = [], backend.rnea_derivatives_stacked
 
     def __call__(self, model, data, q, v, a):
         self.calls.append((q.copy(), v.copy(), a.copy()))
@@ -84,13 +83,24 @@ def bare_derivatives_s(model, calls, repeats: int = 5) -> float:
 
 def _kernels(backend_mod, forward_mod, inverse_mod) -> dict:
     """(module, attribute) → function: the kernels the simulation reaches, taken from the given modules."""
-    return {(backend, "rnea_derivatives"): backend_mod.rnea_derivatives,
+    return {(backend, "rnea_derivatives_stacked"): _stacked(backend_mod),
             (forward, "landmarks_and_coms"): forward_mod.landmarks_and_coms,
             (forward, "whole_body_com"): forward_mod.whole_body_com,
             (problem, "landmarks_and_coms"): forward_mod.landmarks_and_coms,
             (problem, "whole_body_com"): forward_mod.whole_body_com,
             (outcome, "landmark_positions"): forward_mod.landmark_positions,
             (outcome, "inverse_dynamics"): inverse_mod.inverse_dynamics}
+
+
+def _stacked(backend_mod):
+    """``rnea_derivatives_stacked`` of a backend module, or one made from an older revision's ``rnea_derivatives``."""
+    if hasattr(backend_mod, "rnea_derivatives_stacked"):
+        return backend_mod.rnea_derivatives_stacked
+
+    def stacked(model, data, q, v, a):
+        tau, dq, dv, da = backend_mod.rnea_derivatives(model, data, q, v, a)
+        return tau, np.stack([dq, dv, da], axis=1)
+    return stacked
 
 
 def _install(kernels: dict) -> None:
@@ -133,7 +143,7 @@ def main() -> None:
         rl.simulate(body, "high", "power+com")
         walls.append(time.perf_counter() - t0)
     rec = Recorder()
-    backend.rnea_derivatives = rec
+    backend.rnea_derivatives_stacked = rec
     try:
         prof = cProfile.Profile()
         prof.enable()
@@ -141,7 +151,7 @@ def main() -> None:
             rl.simulate(body, "high", "power+com")
         prof.disable()
     finally:
-        backend.rnea_derivatives = rec._orig
+        backend.rnea_derivatives_stacked = rec._orig
     stats = pstats.Stats(prof)
     total = _time(stats, "simulate.py", "simulate", "cum") / a.runs
     nodes = sum(c[0].shape[0] for c in rec.calls) / a.runs

@@ -34,16 +34,17 @@ KNOWN = frozenset({"q", "qd", "qdd", "tau", "com", "hand"})
 _GATHERS: dict = {}
 
 
-def _gather(body):
-    """Indices and signs taking a node's stacked tree-coordinate matrices ``(3, 36, 36)`` (flattened)
-    to anatomical ``(36, 3, 36)``: ``out[I, k, J] = s_a s_c D[k, a, c]`` with ``perm[a] = I``, ``perm[c] = J``."""
-    key = (body.pin_perm.tobytes(), body.pin_sign.tobytes())
+def _gather(body, nb: int):
+    """Indices taking a node's tree-coordinate products ``(nb, 36, 36)`` (flattened) to anatomical
+    ``(36, nb, 36)`` — ``out[I, b, J] = s_a s_c prod[b, a, c]`` with ``perm[a] = I``, ``perm[c] = J`` —,
+    those signs ``(36, 1, 36)`` and ``arange(36)`` (the diagonal); memoised per body layout and nb."""
+    key = (body.pin_perm.tobytes(), body.pin_sign.tobytes(), nb)
     if key not in _GATHERS:
         nd = body.pin_perm.size
         inv = np.argsort(body.pin_perm)
         s = body.pin_sign[inv]
-        idx = np.arange(3)[None, :, None] * nd * nd + inv[:, None, None] * nd + inv[None, None, :]
-        _GATHERS[key] = (idx, (s[:, None] * s[None, :])[:, None, :])
+        idx = np.arange(nb)[None, :, None] * nd * nd + inv[:, None, None] * nd + inv[None, None, :]
+        _GATHERS[key] = (idx, (s[:, None] * s[None, :])[:, None, :], np.arange(nd))
     return _GATHERS[key]
 
 
@@ -104,25 +105,29 @@ class Evaluation:
     def d_tau(self):
         """∂τ/∂x ``(N, 36, n)``: Σₖ Pᵀ Dₖ P φₖ (k = q, q̇, q̈; P the signed tree permutation) plus K, B.
 
-        One gather maps the three tree-coordinate matrices to anatomical order as ``(N, 36, 3, 36)``;
-        the three products with the basis are summed in a fixed order, k = q, q̇, then q̈ (the same
-        numbers, bit for bit, as chaining each matrix separately).
+        The basis products run in tree coordinates on whole (36 × 36) planes, summed in a fixed order
+        (k = q, q̇, then q̈); one gather then takes them to anatomical order and the parameters' layout,
+        and the signs (±1, exact) follow — the same numbers, bit for bit, as permuting each matrix first.
         """
         b = self.body
         D = self._rnea[1]
         n, nd = D.shape[0], D.shape[-1]
-        idx, sign = _gather(b)
-        M = D.reshape(n, -1)[:, idx]           # (N, 36, 3, 36) anatomical
-        M *= sign
-        diag = np.arange(nd)
-        M[:, diag, 0, diag] += b.stiffness
-        M[:, diag, 1, diag] += b.damping
         phi = self._phi
-        out = np.multiply(M[:, :, 0, None, :], phi[0][:, None, :, None])   # (N, 36, nb, 36)
-        term = np.empty_like(out)
-        for k in (1, 2):
-            out += np.multiply(M[:, :, k, None, :], phi[k][:, None, :, None], out=term)
-        return out.reshape(n, nd, -1)
+        idx, sign, tree_diag = _gather(b, phi[0].shape[1])
+        out = term = None
+        for k, passive in ((0, b.stiffness), (1, b.damping), (2, None)):
+            m = D[:, k]
+            if passive is not None:  # + K (or B) on the diagonal: anatomical J is tree a = inv[J]
+                m = m.copy()
+                m[:, tree_diag, tree_diag] += passive[b.pin_perm]
+            prod = np.multiply(m[:, None], phi[k][:, :, None, None], out=term)   # (N, nb, 36, 36)
+            if out is None:
+                out, term = prod, np.empty_like(prod)
+            else:
+                out += prod
+        res = np.take(out.reshape(n, -1), idx, axis=1)   # (N, 36, nb, 36) anatomical
+        res *= sign
+        return res.reshape(n, nd, -1)
 
     tau_dot = cached_property(lambda self: self.grid.D @ self.tau)
     d_tau_dot = cached_property(lambda self: np.tensordot(self.grid.D, self.d_tau, axes=(1, 0)))
