@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import inspect
+import threading
 import warnings
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -250,6 +251,7 @@ def analytic_model(problem):
 
 # --- the constrained formulation as callables for solve_constrained --------------------------
 _ROWS: OrderedDict = OrderedDict()   # content key → LinearRows, a small LRU (per process)
+_ROWS_LOCK = threading.Lock()
 _ROWS_CACHE_SIZE = 4
 
 
@@ -279,12 +281,16 @@ def range_rows(projector):
     key = hashlib.sha256(b"".join(np.ascontiguousarray(a, dtype=float).tobytes() for a in
                                   (basis, projector.lower, projector.upper, ctrl.q0))).hexdigest()
     key = (key, basis.shape, ctrl.n_dof)
-    rows = _ROWS.get(key)
-    if rows is None:
-        rows = _ROWS[key] = _build_range_rows(ctrl, basis, projector.lower, projector.upper)
+    with _ROWS_LOCK:
+        rows = _ROWS.get(key)
+        if rows is not None:
+            _ROWS.move_to_end(key)
+            return rows
+    rows = _build_range_rows(ctrl, basis, projector.lower, projector.upper)
+    with _ROWS_LOCK:
+        _ROWS[key] = rows
         if len(_ROWS) > _ROWS_CACHE_SIZE:
             _ROWS.popitem(last=False)
-    _ROWS.move_to_end(key)
     return rows
 
 
