@@ -23,19 +23,43 @@ import numpy as np
 
 from reachlab.body import forward_kinematics as forward
 from reachlab.body import pinocchio_backend as backend
+from reachlab.errors import ParameterError
 
 Q_VARS = {"q": 0, "qd": 1, "qdd": 2, "qddd": 3}
 VARIABLES = (*Q_VARS, "tau", "tau_dot", "com", "hand", "hand_jerk")
+#: values an evaluation without Jacobians may be given instead of computing them
+KNOWN = frozenset({"q", "qd", "qdd", "tau", "com", "hand"})
+
+
+_GATHERS: dict = {}
+
+
+def _gather(body, nb: int):
+    """Indices taking a node's tree-coordinate products ``(nb, 36, 36)`` (flattened) to anatomical
+    ``(36, nb, 36)`` — ``out[I, b, J] = s_a s_c prod[b, a, c]`` with ``perm[a] = I``, ``perm[c] = J`` —,
+    those signs ``(36, 1, 36)`` and ``arange(36)`` (the diagonal); memoised per body layout and nb."""
+    key = (body.pin_perm.tobytes(), body.pin_sign.tobytes(), nb)
+    if key not in _GATHERS:
+        nd = body.pin_perm.size
+        inv = np.argsort(body.pin_perm)
+        s = body.pin_sign[inv]
+        idx = np.arange(nb)[None, :, None] * nd * nd + inv[:, None, None] * nd + inv[None, None, :]
+        _GATHERS[key] = (idx, (s[:, None] * s[None, :])[:, None, :], np.arange(nd))
+    return _GATHERS[key]
 
 
 class Evaluation:
     """Quantities at the grid times for parameters ``x`` (see module docstring)."""
 
-    def __init__(self, problem, x, grid, *, jacobian: bool = True):
+    def __init__(self, problem, x, grid, *, jacobian: bool = True, known=None):
         self.problem, self.x, self.grid = problem, np.asarray(x, dtype=float), grid
         self.body, self.ctrl = problem.body, problem.controller
         self.t = grid.t
         self.with_jacobian = jacobian
+        if known:  # values already computed at x on this grid (e.g. by inverse_dynamics): not recomputed
+            if jacobian or not set(known) <= KNOWN:
+                raise ParameterError(f"known: only {sorted(KNOWN)} and only without Jacobians, got {sorted(known)}")
+            self.__dict__.update(known)
 
     # --- joint kinematics (linear in x) -------------------------------------------------
     @cached_property
@@ -62,39 +86,48 @@ class Evaluation:
     # --- dynamics -----------------------------------------------------------------------
     @cached_property
     def _rnea(self):
+        """Rigid-body τ (anatomical) and the tree-coordinate derivatives ``(N, 3, 36, 36)``."""
         b = self.body
-        tau_t, dq, dv, da = backend.rnea_derivatives(
+        tau_t, D = backend.rnea_derivatives_stacked(
             b.model, self.problem.data, b.to_tree(self.q), b.to_tree(self.qd), b.to_tree(self.qdd))
-        return b.from_tree(tau_t), [self._to_anatomical(m) for m in (dq, dv, da)]
-
-    def _to_anatomical(self, m):
-        """Pᵀ M P for a stack of (36×36) tree-coordinate matrices."""
-        b = self.body
-        out = np.empty_like(m)
-        out[:, b.pin_perm[:, None], b.pin_perm[None, :]] = m * np.outer(b.pin_sign, b.pin_sign)
-        return out
+        return b.from_tree(tau_t), D
 
     @cached_property
     def tau(self):
         b = self.body
         if self.with_jacobian:
             rigid = self._rnea[0]
-        else:  # plain RNEA: no derivatives needed (finite-difference mode, reporting)
-            rigid = b.from_tree(backend.rnea(b.model, self.problem.data, b.to_tree(self.q),
-                                             b.to_tree(self.qd), b.to_tree(self.qdd)))
+        else:  # plain RNEA, the loop over nodes in C++ (the same numbers): value-only and reporting evaluations
+            rigid = b.from_tree(backend.rnea_batch(b.model, b.to_tree(self.q), b.to_tree(self.qd), b.to_tree(self.qdd)))
         return rigid + self.q * b.stiffness + self.qd * b.damping
 
     @cached_property
     def d_tau(self):
+        """∂τ/∂x ``(N, 36, n)``: Σₖ Pᵀ Dₖ P φₖ (k = q, q̇, q̈; P the signed tree permutation) plus K, B.
+
+        The basis products run in tree coordinates on whole (36 × 36) planes, summed in a fixed order
+        (k = q, q̇, then q̈); one gather then takes them to anatomical order and the parameters' layout,
+        and the signs (±1, exact) follow — the same numbers, bit for bit, as permuting each matrix first.
+        """
         b = self.body
-        dq, dv, da = self._rnea[1]
-        dq = dq + np.diag(b.stiffness)
-        dv = dv + np.diag(b.damping)
-        out = 0.0
-        for m, phi in zip((dq, dv, da), self._phi[:3]):
-            # (N, 36, 36_j) × (N, nb) → (N, 36, nb, 36_j)
-            out = out + m[:, :, None, :] * phi[:, None, :, None]
-        return out.reshape(m.shape[0], m.shape[1], -1)
+        D = self._rnea[1]
+        n, nd = D.shape[0], D.shape[-1]
+        phi = self._phi
+        idx, sign, tree_diag = _gather(b, phi[0].shape[1])
+        out = term = None
+        for k, passive in ((0, b.stiffness), (1, b.damping), (2, None)):
+            m = D[:, k]
+            if passive is not None:  # + K (or B) on the diagonal: anatomical J is tree a = inv[J]
+                m = m.copy()
+                m[:, tree_diag, tree_diag] += passive[b.pin_perm]
+            prod = np.multiply(m[:, None], phi[k][:, :, None, None], out=term)   # (N, nb, 36, 36)
+            if out is None:
+                out, term = prod, np.empty_like(prod)
+            else:
+                out += prod
+        res = np.take(out.reshape(n, -1), idx, axis=1)   # (N, 36, nb, 36) anatomical
+        res *= sign
+        return res.reshape(n, nd, -1)
 
     tau_dot = cached_property(lambda self: self.grid.D @ self.tau)
     d_tau_dot = cached_property(lambda self: np.tensordot(self.grid.D, self.d_tau, axes=(1, 0)))

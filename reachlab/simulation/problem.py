@@ -19,11 +19,15 @@ SI; residuals in m·(1 or √(λJ)).
 """
 from __future__ import annotations
 
+import hashlib
 import inspect
+import threading
 import warnings
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.sparse as sp
 
 from reachlab.body import pinocchio_backend as backend
 from reachlab.body.forward_kinematics import landmarks_and_coms, whole_body_com
@@ -47,6 +51,7 @@ class Problem:
     data: object = field(repr=False)
     com0: np.ndarray = field(repr=False)
     _basis: dict = field(default_factory=dict, repr=False)
+    _recent: OrderedDict = field(default_factory=OrderedDict, repr=False)   # x bytes → _pieces (with Jacobians)
 
     def basis(self, grid, deriv: int) -> np.ndarray:
         """Controller basis on ``grid`` (memoised per grid and derivative order)."""
@@ -148,9 +153,10 @@ def term_rows(problem, ev_int, ev_fin, *, jacobian: bool):
     return rows, jacs, values
 
 
-def evaluate_terms(problem, x, grid=None) -> dict[str, float]:
-    """J_k of every term at ``x`` (on ``grid``, default the problem's)."""
-    ev = Evaluation(problem, x, grid or problem.grid, jacobian=False)
+def evaluate_terms(problem, x, grid=None, *, known=None) -> dict[str, float]:
+    """J_k of every term at ``x`` (on ``grid``, default the problem's); ``known``: values at ``x`` on
+    ``grid`` already computed (:data:`~reachlab.simulation.evaluate.KNOWN`, e.g. from inverse dynamics)."""
+    ev = Evaluation(problem, x, grid or problem.grid, jacobian=False, known=known)
     ev_f = Evaluation(problem, x, problem.final_grid, jacobian=False)
     return dict(zip((t.name for t in problem.terms), term_rows(problem, ev, ev_f, jacobian=False)[2]))
 
@@ -168,19 +174,37 @@ def hand_error(problem, x, *, jacobian: bool = False):
     return (e, ev.d_hand[0]) if jacobian else (e, None)
 
 
-def _pieces(problem, x, grid, jacobian: bool):
-    """Hand error e (and E = ∂e/∂x), and the weighted term rows (and their Jacobians)."""
+_RECENT = 2
+"""Evaluations with Jacobians on the problem's grid kept per problem: the last accepted iterate is
+evaluated again by the stop test's neighbours (the uniqueness test at the reported x, the
+constrained objective's gradient after its value) — the same numbers, so not recomputed."""
+
+
+def pieces(problem, x, grid, jacobian: bool):
+    """Hand error e (and E = ∂e/∂x), and the weighted term rows (and their Jacobians).
+
+    With Jacobians on the problem's own grid the result is shared with later calls at the same x
+    (:data:`_RECENT`); callers must not modify it.
+    """
+    x = np.asarray(x, dtype=float)
+    key = x.tobytes() if grid is None and jacobian else None
+    if key is not None and key in problem._recent:
+        return problem._recent[key]
     ev_int = Evaluation(problem, x, grid or problem.grid, jacobian=jacobian)
     ev_fin = Evaluation(problem, x, problem.final_grid, jacobian=jacobian)
     e = ev_fin.hand[0] - problem.target
     E = ev_fin.d_hand[0] if jacobian else None
     rows, jacs, _ = term_rows(problem, ev_int, ev_fin, jacobian=jacobian)
+    if key is not None:
+        problem._recent[key] = (e, E, rows, jacs)
+        if len(problem._recent) > _RECENT:
+            problem._recent.popitem(last=False)
     return e, E, rows, jacs
 
 
 def residual(problem, x, *, jacobian: bool = True, grid=None):
     """Residual vector r = e ⊗ s (and Jacobian J, or None) with ‖r‖² the paper's objective (Eq. 2)."""
-    e, E, rows, jacs = _pieces(problem, x, grid, jacobian)
+    e, E, rows, jacs = pieces(problem, x, grid, jacobian)
     s = np.concatenate([[1.0], *rows])
     r = np.outer(e, s).ravel()
     if not jacobian:
@@ -196,7 +220,7 @@ def normal_equations(problem, x):
     For the paper's form JᵀJ = (EᵀE)(sᵀs) + (eᵀe)(SᵀS) + (Eᵀe)(Sᵀs)ᵀ + (Sᵀs)(Eᵀe)ᵀ and
     Jᵀr = (Eᵀe)(sᵀs) + (eᵀe)(Sᵀs), with E = ∂e/∂x and S = ∂s/∂x.
     """
-    e, E, rows, jacs = _pieces(problem, x, None, True)
+    e, E, rows, jacs = pieces(problem, x, None, True)
     s = np.concatenate(rows) if rows else np.zeros(0)
     S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
     ee, ss = float(e @ e), float(s @ s)
@@ -226,6 +250,11 @@ def analytic_model(problem):
 
 
 # --- the constrained formulation as callables for solve_constrained --------------------------
+_ROWS: OrderedDict = OrderedDict()   # content key → LinearRows, a small LRU (per process)
+_ROWS_LOCK = threading.Lock()
+_ROWS_CACHE_SIZE = 4
+
+
 def range_rows(projector):
     """The joint ranges at every sample as linear rows ``lower ≤ G x ≤ upper``.
 
@@ -234,21 +263,49 @@ def range_rows(projector):
     basis spread over the DoFs, kron(basis, I), exactly.  Rows at t = 0 are zero; rows at t_f
     hold θ_f alone (the solver turns those into bounds).
 
+    The rows (~25 000 × 72, and their CSR form) depend only on the basis, the ranges and θ₀, and
+    building them costs more than a paper simulation's solve: the last few are kept (read-only)
+    and shared by every simulation, uniqueness test and tie-break with the same ones.
+
     Returns
     -------
     :class:`~reachlab.simulation.kkt.LinearRows` (G (K·n_dof, n), lower, upper,
-    ``n_series = n_dof``); it unpacks as ``G, lower, upper = rows.G, rows.lower, rows.upper``.
+    ``n_series = n_dof``; read-only arrays); it unpacks as ``G, lower, upper = rows.G, rows.lower,
+    rows.upper``.
 
     Units
     -----
     rad.
     """
-    ctrl, basis = projector.ctrl, projector.basis
+    ctrl, basis = projector.ctrl, np.ascontiguousarray(projector.basis, dtype=float)
+    key = hashlib.sha256(b"".join(np.ascontiguousarray(a, dtype=float).tobytes() for a in
+                                  (basis, projector.lower, projector.upper, ctrl.q0))).hexdigest()
+    key = (key, basis.shape, ctrl.n_dof)
+    with _ROWS_LOCK:
+        rows = _ROWS.get(key)
+        if rows is not None:
+            _ROWS.move_to_end(key)
+            return rows
+    rows = _build_range_rows(ctrl, basis, projector.lower, projector.upper)
+    with _ROWS_LOCK:
+        _ROWS[key] = rows
+        if len(_ROWS) > _ROWS_CACHE_SIZE:
+            _ROWS.popitem(last=False)
+    return rows
+
+
+def _build_range_rows(ctrl, basis, lower, upper):
+    """:func:`range_rows` computed: G = kron(basis, I) built sparse, then densified once."""
     offset = ctrl.from_basis(np.zeros(ctrl.n_params), basis).ravel()   # (1 − s)θ₀ per row
-    G = np.kron(basis, np.eye(ctrl.n_dof))
+    S = sp.kron(sp.csr_matrix(basis), sp.identity(ctrl.n_dof, format="csr"), format="csr")
+    S.eliminate_zeros()
+    S.sort_indices()
     k = basis.shape[0]
-    return LinearRows(G, np.tile(projector.lower, k) - offset, np.tile(projector.upper, k) - offset,
-                      n_series=ctrl.n_dof)
+    rows = LinearRows.create(LinearRows(S.toarray(), np.tile(lower, k) - offset, np.tile(upper, k) - offset,
+                                        n_series=ctrl.n_dof), ctrl.n_params)
+    for a in (rows.G, rows.lower, rows.upper, S.data, S.indices, S.indptr):
+        a.flags.writeable = False
+    return rows.with_sparse(S)
 
 
 class _ConstrainedObjective:
@@ -264,7 +321,7 @@ class _ConstrainedObjective:
         x = np.asarray(x, dtype=float)
         key = x.tobytes()
         if key != self._key:
-            e, E, rows, jacs = _pieces(self.problem, x, None, True)
+            e, E, rows, jacs = pieces(self.problem, x, None, True)
             s = np.concatenate(rows) if rows else np.zeros(0)
             S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
             self._key, self._last = key, (float(s @ s), 2.0 * (S.T @ s), e, E, S)
@@ -276,7 +333,7 @@ class _ConstrainedObjective:
     def value(self, x) -> float:
         if np.asarray(x, dtype=float).tobytes() == self._key:
             return self._last[0]
-        _, _, rows, _ = _pieces(self.problem, x, None, False)
+        _, _, rows, _ = pieces(self.problem, x, None, False)
         return float(sum(r @ r for r in rows))
 
     def gauss_newton(self, x) -> np.ndarray:
