@@ -73,6 +73,7 @@ from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
+from reachlab.inverse.newton_kkt import INNER_SOLVERS, newton_solve
 from reachlab.inverse.polish import orthonormal_rows, polish_solution
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
@@ -92,6 +93,8 @@ ACTIVE_TOL_RAD = 1e-7
 HESSIAN_STEP = 1e-6
 #: Hessians of the Lagrangian :meth:`InnerProblem.hessian` offers
 HESSIANS = ("exact", "gauss_newton")
+#: SLSQP iterations of a ``solver="newton"`` solve before the Newton-KKT steps take over
+NEWTON_AFTER = 60
 #: a reduced-Hessian eigenvalue below this × the largest is a flat direction (x*(w) not unique)
 FLAT_RTOL = 1e-10
 
@@ -247,27 +250,57 @@ class InnerProblem:
         return np.array([w.get(t, 0.0) for t in self.terms])
 
     def solve(self, weights, *, x0=None, polish: bool = True, max_iter: int | None = None,
-              fallback: bool = True) -> InnerSolution:
-        """x*(w) by SLSQP from ``x0`` (default the paper's start), then the KKT polish.
+              fallback: bool = True, solver: str = "slsqp") -> InnerSolution:
+        """x*(w) from ``x0`` (default the paper's start), then the KKT polish.
 
-        ``max_iter``: SLSQP's iteration limit for this solve (default the settings'); ``fallback``:
-        a warm start that does not converge is retried from the paper's start (the better kept).
+        ``solver``: ``"slsqp"`` (:func:`~reachlab.simulation.constrained.solve_constrained`) or
+        ``"newton"`` — from a warm start ``x0``, exact-Hessian SQP steps
+        (:mod:`reachlab.inverse.newton_kkt`), SLSQP from ``x0`` when they cannot finish (and
+        always from a cold start).  ``max_iter``: SLSQP's iteration limit for this solve
+        (default the settings'); ``fallback``: a warm start that does not converge is retried
+        from the paper's start (the better kept).
         """
+        if solver not in INNER_SOLVERS:
+            raise ParameterError(f"solver: expected one of {INNER_SOLVERS}, got {solver!r}")
         w = self.wvec(weights)
-        problem = self._problem(dict(zip(self.terms, w)))
-        objective, error, _ = constrained_callables(problem, self.projector)
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
-        options = self.options if max_iter is None else dataclasses.replace(self.options, max_iter=max_iter)
+        limit = self.options.max_iter if max_iter is None else max_iter
         with threadpool_limits(limits=1, user_api="blas"):
-            res = solve_constrained(objective, error, self.rows, start, options=options)
-            if fallback and not res.converged and x0 is not None:  # a warm start that went astray
-                cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(),
-                                         options=options)
-                res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
-            sol = self._kkt_point(w, res.x, res)
+            sol = self._newton_solve(w, start, limit, fallback) if solver == "newton" else None
+            if sol is None:
+                res = self._slsqp(w, start, max_iter=limit, fallback=fallback and x0 is not None)
+                sol = self._kkt_point(w, res.x, res)
             if polish:
                 sol = polish_solution(self, w, sol)
         return sol
+
+    def _newton_solve(self, w, start, limit: int, fallback: bool) -> InnerSolution:
+        """SLSQP for :data:`NEWTON_AFTER` iterations, then Newton-KKT from its point, then SLSQP again if that fails.
+
+        SLSQP finds the active set quickly and then converges linearly (60–500 iterations on the
+        fit's problems); the exact-Hessian SQP steps of :mod:`reachlab.inverse.newton_kkt` finish
+        that tail in a few iterations.  A Newton solve that cannot finish leaves SLSQP the rest of
+        the iteration budget from its own point (and the cold retry of ``fallback``).
+        """
+        first = min(NEWTON_AFTER, limit)
+        res = self._slsqp(w, start, max_iter=first, fallback=False)
+        if res.converged or first == limit:
+            return self._kkt_point(w, res.x, res)
+        newton = newton_solve(self, w, res.x)
+        if newton is not None:
+            return self._kkt_point(w, newton.x, _Combined(res, newton))
+        rest = self._slsqp(w, res.x, max_iter=limit - first, fallback=fallback)
+        return self._kkt_point(w, rest.x, _Combined(res, rest))
+
+    def _slsqp(self, w, start, *, max_iter: int, fallback: bool):
+        problem = self._problem(dict(zip(self.terms, w)))
+        objective, error, _ = constrained_callables(problem, self.projector)
+        options = dataclasses.replace(self.options, max_iter=max_iter)
+        res = solve_constrained(objective, error, self.rows, start, options=options)
+        if fallback and not res.converged:  # a warm start that went astray
+            cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(), options=options)
+            res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
+        return res
 
     def _active(self, w, x, grads):
         """Active constraints with a positive multiplier, independent.
@@ -382,6 +415,30 @@ class InnerProblem:
                                 kkt_residual=sol.kkt_residual, error_bound_active=sol.error_active)
         return final_trajectory(problem, self.projector, outcome, target=self.name, cost="+".join(weights),
                                 settings=settings, lambda0=lam, start=0, t_cpu=t_cpu)
+
+
+@dataclass(frozen=True)
+class _Combined:
+    """The solver summary of an SLSQP run followed by another solve (Newton-KKT or SLSQP)."""
+
+    first: object
+    then: object
+
+    @property
+    def converged(self):
+        return self.then.converged
+
+    @property
+    def iterations(self):
+        return self.first.iterations + self.then.iterations
+
+    @property
+    def n_evals(self):
+        return self.first.n_evals + self.then.n_evals
+
+    @property
+    def message(self):
+        return f"SLSQP {self.first.iterations} iterations, then {self.then.message}"
 
 
 def _kkt_solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:

@@ -42,7 +42,7 @@ from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights
 from reachlab.inverse.implicit import HESSIANS, InnerProblem
 from reachlab.inverse.reference import Reference
 from reachlab.settings import SimulationSettings
-from reachlab.settings.fit import METHODS
+from reachlab.settings.fit import INNER_SOLVERS, METHODS
 from reachlab.simulation.costspec import cost_of_terms
 
 #: smoothing of ‖r‖ in the Gauss-Newton model (rad or m): keeps it differentiable at an exact fit
@@ -162,7 +162,7 @@ class _Objective:
 
 
 def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: DiscrepancyWeights, step: float,
-               max_iter: int) -> tuple[np.ndarray | None, int]:
+               max_iter: int, inner_solver: str = "slsqp") -> tuple[np.ndarray | None, int]:
     """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
 
     A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
@@ -175,7 +175,8 @@ def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: D
     unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
     if every point is such, ``w0`` is None (the search then starts from equal weights).
     """
-    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"max_iter": max_iter, "fallback": False})
+    obj = _Objective(body, refs, terms, settings, weights,
+                     solve_kw={"max_iter": max_iter, "fallback": False, "solver": inner_solver})
     for w in simplex_grid(len(terms), step):
         obj(w)
     return obj.best[1], obj.n_solves
@@ -260,7 +261,7 @@ def _flat_note(n_flat: int) -> str:
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
                 max_inner_solves: int = 60, grid_step: float = 0.25, w0=None,
-                hessian: str = "gauss_newton") -> WeightFit:
+                hessian: str = "gauss_newton", inner_solver: str = "newton") -> WeightFit:
     """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
 
     Parameters
@@ -278,6 +279,8 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     hessian : Hessian of the inner Lagrangian in dx*/dw for the ``"hypergradient"`` search:
         ``"gauss_newton"`` (default, one Jacobian evaluation) or ``"exact"`` (finite differences,
         ~1.7 s per step); see :meth:`InnerProblem.hessian`.
+    inner_solver : ``"newton"`` (default) or ``"slsqp"``: the warm-started inner solves'
+        (:meth:`InnerProblem.solve` ``solver``).
 
     Raises
     ------
@@ -294,12 +297,14 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         raise ParameterError(f"method: expected one of {METHODS}, got {method!r}")
     if hessian not in HESSIANS:
         raise ParameterError(f"hessian: expected one of {HESSIANS}, got {hessian!r}")
+    if inner_solver not in INNER_SOLVERS:
+        raise ParameterError(f"inner_solver: expected one of {INNER_SOLVERS}, got {inner_solver!r}")
     refs = (reference,) if isinstance(reference, Reference) else tuple(reference) if isinstance(
         reference, Sequence) else ()
     if not refs or not all(isinstance(r, Reference) for r in refs):
         raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
     settings = settings or SimulationSettings()
-    obj = _Objective(body, refs, terms, settings, weights)
+    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"solver": inner_solver})
     if method == "simplex":
         ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
     else:

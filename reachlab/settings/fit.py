@@ -15,6 +15,8 @@ from reachlab.settings.declare import Invalid, Settings, setting
 
 #: outer searches over the weight simplex
 METHODS = ("hypergradient", "simplex")
+#: inner solvers of a warm-started inner problem (:mod:`reachlab.inverse.newton_kkt`)
+INNER_SOLVERS = ("newton", "slsqp")
 
 
 def one_over_n(step: float) -> float:
@@ -34,6 +36,9 @@ class FitSettings(Settings, section="fit"):
     method: str = setting("hypergradient", "outer search over the weight simplex: 'hypergradient' (exact gradient "
                                            "through the inner KKT conditions) or 'simplex' (derivative-free)",
                           choices=METHODS, flag="--method")
+    inner_solver: str = setting("newton", "solver of the warm-started inner problems: 'newton' (exact-Hessian SQP "
+                                          "steps from the previous solution, SLSQP where they cannot finish) or "
+                                          "'slsqp'; both stop at the same KKT tolerance", choices=INNER_SOLVERS)
     max_inner_solves: int = setting(60, "bound on the inner (constrained) simulations of one fit, over all its "
                                         "references", ge=1)
     grid_step: float = setting(0.25, "step of the simplex grid the 'simplex' method starts from (1/n for an "

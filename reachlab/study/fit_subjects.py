@@ -173,7 +173,8 @@ def plan_fit(processed_dir, subjects: pd.DataFrame, /, *, terms, targets="all", 
             "search": (settings.max_inner_solves, settings.grid_step, settings.start_grid_step,
                        settings.start_max_iter),
             "weights": (settings.angles_per_rad, settings.hand_per_m, settings.com_per_m),
-            "simulation": simulation or SimulationSettings(), "processed_dir": str(processed_dir)}
+            "simulation": simulation or SimulationSettings(), "processed_dir": str(processed_dir),
+            "inner_solver": settings.inner_solver}
     units, cells = [], {}
     where = Path(processed_dir) / TRIALS_FILE
     for row in subjects.itertuples(index=False):

@@ -109,6 +109,7 @@ class FitUnit:
         ``(max_inner_solves, grid_step, start_grid_step, start_max_iter)`` (:class:`~reachlab.settings.FitSettings`).
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
+    inner_solver : the warm-started inner solves' solver (:class:`~reachlab.settings.FitSettings`).
     processed_dir : where the trials are read (not part of the key: moving the folder keeps the cache).
     """
 
@@ -125,6 +126,7 @@ class FitUnit:
     search: tuple = (60, 0.25, 0.5)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     digests: tuple = ()
+    inner_solver: str = "newton"
     processed_dir: str = field(default="", compare=False)
 
     def key(self) -> str:
@@ -133,7 +135,8 @@ class FitUnit:
              "train": self.train, "heldout": self.heldout, "body": self.body, "terms": self.terms,
              "method": self.method if self.kind != "comparators" else "", "weights": self.weights,
              "search": self.search if self.kind != "comparators" else (),
-             "simulation": self.simulation.run_fields(0), "digests": self.digests, "version": __version__}
+             "simulation": self.simulation.run_fields(0), "digests": self.digests, "inner_solver": self.inner_solver,
+             "version": __version__}
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
 
     def stem(self) -> str:
@@ -167,13 +170,15 @@ def _reference(unit: FitUnit, target: str, ids):
 def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
     """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
     return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
-                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
+                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter,
+                      inner_solver=unit.inner_solver)
 
 
 def _fit(unit: FitUnit, refs):
     """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point."""
     max_solves, grid_step, start_step, start_iter = unit.search
-    kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method)
+    kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method,
+              inner_solver=unit.inner_solver)
     ref = refs if len(refs) > 1 else refs[0]
     if unit.method != "hypergradient" or not start_step:
         return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
