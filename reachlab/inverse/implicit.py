@@ -93,8 +93,12 @@ ACTIVE_TOL_RAD = 1e-7
 HESSIAN_STEP = 1e-6
 #: Hessians of the Lagrangian :meth:`InnerProblem.hessian` offers
 HESSIANS = ("exact", "gauss_newton")
-#: SLSQP iterations of a ``solver="newton"`` solve before the Newton-KKT steps take over
+#: SLSQP iterations of a ``solver="newton"`` solve before the Newton-KKT steps may take over
 NEWTON_AFTER = 60
+#: ... then SLSQP runs of this many iterations until the KKT residual is ≤ NEWTON_KKT
+NEWTON_CHUNK = 30
+#: the KKT residual of SLSQP's point from which a Newton-KKT finish is tried
+NEWTON_KKT = 3e-4
 #: a reduced-Hessian eigenvalue below this × the largest is a flat direction (x*(w) not unique)
 FLAT_RTOL = 1e-10
 
@@ -275,22 +279,33 @@ class InnerProblem:
         return sol
 
     def _newton_solve(self, w, start, limit: int, fallback: bool) -> InnerSolution:
-        """SLSQP for :data:`NEWTON_AFTER` iterations, then Newton-KKT from its point, then SLSQP again if that fails.
+        """SLSQP until its KKT residual is ≤ :data:`NEWTON_KKT` (checked after :data:`NEWTON_AFTER` iterations, then
+        every :data:`NEWTON_CHUNK`), then Newton-KKT from its point; SLSQP goes on where that fails.
 
         SLSQP finds the active set quickly and then converges linearly (60–500 iterations on the
         fit's problems); the exact-Hessian SQP steps of :mod:`reachlab.inverse.newton_kkt` finish
-        that tail in a few iterations.  A Newton solve that cannot finish leaves SLSQP the rest of
-        the iteration budget from its own point (and the cold retry of ``fallback``).
+        that tail in one or two iterations once the residual is ~1e-4 (from ~1e-3 and above they
+        seldom do: measured on benchmarks/bench_inner_solve.py's problems).  ``fallback``: the
+        cold retry of :meth:`solve` when the budget ends unconverged.
         """
-        first = min(NEWTON_AFTER, limit)
-        res = self._slsqp(w, start, max_iter=first, fallback=False)
-        if res.converged or first == limit:
-            return self._kkt_point(w, res.x, res)
-        newton = newton_solve(self, w, res.x)
-        if newton is not None:
-            return self._kkt_point(w, newton.x, _Combined(res, newton))
-        rest = self._slsqp(w, res.x, max_iter=limit - first, fallback=fallback)
-        return self._kkt_point(w, rest.x, _Combined(res, rest))
+        runs, x, done = [], start, 0
+        while done < limit:
+            chunk = min(NEWTON_AFTER if not runs else NEWTON_CHUNK, limit - done)
+            res = self._slsqp(w, x, max_iter=chunk, fallback=False)
+            runs.append(res)
+            done, x = done + chunk, res.x
+            if res.converged:
+                break
+            if res.kkt_residual <= NEWTON_KKT:
+                newton = newton_solve(self, w, res.x)
+                if newton is not None:
+                    return self._kkt_point(w, newton.x, _Combined(tuple(runs), newton))
+        res = runs[-1]
+        if fallback and not res.converged:
+            cold = self._slsqp(w, self.ctrl.initial_params(), max_iter=limit, fallback=False)
+            if cold.converged or cold.kkt_residual < res.kkt_residual:
+                runs, res = [*runs, cold], cold
+        return self._kkt_point(w, res.x, _Combined(tuple(runs[:-1]), res))
 
     def _slsqp(self, w, start, *, max_iter: int, fallback: bool):
         problem = self._problem(dict(zip(self.terms, w)))
@@ -419,9 +434,9 @@ class InnerProblem:
 
 @dataclass(frozen=True)
 class _Combined:
-    """The solver summary of an SLSQP run followed by another solve (Newton-KKT or SLSQP)."""
+    """The solver summary of SLSQP runs followed by a last solve (Newton-KKT or SLSQP)."""
 
-    first: object
+    runs: tuple
     then: object
 
     @property
@@ -430,15 +445,17 @@ class _Combined:
 
     @property
     def iterations(self):
-        return self.first.iterations + self.then.iterations
+        return sum(r.iterations for r in self.runs) + self.then.iterations
 
     @property
     def n_evals(self):
-        return self.first.n_evals + self.then.n_evals
+        return sum(r.n_evals for r in self.runs) + self.then.n_evals
 
     @property
     def message(self):
-        return f"SLSQP {self.first.iterations} iterations, then {self.then.message}"
+        head = f"SLSQP {sum(r.iterations for r in self.runs)} iterations in {len(self.runs)} runs, then " if self.runs \
+            else ""
+        return head + self.then.message
 
 
 def _kkt_solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:

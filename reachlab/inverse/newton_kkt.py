@@ -175,7 +175,7 @@ def _onto_bounds(ip, x, *, rounds: int = 4):
     return x
 
 
-def _qp_step(ip, st: _State, T, radius: float, *, rounds: int = 8):
+def _qp_step(ip, st: _State, T, radius: float, *, rounds: int = 5):
     """(the SQP step d within |dᵢ| ≤ ``radius``, the QP's multiplier ν of h), or None when the QP solve fails.
 
     The QP has the candidate rows only; rows the step violates enter (with their neighbours) and
@@ -203,7 +203,7 @@ def _qp_step(ip, st: _State, T, radius: float, *, rounds: int = 8):
     return None
 
 
-def newton_solve(ip, w, x0, /, *, max_iter: int = 6, max_hessians: int = 2, radius_rad: float = TRUST_RAD) -> NewtonResult | None:
+def newton_solve(ip, w, x0, /, *, max_iter: int = 4, max_hessians: int = 2, radius_rad: float = TRUST_RAD) -> NewtonResult | None:
     """The inner solution for weights ``w`` (K,) from the warm start ``x0`` (module docstring); None: use SLSQP."""
     st = _State(ip, w, np.asarray(x0, dtype=float))
     T, n_hess, evals, prev, nu = None, 0, 1, np.inf, st.nu()
@@ -223,6 +223,8 @@ def newton_solve(ip, w, x0, /, *, max_iter: int = 6, max_hessians: int = 2, radi
         evals += 1
         rho = 2.0 * max(nu, nu_qp, 0.0)
         if trial.f + rho * max(trial.h, 0.0) < st.f + rho * max(st.h, 0.0) or trial.kkt < st.kkt:
+            if it and trial.kkt > 0.5 * st.kkt and not trial.feasible:
+                return None  # not converging (fail fast: SLSQP goes on)
             prev, st, nu = st.kkt, trial, nu_qp
         else:  # the model was wrong at this distance
             radius_rad = 0.25 * float(np.abs(d).max())

@@ -128,13 +128,13 @@ class _Objective:
     ``solve_kw``: further keywords of :meth:`InnerProblem.solve` (e.g. ``max_iter``, ``fallback``).
     """
 
-    def __init__(self, body, refs, terms, settings, weights, solve_kw=None):
+    def __init__(self, body, refs, terms, settings, weights, solve_kw=None, x0=None):
         self.terms, self.n_solves, self.n_flat, self.best = terms, 0, 0, (np.inf, None, None)
         self.solve_kw = dict(solve_kw or {})
         self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
                                    duration_s=r.duration_s) for r in refs]
         self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
-        self.warm = [None] * len(refs)
+        self.warm = list(x0) if x0 is not None else [None] * len(refs)
         self.cache: dict = {}
 
     def __call__(self, w, *, gradient: bool = False):
@@ -261,7 +261,7 @@ def _flat_note(n_flat: int) -> str:
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
                 max_inner_solves: int = 60, grid_step: float = 0.25, w0=None,
-                hessian: str = "gauss_newton", inner_solver: str = "newton") -> WeightFit:
+                hessian: str = "gauss_newton", inner_solver: str = "newton", x0=None) -> WeightFit:
     """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
 
     Parameters
@@ -281,6 +281,8 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         ~1.7 s per step); see :meth:`InnerProblem.hessian`.
     inner_solver : ``"newton"`` (default) or ``"slsqp"``: the warm-started inner solves'
         (:meth:`InnerProblem.solve` ``solver``).
+    x0 : warm starts of the inner solves, one (n,) parameter vector (or None) per reference
+        (default: the paper's start).
 
     Raises
     ------
@@ -304,7 +306,9 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     if not refs or not all(isinstance(r, Reference) for r in refs):
         raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
     settings = settings or SimulationSettings()
-    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"solver": inner_solver})
+    if x0 is not None and len(x0) != len(refs):
+        raise ParameterError(f"x0: expected one warm start per reference ({len(refs)}), got {len(x0)}")
+    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"solver": inner_solver}, x0=x0)
     if method == "simplex":
         ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
     else:

@@ -20,6 +20,15 @@ Kinds (:data:`KINDS`)
 Workers only compute (:func:`compute_unit` never raises for a bad unit: the record carries the
 one-line reason in ``error``); the caller stores each record as it arrives (:func:`run_units`).
 
+Shared work (:data:`DEPENDENT`): :func:`run_units` runs the ``fit`` units first; every other unit
+of that subject then starts from their solution (:attr:`FitUnit.start`) instead of from scratch —
+the folds' and resamples' searches from the fitted weights (no grid start), ``loto``'s from the
+mean of the other targets' fitted weights, and every inner solve warm-started from the fitted
+parameters x of its target (the comparators' too).  A unit whose fit failed fails with that
+reason (and is retried with it).  Within a worker, a simulation already run for the same body,
+target, start posture, duration, weights and warm start is reused (:func:`_simulated`; e.g. the
+``term_power`` and ``paper_power`` comparators are one simulation).
+
 Units
 -----
 Weights dimensionless; D as :mod:`reachlab.inverse.discrepancy`; seconds s.
@@ -34,6 +43,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 
 from reachlab._version import __version__
 from reachlab.body.anthropometry import Subject
@@ -53,6 +63,8 @@ from reachlab.vocabulary import DOF_NAMES
 
 UNITS_DIR = "units"
 KINDS = ("fit", "comparators", "trial", "bootstrap", "loto")
+#: kinds that start from the subject's ``fit`` units (module docstring)
+DEPENDENT = ("comparators", "trial", "bootstrap", "loto")
 #: comparator names: ``term_<slug>`` per fitted term, ``paper_<slug>`` per paper strategy
 TERM_PREFIX, PAPER_PREFIX = "term_", "paper_"
 #: a start posture is kept this far inside the joint ranges (rad): see :func:`_reference`
@@ -110,6 +122,10 @@ class FitUnit:
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
     inner_solver : the warm-started inner solves' solver (:class:`~reachlab.settings.FitSettings`).
+    start : for the :data:`DEPENDENT` kinds, set by :func:`run_units` from the subject's fit records:
+        ``(((term, w), …), ((target, (x…)), …))`` — the weights to start the search from and the
+        fitted parameters per target (not part of the key: they follow from the fit units' inputs,
+        which are the unit's own).
     processed_dir : where the trials are read (not part of the key: moving the folder keeps the cache).
     """
 
@@ -127,6 +143,7 @@ class FitUnit:
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     digests: tuple = ()
     inner_solver: str = "newton"
+    start: tuple = field(default=(), compare=False, repr=False)
     processed_dir: str = field(default="", compare=False)
 
     def key(self) -> str:
@@ -136,7 +153,7 @@ class FitUnit:
              "method": self.method if self.kind != "comparators" else "", "weights": self.weights,
              "search": self.search if self.kind != "comparators" else (),
              "simulation": self.simulation.run_fields(0), "digests": self.digests, "inner_solver": self.inner_solver,
-             "version": __version__}
+             "starts_from_fit": self.kind in DEPENDENT, "version": __version__}
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
 
     def stem(self) -> str:
@@ -168,50 +185,84 @@ def _reference(unit: FitUnit, target: str, ids):
 
 
 def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
-    """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
+    """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``.
+
+    Its solves stay SLSQP's whatever ``unit.inner_solver``: they are capped at a few SLSQP iterations
+    and only rank the grid points, and from the far-apart grid points a Newton-KKT finish seldom
+    succeeds (measured: benchmarks/bench_inner_solve.py, the ``limit`` rows).
+    """
     return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
-                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter,
-                      inner_solver=unit.inner_solver)
+                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
+
+
+def _start_x(unit: FitUnit, target: str):
+    """The fitted parameters x at ``target`` from :attr:`FitUnit.start` (None without)."""
+    if not unit.start:
+        return None
+    xs = dict(unit.start[1])
+    return np.array(xs[target], dtype=float) if target in xs else None
 
 
 def _fit(unit: FitUnit, refs):
-    """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point."""
+    """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point, or
+    from :attr:`FitUnit.start` (its weights, and the fitted x per reference as warm starts)."""
     max_solves, grid_step, start_step, start_iter = unit.search
     kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method,
               inner_solver=unit.inner_solver)
     ref = refs if len(refs) > 1 else refs[0]
-    if unit.method != "hypergradient" or not start_step:
+    if unit.start:
+        kw["x0"] = [_start_x(unit, r.target) for r in refs]
+    if unit.method != "hypergradient" or not (start_step or unit.start):
         return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
                            **kw), 0
-    w0, used = _start_point(unit, refs, float(start_step), int(start_iter))
+    if unit.start:
+        w0, used = np.array([dict(unit.start[0])[t] for t in unit.terms]), 0
+    else:
+        w0, used = _start_point(unit, refs, float(start_step), int(start_iter))
     fit = fit_weights(_body(unit), ref, unit.terms, max_inner_solves=max(int(max_solves) - used, len(refs)), w0=w0,
                       **kw)
     return fit, used
 
 
-def _fit_record(fit, start_solves: int = 0) -> dict:
+def _fit_record(fit, refs, start_solves: int = 0) -> dict:
     start = f"started from the best of {start_solves} grid solves; " if start_solves else ""
     return {"weights": dict(fit.weights), "discrepancy": float(fit.discrepancy), "converged": bool(fit.converged),
-            "n_inner": int(fit.n_inner_solves) + start_solves, "method": fit.method, "message": start + fit.message}
+            "n_inner": int(fit.n_inner_solves) + start_solves, "method": fit.method, "message": start + fit.message,
+            "x": {r.target: [float(v) for v in sim.x] for r, sim in zip(refs, fit.simulations)}}
+
+
+_SIMS: dict = {}
+#: simulations a worker keeps for reuse (:func:`_simulated`)
+MEMO_SIZE = 256
+
+
+def _simulated(unit: FitUnit, weights: dict, ref, x0=None):
+    """The constrained simulation with ``weights`` from ``ref``'s start (warm-started from ``x0``), memoised per
+    worker by everything it depends on: body, target, start posture, duration, weights, warm start, settings."""
+    terms = tuple(sorted(weights))
+    key = (unit.body, ref.target, tuple(np.round(ref.q0_rad, 12)), float(ref.duration_s), terms,
+           tuple(float(weights[t]) for t in terms), None if x0 is None else np.asarray(x0, dtype=float).tobytes(),
+           json.dumps(unit.simulation.run_fields(0), sort_keys=True, default=repr), unit.inner_solver)
+    if key not in _SIMS:
+        inner = InnerProblem(_body(unit), ref.target_spec(), terms, settings=unit.simulation, q0=ref.q0_rad,
+                             duration_s=ref.duration_s)
+        if len(_SIMS) >= MEMO_SIZE:
+            _SIMS.pop(next(iter(_SIMS)))
+        _SIMS[key] = inner.result(inner.solve(weights, x0=x0, polish=False, solver=unit.inner_solver))
+    return _SIMS[key]
 
 
 def _predict(unit: FitUnit, weights: dict, ref) -> float:
     """D against ``ref`` of the constrained simulation with ``weights`` from ``ref``'s start."""
-    inner = InnerProblem(_body(unit), ref.target_spec(), unit.terms, settings=unit.simulation, q0=ref.q0_rad,
-                         duration_s=ref.duration_s)
-    sim = inner.result(inner.solve(weights, polish=False))
+    sim = _simulated(unit, weights, ref, _start_x(unit, ref.target))
     return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
 
 
-def _comparator_simulation(unit: FitUnit, weights: dict | None, ref, cache: dict):
+def _comparator_simulation(unit: FitUnit, weights: dict | None, ref):
     if weights is None:
         return simulate(_body(unit), ref.target_spec(), "error", settings=unit.simulation, initial_posture=ref.q0_rad,
                         duration_s=ref.duration_s)
-    key = tuple(sorted(weights))
-    if key not in cache:
-        cache[key] = InnerProblem(_body(unit), ref.target_spec(), key, settings=unit.simulation, q0=ref.q0_rad,
-                                  duration_s=ref.duration_s)
-    return cache[key].result(cache[key].solve(weights, polish=False))
+    return _simulated(unit, weights, ref, _start_x(unit, ref.target))
 
 
 def _comparators(unit: FitUnit) -> dict:
@@ -220,9 +271,9 @@ def _comparators(unit: FitUnit) -> dict:
     full = _reference(unit, target, ids)
     singles = {tid: _reference(unit, target, (tid,)) for tid in ids}
     dw = DiscrepancyWeights(*unit.weights)
-    heldout, per_trial, converged, cache = {}, {}, {}, {}
+    heldout, per_trial, converged = {}, {}, {}
     for name, w in comparators(unit.terms).items():
-        sim = _comparator_simulation(unit, w, full, cache)
+        sim = _comparator_simulation(unit, w, full)
         heldout[name] = discrepancy(sim, full, weights=dw, body=_body(unit))
         per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=_body(unit)) for tid, ref in singles.items()}
         converged[name] = bool(sim.converged)
@@ -234,7 +285,7 @@ def _compute(unit: FitUnit) -> dict:
         return _comparators(unit)
     refs = [_reference(unit, t, ids) for t, ids in unit.train]
     fit, start_solves = _fit(unit, refs)
-    rec = _fit_record(fit, start_solves)
+    rec = _fit_record(fit, refs, start_solves)
     if unit.kind == "trial":
         (target, ids), = unit.heldout
         rec["heldout"] = discrepancy(fit.simulation, _reference(unit, target, ids),
@@ -275,15 +326,60 @@ def _compute_pair(unit: FitUnit):
     return compute_unit(unit), None
 
 
+def _with_start(unit: FitUnit, fits: dict) -> FitUnit | str:
+    """``unit`` with :attr:`FitUnit.start` from the fit records ``fits`` (``{target: record}`` of its subject), or
+    the reason it cannot start (a fit it needs failed)."""
+    need = [unit.target] if unit.kind != "loto" else [t for t, _ in unit.train] + [unit.target]
+    for t in need:
+        rec = fits.get(t)
+        if rec is None or rec.get("error"):
+            return f"the fit unit at target {t!r} it starts from failed: {rec['error'] if rec else 'not run'}"
+        if "x" not in rec or set(rec.get("weights", {})) != set(unit.terms):
+            return unit  # a record without the solution (made by hand): from scratch
+    w = [[float(fits[t]["weights"][k]) for k in unit.terms] for t in need[:-1 if unit.kind == "loto" else None]]
+    weights = tuple(zip(unit.terms, np.mean(w, axis=0).tolist()))
+    xs = tuple((t, tuple(fits[t]["x"][t])) for t in need)
+    return dataclasses.replace(unit, start=(weights, xs))
+
+
 def run_units(units, out_dir, /, *, jobs: int = 1, mapper=None, progress=None) -> dict[str, dict]:
     """Run every unit not already finished under ``out_dir``; ``{key: record}`` (``cached`` True when reused).
 
     Units with equal keys run once.  Successful records are stored as they arrive (so an
     interrupted run resumes); failed ones are kept in memory only and retried next time.
-    ``progress(record)`` is called once per unit.  The loop is
-    :func:`reachlab.io.resumable.run_missing`: ``units/`` is locked while inside, so a second
+    ``progress(record)`` is called once per unit.  The ``fit`` units run first, then the others,
+    started from them (module docstring), so the order holds with any number of jobs.  Each pass
+    is :func:`reachlab.io.resumable.run_missing`: ``units/`` is locked while inside, so a second
     ``fit`` into the same folder waits for the first and then reuses its units.
     """
-    return run_missing(units, Path(out_dir) / UNITS_DIR, key=FitUnit.key, load=lambda u: load_unit(u, out_dir),
-                       compute=_compute_pair, store=lambda u, rec, _: store_unit(u, rec, out_dir),
-                       mapper=mapper or local_map(jobs), progress=progress)
+    mapper = mapper or local_map(jobs)
+
+    def run(items):
+        return run_missing(items, Path(out_dir) / UNITS_DIR, key=FitUnit.key, load=lambda u: load_unit(u, out_dir),
+                           compute=_compute_pair, store=lambda u, rec, _: store_unit(u, rec, out_dir),
+                           mapper=mapper, progress=progress)
+
+    first = [u for u in units if u.kind not in DEPENDENT]
+    records = run(first)
+    fits: dict = {}
+    for u in first:
+        fits.setdefault(_family(u), {})[u.target] = records[u.key()]
+    later, failed = [], {}
+    for u in units:
+        if u.kind in DEPENDENT:
+            started = _with_start(u, fits.get(_family(u), {}))
+            if isinstance(started, str):
+                failed[u.key()] = {"key": u.key(), "kind": u.kind, "subject": u.subject, "target": u.target,
+                                   "fold": u.fold, "error": started, "seconds": 0.0}
+            else:
+                later.append(started)
+    for rec in failed.values():
+        if progress is not None:
+            progress(rec)
+    return {**records, **failed, **run(later)}
+
+
+def _family(unit: FitUnit) -> tuple:
+    """What a unit shares with the fit units it starts from: the subject and every input but the trials."""
+    return (unit.subject, unit.body, unit.terms, unit.method, unit.weights, unit.search, unit.inner_solver,
+            json.dumps(unit.simulation.run_fields(0), sort_keys=True, default=repr))
