@@ -5,9 +5,12 @@ behaviour is checked with a stand-in computation so that it runs in well under a
 """
 from __future__ import annotations
 
+import dataclasses
 import threading
+import types
 import warnings
 
+import numpy as np
 import pytest
 
 from reachlab.io.resumable import CacheWarning
@@ -78,3 +81,82 @@ def test_two_concurrent_fits_into_one_folder_compute_each_unit_once(tmp_path, co
             t.join(30)
     assert sorted(seen) == sorted(u.stem() for u in _units())
     assert all(r["cached"] for r in out[2].values())
+
+
+def _family(kind="fit", target="middle", **kw):
+    base = dict(kind=kind, subject="S01", target=target, fold="", train=((target, ("t1", "t2")),), heldout=(),
+                body=(70.0, 1.75, "male"), terms=("power", "com"), method="hypergradient", weights=(1.0, 1.0, 1.0))
+    return FitUnit(**{**base, **kw})
+
+
+@pytest.fixture
+def starts(monkeypatch):
+    """A stand-in computation: the fit units return weights and x per target, the others record their start."""
+    seen = []
+
+    def fake(unit):
+        seen.append((unit.kind, unit.target, unit.start))
+        rec = {"key": unit.key(), "kind": unit.kind, "subject": unit.subject, "error": "", "seconds": 0.0}
+        if unit.kind == "fit":
+            w = {"middle": 0.2, "high": 0.6, "low": 0.9}[unit.target]
+            rec.update(weights={"power": w, "com": 1 - w}, x={unit.target: [w] * 3})
+        if unit.target == "low":
+            rec["error"] = "no data"
+        return rec
+    monkeypatch.setattr(fit_units, "compute_unit", fake)
+    return seen
+
+
+def test_folds_and_comparators_start_from_the_fit_units_solution_after_it(tmp_path, starts):
+    units = [_family("trial", fold="t1", train=(("middle", ("t2",)),), heldout=(("middle", ("t1",)),)),
+             _family("comparators"), _family("fit")]
+    records = run_units(units, tmp_path)
+    assert [k for k, _, _ in starts] == ["fit", "trial", "comparators"]  # the fit first, whatever the order given
+    for kind, _, start in starts[1:]:
+        assert start == ((("power", 0.2), ("com", 0.8)), (("middle", (0.2, 0.2, 0.2)),))
+    assert set(records) == {u.key() for u in units} and all(not r["error"] for r in records.values())
+
+
+def test_a_failed_fit_fails_its_dependents_without_computing_them(tmp_path, starts):
+    fold = _family("trial", "low", fold="t4", train=(("low", ("t5",)),), heldout=(("low", ("t4",)),))
+    records = run_units([_family("fit", "low", train=(("low", ("t4", "t5")),)), fold], tmp_path)
+    assert [k for k, _, _ in starts] == ["fit"]
+    assert "the fit unit at target 'low' it starts from failed: no data" in records[fold.key()]["error"]
+    assert not list((tmp_path / UNITS_DIR).glob("*trial*"))  # failed: nothing stored, retried next time
+
+
+def test_loto_start_weights_are_the_mean_of_the_other_targets(tmp_path, starts):
+    loto = _family("loto", target="middle", train=(("high", ("t3",)), ("low", ("t4",))),
+                   heldout=(("middle", ("t1", "t2")),))
+    fits = {"high": {"weights": {"power": 0.6, "com": 0.4}, "x": {"high": [1.0]}, "error": ""},
+            "low": {"weights": {"power": 0.2, "com": 0.8}, "x": {"low": [2.0]}, "error": ""},
+            "middle": {"weights": {"power": 0.5, "com": 0.5}, "x": {"middle": [3.0]}, "error": ""}}
+    started = fit_units._with_start(loto, fits)
+    assert started.start[0] == (("power", pytest.approx(0.4)), ("com", pytest.approx(0.6)))
+    assert dict(started.start[1]) == {"high": (1.0,), "low": (2.0,), "middle": (3.0,)}
+    assert started.key() == loto.key()  # the start follows from the unit's own inputs: not in the key
+
+
+def test_a_simulation_is_run_once_per_worker_for_the_same_inputs(monkeypatch):
+    solved = []
+
+    class Inner:
+        def __init__(self, body, target, terms, **kw):
+            self.terms = terms
+
+        def solve(self, weights, **kw):
+            solved.append((self.terms, tuple(weights.values()), kw["x0"] is None))
+            return "sol"
+
+        def result(self, sol):
+            return ("sim", len(solved))
+    monkeypatch.setattr(fit_units, "InnerProblem", Inner)
+    monkeypatch.setattr(fit_units, "_body", lambda unit: None)
+    monkeypatch.setattr(fit_units, "_SIMS", {})
+    ref = types.SimpleNamespace(target="middle", q0_rad=np.zeros(36), duration_s=0.575, target_spec=lambda: "middle")
+    unit = _family("comparators")
+    first = fit_units._simulated(unit, {"power": 1.0}, ref)
+    assert fit_units._simulated(unit, {"power": 1.0}, ref) is first  # term_power and paper_power: one simulation
+    fit_units._simulated(unit, {"power": 1.0}, ref, x0=np.ones(72))  # another warm start: another simulation
+    fit_units._simulated(unit, {"power": 0.5, "com": 0.5}, ref)
+    assert solved == [(("power",), (1.0,), True), (("power",), (1.0,), False), (("com", "power"), (0.5, 0.5), True)]
