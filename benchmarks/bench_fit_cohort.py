@@ -9,10 +9,18 @@ error: L1 distance on the simplex between fitted and true weights, mean and max 
 
     python benchmarks/bench_fit_cohort.py [--subjects 15] [--trials 1] [--targets high,middle,low]
         [--method hypergradient] [--max-inner 24] [--noise] [--cross-validation] [--optional-sensors]
+        [--inner-solver newton|slsqp] [--against CHECKOUT]
+
+``--against CHECKOUT``: first run the same benchmark of another checkout (e.g. ``/work/main``: its
+own ``benchmarks/bench_fit_cohort.py`` with its code on the path), then this one, and print both
+side by side — before/after in one run.
 """
 from __future__ import annotations
 
 import argparse
+import os
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -38,10 +46,14 @@ def main():
     ap.add_argument("--optional-sensors", action="store_true",
                     help="record with head and hand sensors too (default: the paper's 11 sensors, cervical and "
                          "wrist angles unmeasured and left out of the discrepancy)")
-    a = ap.parse_args()
+    ap.add_argument("--inner-solver", default="newton", choices=("newton", "slsqp"))
+    ap.add_argument("--against", type=Path, default=None, help="another checkout to run first (before/after)")
+    argv = sys.argv[1:]
+    a = ap.parse_args(argv)
+    before = _against(a.against, argv) if a.against is not None else None
     targets = tuple(a.targets.split(","))
     settings = FitSettings(terms=TERMS, method=a.method, max_inner_solves=a.max_inner,
-                           cross_validation=a.cross_validation)
+                           cross_validation=a.cross_validation, inner_solver=a.inner_solver)
     with tempfile.TemporaryDirectory() as d:
         root = Path(d)
         t0 = time.perf_counter()
@@ -54,6 +66,9 @@ def main():
                          out_dir=root / "fit", settings=settings, jobs=a.jobs)
         t2 = time.perf_counter()
         truth = read_weights(root / "raw" / WEIGHTS_FILE)
+    if before is not None:
+        print(f"=== against {a.against} (before) ===\n{before}=== this checkout (after, inner solver "
+              f"{a.inner_solver}) ===")
     ok = result.table[result.table["error"] == ""].merge(truth, on=["subject", "target"], suffixes=("", "_true"))
     ok["l1"] = sum((ok[weight_column(t)] - ok[f"{weight_column(t)}_true"]).abs() for t in TERMS)
     per_subject = ok.groupby("subject")["l1"].mean()
@@ -67,6 +82,24 @@ def main():
     print(f"converged {int(ok['converged'].fillna(False).sum())}/{len(ok)}")
     for r in result.failed.itertuples(index=False):
         print(f"FAILED {r.subject} {r.target}: {r.error}")
+
+
+def _against(checkout: Path, argv: list[str]) -> str:
+    """The output of ``checkout``'s own cohort benchmark with the same arguments (less ours), its code on the path."""
+    skip, args = False, []
+    for arg in argv:
+        if skip:
+            skip = False
+            continue
+        if arg in ("--against", "--inner-solver"):
+            skip = True
+            continue
+        if not arg.startswith(("--against=", "--inner-solver=")):
+            args.append(arg)
+    env = {**os.environ, "PYTHONPATH": str(checkout)}
+    run = subprocess.run([sys.executable, str(checkout / "benchmarks" / "bench_fit_cohort.py"), *args], env=env,
+                         capture_output=True, text=True, check=False)
+    return run.stdout + (f"(exit {run.returncode}) {run.stderr[-2000:]}" if run.returncode else "")
 
 
 if __name__ == "__main__":
