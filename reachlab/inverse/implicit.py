@@ -73,7 +73,7 @@ from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
-from reachlab.inverse.newton_kkt import INNER_SOLVERS, newton_solve
+from reachlab.inverse.newton_kkt import INNER_SOLVERS, slsqp_then_newton
 from reachlab.inverse.polish import orthonormal_rows, polish_solution
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
@@ -93,12 +93,6 @@ ACTIVE_TOL_RAD = 1e-7
 HESSIAN_STEP = 1e-6
 #: Hessians of the Lagrangian :meth:`InnerProblem.hessian` offers
 HESSIANS = ("exact", "gauss_newton")
-#: SLSQP iterations of a ``solver="newton"`` solve before the Newton-KKT steps may take over
-NEWTON_AFTER = 60
-#: ... then SLSQP runs of this many iterations until the KKT residual is ≤ NEWTON_KKT
-NEWTON_CHUNK = 30
-#: the KKT residual of SLSQP's point from which a Newton-KKT finish is tried
-NEWTON_KKT = 3e-4
 #: a reduced-Hessian eigenvalue below this × the largest is a flat direction (x*(w) not unique)
 FLAT_RTOL = 1e-10
 
@@ -270,42 +264,14 @@ class InnerProblem:
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
         limit = self.options.max_iter if max_iter is None else max_iter
         with threadpool_limits(limits=1, user_api="blas"):
-            sol = self._newton_solve(w, start, limit, fallback) if solver == "newton" else None
+            sol = slsqp_then_newton(self, w, start, limit=limit, fallback=fallback and x0 is not None) \
+                if solver == "newton" else None
             if sol is None:
                 res = self._slsqp(w, start, max_iter=limit, fallback=fallback and x0 is not None)
                 sol = self._kkt_point(w, res.x, res)
             if polish:
                 sol = polish_solution(self, w, sol)
         return sol
-
-    def _newton_solve(self, w, start, limit: int, fallback: bool) -> InnerSolution:
-        """SLSQP until its KKT residual is ≤ :data:`NEWTON_KKT` (checked after :data:`NEWTON_AFTER` iterations, then
-        every :data:`NEWTON_CHUNK`), then Newton-KKT from its point; SLSQP goes on where that fails.
-
-        SLSQP finds the active set quickly and then converges linearly (60–500 iterations on the
-        fit's problems); the exact-Hessian SQP steps of :mod:`reachlab.inverse.newton_kkt` finish
-        that tail in one or two iterations once the residual is ~1e-4 (from ~1e-3 and above they
-        seldom do: measured on benchmarks/bench_inner_solve.py's problems).  ``fallback``: the
-        cold retry of :meth:`solve` when the budget ends unconverged.
-        """
-        runs, x, done = [], start, 0
-        while done < limit:
-            chunk = min(NEWTON_AFTER if not runs else NEWTON_CHUNK, limit - done)
-            res = self._slsqp(w, x, max_iter=chunk, fallback=False)
-            runs.append(res)
-            done, x = done + chunk, res.x
-            if res.converged:
-                break
-            if res.kkt_residual <= NEWTON_KKT:
-                newton = newton_solve(self, w, res.x)
-                if newton is not None:
-                    return self._kkt_point(w, newton.x, _Combined(tuple(runs), newton))
-        res = runs[-1]
-        if fallback and not res.converged:
-            cold = self._slsqp(w, self.ctrl.initial_params(), max_iter=limit, fallback=False)
-            if cold.converged or cold.kkt_residual < res.kkt_residual:
-                runs, res = [*runs, cold], cold
-        return self._kkt_point(w, res.x, _Combined(tuple(runs[:-1]), res))
 
     def _slsqp(self, w, start, *, max_iter: int, fallback: bool):
         problem = self._problem(dict(zip(self.terms, w)))
@@ -430,32 +396,6 @@ class InnerProblem:
                                 kkt_residual=sol.kkt_residual, error_bound_active=sol.error_active)
         return final_trajectory(problem, self.projector, outcome, target=self.name, cost="+".join(weights),
                                 settings=settings, lambda0=lam, start=0, t_cpu=t_cpu)
-
-
-@dataclass(frozen=True)
-class _Combined:
-    """The solver summary of SLSQP runs followed by a last solve (Newton-KKT or SLSQP)."""
-
-    runs: tuple
-    then: object
-
-    @property
-    def converged(self):
-        return self.then.converged
-
-    @property
-    def iterations(self):
-        return sum(r.iterations for r in self.runs) + self.then.iterations
-
-    @property
-    def n_evals(self):
-        return sum(r.n_evals for r in self.runs) + self.then.n_evals
-
-    @property
-    def message(self):
-        head = f"SLSQP {sum(r.iterations for r in self.runs)} iterations in {len(self.runs)} runs, then " if self.runs \
-            else ""
-        return head + self.then.message
 
 
 def _kkt_solve(M: np.ndarray, rhs: np.ndarray) -> np.ndarray:

@@ -1,32 +1,38 @@
 """A warm-started Newton-KKT inner solve: SQP steps with the exact Hessian of the Lagrangian.
 
 The fit's inner problems (:class:`reachlab.inverse.implicit.InnerProblem`) are solved again and
-again from the previous weights' solution, which is already close to the new one.  From there
-Newton's method on the KKT conditions — sequential quadratic programming with the exact Hessian
-H = ∇²f + ν∇²h (:meth:`InnerProblem.hessian`, h = ‖e_f‖² − tol²) — converges quadratically,
-where SLSQP (a BFGS Hessian) converges linearly and needs 60–500 iterations.  Each step solves
+again from the previous weights' solution.  SLSQP (a BFGS Hessian) finds the active set within a
+few dozen iterations and then converges linearly: 60–500 iterations, and on a third of the
+fit's problems the 500-iteration limit and a cold retry (benchmarks/bench_inner_solve.py).  From
+SLSQP's point once its KKT residual is ~1e-4, Newton's method on the KKT conditions — sequential
+quadratic programming with the exact Hessian H = ∇²f + ν∇²h (:meth:`InnerProblem.hessian`,
+h = ‖e_f‖² − tol²) — finishes in one or two iterations.  Each step solves the QP
 
-    min_d ½ dᵀH̃d + ∇fᵀd   s.t.  h + ∇hᵀd ≤ 0,   lower ≤ G(x + d) ≤ upper on the candidate rows,
+    min_d ½ dᵀH̃d + ∇fᵀd   s.t.  h + ∇hᵀd ≤ 0,   G(x + d) within the ranges on the candidate rows,
+                                |dᵢ| ≤ radius,
 
 with H̃ the Hessian with its eigenvalues raised to ≥ ``EIG_FLOOR`` × the largest (a convex
-model; the reduced Hessian at a strict minimum is positive definite, so the step there is the
-Newton step).  The QP is solved exactly in whitened variables d = T z, H̃ = T⁻ᵀT⁻¹, by SciPy's
-SLSQP: its first quasi-Newton matrix, the identity, is then the exact Hessian, so it finishes in
-one or two of its iterations — the QP's active set is found by SLSQP's own least-squares solver,
-with no active-set bookkeeping here (joint-range tangencies on the 1 ms grid make that
-combinatorial: a joint touches its bound at one or two neighbouring samples, and its multipliers
-are weak; see :mod:`reachlab.inverse.implicit`).
+model; at a strict minimum the reduced Hessian is positive definite, so there the step is the
+Newton step).  The QP is solved in whitened variables d = T z (TᵀH̃T = I) by SciPy's SLSQP,
+whose first quasi-Newton matrix, the identity, is then the exact Hessian: its active set is found
+by SLSQP's least-squares solver, with no active-set bookkeeping here — joint-range tangencies on
+the 1 ms grid make that combinatorial (a joint touches its bound at one or two neighbouring
+samples with weak multipliers; an active-set Newton iteration on those rows cycles, see
+:mod:`reachlab.inverse.implicit`).
 
-Candidate rows: per joint and side, the samples within ``NEIGHBOURS`` of each local minimum of the
-slack that is within ``BAND_RAD`` of the bound — where a step can make a row active.  The Hessian
-is computed once (at the start) and kept (chord SQP) unless an iteration contracts the KKT
-residual by less than ``RECOMPUTE_RATIO``.
+* Candidate rows: per joint and side, the samples within ``NEIGHBOURS`` of each local minimum of
+  the slack within ``BAND_RAD`` of the bound; rows the step still violates join (with their
+  neighbours) and the QP is solved again (exact: the rows are linear).  The solution's rows are
+  then put exactly on their bounds (and, near convergence, the error bound on tol) by a
+  least-change correction, so that an iterate has them to round-off, as SLSQP's test requires.
+* A step is kept if it lowers the merit f + 2ν·max(h, 0) or the KKT residual; otherwise the trust
+  radius is quartered.  An iteration that neither halves the residual nor is feasible ends the
+  attempt (fail fast), as do a failed QP and the iteration limit.
 
-Acceptance: an iterate is returned only if it passes SLSQP's own tests — feasible (‖e_f‖ ≤
-tol·(1 + 1e-9), every row within ``feas_tol``) and the independent
-:func:`reachlab.simulation.kkt.kkt_residual` ≤ ``kkt_tol``.  Otherwise (the iteration limit, a
-failed QP, a step that does not lower the KKT residual) the result is ``None`` and
-:meth:`InnerProblem.solve` runs SLSQP from the same start.
+Acceptance: a point is returned only if it passes SLSQP's own tests — ‖e_f‖ ≤ tol·(1 + 1e-9),
+every row within ``feas_tol``, and the independent :func:`reachlab.simulation.kkt.kkt_residual`
+(NNLS multipliers) ≤ ``kkt_tol``.  Otherwise the result is ``None`` and
+:meth:`InnerProblem.solve` lets SLSQP go on.
 
 Units
 -----
@@ -49,9 +55,15 @@ EIG_FLOOR = 1e-9
 BAND_RAD = 2e-2
 #: samples either side of each local minimum of the slack that enter the QP
 NEIGHBOURS = 4
+#: SLSQP iterations of a ``solver="newton"`` solve (:func:`slsqp_then_newton`) before the Newton-KKT steps may take over
+NEWTON_AFTER = 60
+#: ... then SLSQP runs of this many iterations until the KKT residual is ≤ NEWTON_KKT
+NEWTON_CHUNK = 30
+#: the KKT residual of SLSQP's point from which a Newton-KKT finish is tried
+NEWTON_KKT = 3e-4
 #: the first trust radius of the steps, ‖d‖∞ (rad); a step the true problem does not accept quarters it
 TRUST_RAD = 1e-2
-#: an SQP iteration that leaves the KKT residual above this × the previous one recomputes the Hessian
+#: an SQP iteration that leaves the KKT residual above this × the previous one recomputes the Hessian (≤ 2 in all)
 RECOMPUTE_RATIO = 0.1
 
 
@@ -203,7 +215,8 @@ def _qp_step(ip, st: _State, T, radius: float, *, rounds: int = 5):
     return None
 
 
-def newton_solve(ip, w, x0, /, *, max_iter: int = 4, max_hessians: int = 2, radius_rad: float = TRUST_RAD) -> NewtonResult | None:
+def newton_solve(ip, w, x0, /, *, max_iter: int = 4, max_hessians: int = 2,
+                 radius_rad: float = TRUST_RAD) -> NewtonResult | None:
     """The inner solution for weights ``w`` (K,) from the warm start ``x0`` (module docstring); None: use SLSQP."""
     st = _State(ip, w, np.asarray(x0, dtype=float))
     T, n_hess, evals, prev, nu = None, 0, 1, np.inf, st.nu()
@@ -229,3 +242,58 @@ def newton_solve(ip, w, x0, /, *, max_iter: int = 4, max_hessians: int = 2, radi
         else:  # the model was wrong at this distance
             radius_rad = 0.25 * float(np.abs(d).max())
     return None
+
+
+def slsqp_then_newton(ip, w, start, /, *, limit: int, fallback: bool):
+    """The inner solution (an :class:`~reachlab.inverse.implicit.InnerSolution`) of ``solver="newton"``.
+
+    SLSQP until its KKT residual is ≤ :data:`NEWTON_KKT` (checked after :data:`NEWTON_AFTER`
+    iterations, then every :data:`NEWTON_CHUNK`), then :func:`newton_solve` from its point; SLSQP
+    goes on where that fails, within ``limit`` iterations in all.  From ~1e-3 and above the
+    Newton finish seldom succeeds (benchmarks/bench_inner_solve.py's problems).  ``fallback``: the
+    cold retry from the paper's start when the budget ends unconverged, as for ``"slsqp"``.
+    """
+    runs, x, done = [], start, 0
+    while done < limit:
+        chunk = min(NEWTON_AFTER if not runs else NEWTON_CHUNK, limit - done)
+        res = ip._slsqp(w, x, max_iter=chunk, fallback=False)
+        runs.append(res)
+        done, x = done + chunk, res.x
+        if res.converged:
+            break
+        if res.kkt_residual <= NEWTON_KKT:
+            newton = newton_solve(ip, w, res.x)
+            if newton is not None:
+                return ip._kkt_point(w, newton.x, _Combined(tuple(runs), newton))
+    res = runs[-1]
+    if fallback and not res.converged:
+        cold = ip._slsqp(w, ip.ctrl.initial_params(), max_iter=limit, fallback=False)
+        if cold.converged or cold.kkt_residual < res.kkt_residual:
+            runs, res = [*runs, cold], cold
+    return ip._kkt_point(w, res.x, _Combined(tuple(runs[:-1]), res))
+
+
+@dataclass(frozen=True)
+class _Combined:
+    """The solver summary of SLSQP runs followed by a last solve (Newton-KKT or SLSQP)."""
+
+    runs: tuple
+    then: object
+
+    @property
+    def converged(self):
+        return self.then.converged
+
+    @property
+    def iterations(self):
+        return sum(r.iterations for r in self.runs) + self.then.iterations
+
+    @property
+    def n_evals(self):
+        return sum(r.n_evals for r in self.runs) + self.then.n_evals
+
+    @property
+    def message(self):
+        head = f"SLSQP {sum(r.iterations for r in self.runs)} iterations in {len(self.runs)} runs, then " if self.runs \
+            else ""
+        return head + self.then.message

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from reachlab.errors import ParameterError
-from reachlab.inverse import implicit
+from reachlab.inverse import newton_kkt
 from reachlab.inverse.newton_kkt import candidate_rows, newton_solve
 from reachlab.simulation.kkt import kkt_residual
 from reachlab.simulation.problem import hand_error
@@ -53,7 +53,7 @@ def test_newton_point_passes_the_independent_kkt_and_feasibility_checks(inner, p
 
 def test_solve_with_newton_uses_it_and_agrees_with_slsqp(inner, truth, partial, monkeypatch):
     w, _, full = partial
-    monkeypatch.setattr(implicit, "NEWTON_AFTER", 50)
+    monkeypatch.setattr(newton_kkt, "NEWTON_AFTER", 50)
     sol = inner.solve(NEAR, x0=truth[0].x, polish=False, solver="newton")
     assert "Newton-KKT" in sol.message and sol.converged
     assert abs(float(w @ sol.values) - float(w @ full.values)) <= 1e-6 * abs(float(w @ full.values))
