@@ -6,10 +6,11 @@ For weights w on the simplex the inner problem is the constrained simulation of
     x*(w) = argmin f(x; w) = Σₖ wₖ fₖ(x),  fₖ = Jₖ(x)/Jₖ⁰,
             s.t. h(x) = ‖e_f(x)‖² − tol² ≤ 0 and the joint ranges lower ≤ G x ≤ upper,
 
-solved by SLSQP (:func:`reachlab.simulation.constrained.solve_constrained`, warm-started), then
-*polished* by chord-Newton steps on its active-set KKT equations ∇f(x; w) + A(x)ᵀλ = 0,
-g_𝒜(x) = 0 (:mod:`reachlab.inverse.polish`; 𝒜: the error bound when ‖e_f‖ = tol and the range
-rows at their bound with a positive multiplier).
+solved by SLSQP (:func:`reachlab.simulation.constrained.solve_constrained`, warm-started; with
+``solver="newton"`` its linear tail is finished by exact-Hessian SQP steps,
+:mod:`reachlab.inverse.newton_kkt`), then *polished* by chord-Newton steps on its active-set KKT
+equations ∇f(x; w) + A(x)ᵀλ = 0, g_𝒜(x) = 0 (:mod:`reachlab.inverse.polish`; 𝒜: the error bound
+when ‖e_f‖ = tol and the range rows at their bound with a positive multiplier).
 
 The hypergradient of an outer objective D(x*(w)) follows from differentiating those equations:
 [H Aᵀ; A 0][dx/dwₖ; dλ/dwₖ] = [−∇fₖ; 0] (∂(∇ₓf)/∂wₖ = ∇fₖ = ∇Jₖ/Jₖ⁰), so with the adjoint
@@ -252,9 +253,9 @@ class InnerProblem:
         """x*(w) from ``x0`` (default the paper's start), then the KKT polish.
 
         ``solver``: ``"slsqp"`` (:func:`~reachlab.simulation.constrained.solve_constrained`) or
-        ``"newton"`` — from a warm start ``x0``, exact-Hessian SQP steps
-        (:mod:`reachlab.inverse.newton_kkt`), SLSQP from ``x0`` when they cannot finish (and
-        always from a cold start).  ``max_iter``: SLSQP's iteration limit for this solve
+        ``"newton"`` — SLSQP until its KKT residual is ≤ 3e-4, then exact-Hessian SQP steps,
+        SLSQP going on where they cannot finish (:func:`~reachlab.inverse.newton_kkt.slsqp_then_newton`);
+        both end at the same KKT test.  ``max_iter``: SLSQP's iteration limit for this solve
         (default the settings'); ``fallback``: a warm start that does not converge is retried
         from the paper's start (the better kept).
         """
@@ -264,9 +265,9 @@ class InnerProblem:
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
         limit = self.options.max_iter if max_iter is None else max_iter
         with threadpool_limits(limits=1, user_api="blas"):
-            sol = slsqp_then_newton(self, w, start, limit=limit, fallback=fallback and x0 is not None) \
-                if solver == "newton" else None
-            if sol is None:
+            if solver == "newton":
+                sol = slsqp_then_newton(self, w, start, limit=limit, fallback=fallback and x0 is not None)
+            else:
                 res = self._slsqp(w, start, max_iter=limit, fallback=fallback and x0 is not None)
                 sol = self._kkt_point(w, res.x, res)
             if polish:
