@@ -6,10 +6,11 @@ For weights w on the simplex the inner problem is the constrained simulation of
     x*(w) = argmin f(x; w) = Σₖ wₖ fₖ(x),  fₖ = Jₖ(x)/Jₖ⁰,
             s.t. h(x) = ‖e_f(x)‖² − tol² ≤ 0 and the joint ranges lower ≤ G x ≤ upper,
 
-solved by SLSQP (:func:`reachlab.simulation.constrained.solve_constrained`, warm-started), then
-*polished* by chord-Newton steps on its active-set KKT equations ∇f(x; w) + A(x)ᵀλ = 0,
-g_𝒜(x) = 0 (:mod:`reachlab.inverse.polish`; 𝒜: the error bound when ‖e_f‖ = tol and the range
-rows at their bound with a positive multiplier).
+solved by SLSQP (:func:`reachlab.simulation.constrained.solve_constrained`, warm-started; with
+``solver="newton"`` its linear tail is finished by exact-Hessian SQP steps,
+:mod:`reachlab.inverse.newton_kkt`), then *polished* by chord-Newton steps on its active-set KKT
+equations ∇f(x; w) + A(x)ᵀλ = 0, g_𝒜(x) = 0 (:mod:`reachlab.inverse.polish`; 𝒜: the error bound
+when ‖e_f‖ = tol and the range rows at their bound with a positive multiplier).
 
 The hypergradient of an outer objective D(x*(w)) follows from differentiating those equations:
 [H Aᵀ; A 0][dx/dwₖ; dλ/dwₖ] = [−∇fₖ; 0] (∂(∇ₓf)/∂wₖ = ∇fₖ = ∇Jₖ/Jₖ⁰), so with the adjoint
@@ -73,6 +74,7 @@ from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
+from reachlab.inverse.newton_kkt import INNER_SOLVERS, slsqp_then_newton
 from reachlab.inverse.polish import orthonormal_rows, polish_solution
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
@@ -247,27 +249,40 @@ class InnerProblem:
         return np.array([w.get(t, 0.0) for t in self.terms])
 
     def solve(self, weights, *, x0=None, polish: bool = True, max_iter: int | None = None,
-              fallback: bool = True) -> InnerSolution:
-        """x*(w) by SLSQP from ``x0`` (default the paper's start), then the KKT polish.
+              fallback: bool = True, solver: str = "slsqp") -> InnerSolution:
+        """x*(w) from ``x0`` (default the paper's start), then the KKT polish.
 
-        ``max_iter``: SLSQP's iteration limit for this solve (default the settings'); ``fallback``:
-        a warm start that does not converge is retried from the paper's start (the better kept).
+        ``solver``: ``"slsqp"`` (:func:`~reachlab.simulation.constrained.solve_constrained`) or
+        ``"newton"`` — SLSQP until its KKT residual is ≤ 3e-4, then exact-Hessian SQP steps,
+        SLSQP going on where they cannot finish (:func:`~reachlab.inverse.newton_kkt.slsqp_then_newton`);
+        both end at the same KKT test.  ``max_iter``: SLSQP's iteration limit for this solve
+        (default the settings'); ``fallback``: a warm start that does not converge is retried
+        from the paper's start (the better kept).
         """
+        if solver not in INNER_SOLVERS:
+            raise ParameterError(f"solver: expected one of {INNER_SOLVERS}, got {solver!r}")
         w = self.wvec(weights)
-        problem = self._problem(dict(zip(self.terms, w)))
-        objective, error, _ = constrained_callables(problem, self.projector)
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
-        options = self.options if max_iter is None else dataclasses.replace(self.options, max_iter=max_iter)
+        limit = self.options.max_iter if max_iter is None else max_iter
         with threadpool_limits(limits=1, user_api="blas"):
-            res = solve_constrained(objective, error, self.rows, start, options=options)
-            if fallback and not res.converged and x0 is not None:  # a warm start that went astray
-                cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(),
-                                         options=options)
-                res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
-            sol = self._kkt_point(w, res.x, res)
+            if solver == "newton":
+                sol = slsqp_then_newton(self, w, start, limit=limit, fallback=fallback and x0 is not None)
+            else:
+                res = self._slsqp(w, start, max_iter=limit, fallback=fallback and x0 is not None)
+                sol = self._kkt_point(w, res.x, res)
             if polish:
                 sol = polish_solution(self, w, sol)
         return sol
+
+    def _slsqp(self, w, start, *, max_iter: int, fallback: bool):
+        problem = self._problem(dict(zip(self.terms, w)))
+        objective, error, _ = constrained_callables(problem, self.projector)
+        options = dataclasses.replace(self.options, max_iter=max_iter)
+        res = solve_constrained(objective, error, self.rows, start, options=options)
+        if fallback and not res.converged:  # a warm start that went astray
+            cold = solve_constrained(objective, error, self.rows, self.ctrl.initial_params(), options=options)
+            res = cold if cold.converged or cold.kkt_residual < res.kkt_residual else res
+        return res
 
     def _active(self, w, x, grads):
         """Active constraints with a positive multiplier, independent.

@@ -42,7 +42,7 @@ from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights
 from reachlab.inverse.implicit import HESSIANS, InnerProblem
 from reachlab.inverse.reference import Reference
 from reachlab.settings import SimulationSettings
-from reachlab.settings.fit import METHODS
+from reachlab.settings.fit import INNER_SOLVERS, METHODS
 from reachlab.simulation.costspec import cost_of_terms
 
 #: smoothing of ‖r‖ in the Gauss-Newton model (rad or m): keeps it differentiable at an exact fit
@@ -128,13 +128,13 @@ class _Objective:
     ``solve_kw``: further keywords of :meth:`InnerProblem.solve` (e.g. ``max_iter``, ``fallback``).
     """
 
-    def __init__(self, body, refs, terms, settings, weights, solve_kw=None):
+    def __init__(self, body, refs, terms, settings, weights, solve_kw=None, x0=None):
         self.terms, self.n_solves, self.n_flat, self.best = terms, 0, 0, (np.inf, None, None)
         self.solve_kw = dict(solve_kw or {})
         self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
                                    duration_s=r.duration_s) for r in refs]
         self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
-        self.warm = [None] * len(refs)
+        self.warm = list(x0) if x0 is not None else [None] * len(refs)
         self.cache: dict = {}
 
     def __call__(self, w, *, gradient: bool = False):
@@ -162,7 +162,7 @@ class _Objective:
 
 
 def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: DiscrepancyWeights, step: float,
-               max_iter: int) -> tuple[np.ndarray | None, int]:
+               max_iter: int, inner_solver: str = "slsqp") -> tuple[np.ndarray | None, int]:
     """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
 
     A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
@@ -175,7 +175,8 @@ def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: D
     unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
     if every point is such, ``w0`` is None (the search then starts from equal weights).
     """
-    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"max_iter": max_iter, "fallback": False})
+    obj = _Objective(body, refs, terms, settings, weights,
+                     solve_kw={"max_iter": max_iter, "fallback": False, "solver": inner_solver})
     for w in simplex_grid(len(terms), step):
         obj(w)
     return obj.best[1], obj.n_solves
@@ -260,7 +261,7 @@ def _flat_note(n_flat: int) -> str:
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
                 max_inner_solves: int = 60, grid_step: float = 0.25, w0=None,
-                hessian: str = "gauss_newton") -> WeightFit:
+                hessian: str = "gauss_newton", inner_solver: str = "newton", x0=None) -> WeightFit:
     """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
 
     Parameters
@@ -278,6 +279,10 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     hessian : Hessian of the inner Lagrangian in dx*/dw for the ``"hypergradient"`` search:
         ``"gauss_newton"`` (default, one Jacobian evaluation) or ``"exact"`` (finite differences,
         ~1.7 s per step); see :meth:`InnerProblem.hessian`.
+    inner_solver : ``"newton"`` (default) or ``"slsqp"``: the warm-started inner solves'
+        (:meth:`InnerProblem.solve` ``solver``).
+    x0 : warm starts of the inner solves, one (n,) parameter vector (or None) per reference
+        (default: the paper's start).
 
     Raises
     ------
@@ -294,12 +299,16 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         raise ParameterError(f"method: expected one of {METHODS}, got {method!r}")
     if hessian not in HESSIANS:
         raise ParameterError(f"hessian: expected one of {HESSIANS}, got {hessian!r}")
+    if inner_solver not in INNER_SOLVERS:
+        raise ParameterError(f"inner_solver: expected one of {INNER_SOLVERS}, got {inner_solver!r}")
     refs = (reference,) if isinstance(reference, Reference) else tuple(reference) if isinstance(
         reference, Sequence) else ()
     if not refs or not all(isinstance(r, Reference) for r in refs):
         raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
     settings = settings or SimulationSettings()
-    obj = _Objective(body, refs, terms, settings, weights)
+    if x0 is not None and len(x0) != len(refs):
+        raise ParameterError(f"x0: expected one warm start per reference ({len(refs)}), got {len(x0)}")
+    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"solver": inner_solver}, x0=x0)
     if method == "simplex":
         ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
     else:
