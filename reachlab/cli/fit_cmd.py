@@ -34,13 +34,18 @@ def _print(result) -> None:
 
     ok = result.table[result.table["error"] == ""]
     cols = ["subject", "target", *(weight_column(t) for t in result.terms), "discrepancy", "heldout_fitted",
-            "lotrial_fitted", "converged"]
+            "lotrial_fitted", "kkt_residual", "converged"]
     if len(ok):
         rows = [[_fmt(v.item() if hasattr(v, "item") else v) for v in (r[c] for c in cols)] for _, r in ok.iterrows()]
         emit_table(f"reachlab fit — weights of {', '.join(result.terms)}", cols, rows,
                    justify={k: "right" for k in range(2, len(cols))})
+    flagged = result.flagged
     console.print(f"{len(ok)} subject × target fitted ({result.computed} units computed, {result.cached} reused), "
-                  f"{len(result.failed)} failed → {escape(str(result.out_dir / FIT_FILE))}")
+                  f"{len(flagged)} not converged, {len(result.failed)} failed → "
+                  f"{escape(str(result.out_dir / FIT_FILE))}")
+    for r in flagged.itertuples(index=False):
+        err_console.print(f"[yellow]NOT CONVERGED[/] {escape(str(r.subject))} {escape(str(r.target))}: "
+                          f"{escape(str(r.quality) or 'see fit.parquet')}")
     for r in result.failed.itertuples(index=False):
         err_console.print(f"[red]FAILED[/] {escape(str(r.subject))} {escape(str(r.target))}: {escape(str(r.error))}")
 

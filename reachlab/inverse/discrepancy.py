@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from reachlab.errors import ParameterError
+from reachlab.inverse.timing import WHOLE
 from reachlab.settings import FitSettings
 from reachlab.signals.resample import time_normalise
 from reachlab.simulation.evaluate import Evaluation
@@ -96,12 +97,14 @@ def _combine(dq, dh, dc, weights: DiscrepancyWeights, measured=None) -> Discrepa
 
 
 def discrepancy_parts(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(),
-                      body=None) -> Discrepancy:
+                      body=None, window=None) -> Discrepancy:
     """D of simulation ``sim`` against reference ``ref``, with its components.
 
-    With every DoF measured, from the simulation's 1 ms trajectory; otherwise (unmeasured DoFs
-    held at 0, module docstring) from its parameters through :class:`DiscrepancyModel`, which
-    needs the simulated ``body``.
+    With every DoF measured and the whole simulation compared, from the simulation's 1 ms
+    trajectory; otherwise (unmeasured DoFs held at 0, module docstring, or a ``window``) from
+    its parameters through :class:`DiscrepancyModel`, which needs the simulated ``body``.
+    ``window``: the part of the simulation compared with the reference
+    (:class:`~reachlab.inverse.timing.Window`; default the whole simulation).
 
     Raises
     ------
@@ -117,19 +120,22 @@ def discrepancy_parts(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyW
     q = columns(df, "q")
     if getattr(sim, "controller", None) is None or not np.all(np.isfinite(q)):
         raise ParameterError(f"sim: expected a simulation with joint trajectories, got cost {sim.cost!r}")
-    if not ref.measured.all():
+    window = WHOLE if window is None else window
+    if not ref.measured.all() or window != WHOLE:
         if body is None:
-            raise ParameterError(f"body: required for a reference with unmeasured DoFs ({', '.join(ref.unmeasured)}): "
-                                 "the simulated paths are recomputed with them held at 0")
-        return DiscrepancyModel(body, sim.controller, ref, weights=weights)(sim.x, gradient=False)[0]
+            why = (f"a reference with unmeasured DoFs ({', '.join(ref.unmeasured)}): the simulated paths are "
+                   "recomputed with them held at 0") if not ref.measured.all() else "a window of the simulation"
+            raise ParameterError(f"body: required for {why}")
+        return DiscrepancyModel(body, sim.controller, ref, weights=weights, window=window)(sim.x, gradient=False)[0]
     t = df["time_s"].to_numpy(dtype=float)
     qn, hn, cn = (time_normalise(t, a, n_points=ref.n_points)[1] for a in (q, vector(df, "hand"), vector(df, "com")))
     return _combine(qn - ref.q_rad, hn - ref.hand_m, cn - ref.com_m, weights)
 
 
-def discrepancy(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(), body=None) -> float:
+def discrepancy(sim, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(), body=None,
+                window=None) -> float:
     """D of ``sim`` against ``ref`` (see :func:`discrepancy_parts`); 0 for a reference made from ``sim``."""
-    return discrepancy_parts(sim, ref, weights=weights, body=body).value
+    return discrepancy_parts(sim, ref, weights=weights, body=body, window=window).value
 
 
 class DiscrepancyModel:
@@ -142,6 +148,8 @@ class DiscrepancyModel:
         maps the reference's normalised nodes to time).
     ref : :class:`~reachlab.inverse.reference.Reference`.
     weights : :class:`DiscrepancyWeights`.
+    window : the part of the controller's duration the reference's normalised time spans
+        (:class:`~reachlab.inverse.timing.Window`; default the whole duration).
 
     The reference's unmeasured DoFs are held at 0 (their parameters and start angle zeroed, so
     θ = 0 there at every node) before the paths are computed, and their columns of ∂D/∂x are 0.
@@ -151,8 +159,10 @@ class DiscrepancyModel:
     x as the controller's (rad); gradient per unit of x.
     """
 
-    def __init__(self, body, controller, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights()):
-        t = ref.pct / 100.0 * controller.duration_s
+    def __init__(self, body, controller, ref, /, *, weights: DiscrepancyWeights = DiscrepancyWeights(),
+                 window=None):
+        self.window = WHOLE if window is None else window
+        t = self.window.times_s(controller.duration_s, ref.pct)
         self.grid = Grid(t, np.ones_like(t), "normalised")
         self.seen = ref.measured                                            # (36,) DoFs compared
         self.x_mask = np.tile(self.seen, controller.n_basis)  # x laid out (n_basis, 36)

@@ -27,6 +27,8 @@ from reachlab.vocabulary import AXES, DOF_NAMES, JOINTS
 
 #: normalised-time nodes of a reference (1 % steps)
 N_POINTS = 101
+#: how a reference's normalised time was cut (:attr:`Reference.cut`)
+CUTS = ("events", "whole")
 
 
 @dataclass(frozen=True, eq=False)
@@ -46,6 +48,9 @@ class Reference:
         (``zero_joints`` of the trials: cervical without a head sensor, wrists without hand
         sensors, as in the paper) is held at 0 by ingest; the discrepancy then sees a simulation
         through the same sensors (:mod:`reachlab.inverse.discrepancy`).
+    cut : how the normalised time was cut: ``"events"`` (onset → contact by the 5 %-of-peak-speed
+        rule, trials; a simulation is compared over its own such window, :mod:`reachlab.inverse.timing`)
+        or ``"whole"`` (the whole movement: a reference made from a simulation).
 
     Units
     -----
@@ -62,6 +67,7 @@ class Reference:
     trial_ids: tuple = ()
     target_m: np.ndarray | None = field(default=None, repr=False)
     measured: np.ndarray | None = field(default=None, repr=False)
+    cut: str = "events"
 
     def __post_init__(self):
         n = np.asarray(self.q_rad).shape[0]
@@ -79,6 +85,8 @@ class Reference:
         object.__setattr__(self, "duration_s", float(self.duration_s))
         object.__setattr__(self, "trial_ids", tuple(str(t) for t in self.trial_ids))
         object.__setattr__(self, "measured", _measured(self.measured))
+        if self.cut not in CUTS:
+            raise ParameterError(f"Reference.cut: expected one of {CUTS}, got {self.cut!r}")
 
     @property
     def unmeasured(self) -> tuple[str, ...]:
@@ -150,7 +158,8 @@ def reference_from_simulation(sim, /, *, n_points: int = N_POINTS, subject: str 
     q, hand, com = _normalised(sim.trajectory, check_n_points(n_points))
     return Reference(subject=str(subject), target=sim.target, q_rad=q, hand_m=hand, com_m=com,
                      q0_rad=sim.controller.q0, duration_s=sim.controller.duration_s,
-                     target_m=None if target_m is None else np.asarray(target_m, dtype=float), measured=measured)
+                     target_m=None if target_m is None else np.asarray(target_m, dtype=float), measured=measured,
+                     cut="whole")
 
 
 def _rows(trials, processed_dir, subject: str, target: str):

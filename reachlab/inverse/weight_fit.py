@@ -4,10 +4,10 @@ Find w on the simplex (w ≥ 0, Σw = 1) over ``terms`` minimising D(x*(w)) — 
 :mod:`~reachlab.inverse.discrepancy` between the constrained simulation with those weights
 (:mod:`~reachlab.inverse.implicit`) and the reference, summed over references when several are
 fitted jointly (leave-one-target-out).  Each term is normalised by its value Jₖ⁰ at the min
-Error solution of that body, target, start posture and duration (computed once per fit).
+Error solution of that body, target, start posture and duration (computed once per window pass).
 
-Outer searches
---------------
+Outer searches (:mod:`~reachlab.inverse.outer_search`)
+------------------------------------------------------
 ``"simplex"`` (derivative-free baseline): the simplex grid of step ``grid_step`` (vertices and
 edges included, so weights exactly 0 are tried), then Nelder–Mead from the best grid point in
 the coordinates v ∈ ℝᴷ⁻¹, w = Π(v, 1 − Σv) with Π the Euclidean projection onto the simplex
@@ -19,34 +19,62 @@ dx*/dw from the inner problem's KKT conditions (:meth:`InnerProblem.sensitivity`
 differentiation, Gauss-Newton Hessian of the Lagrangian by default), the model
 Σ a‖r + J δ‖/√count is minimised over the simplex within an ∞-norm radius (SLSQP in K variables,
 no inner solves), and the step is kept if the true D falls (radius doubled on a good step,
-quartered on a rejected one).  Inner solves are warm-started.  Measured (one body, 3 targets,
-3 terms, noise-free): 7–10 inner solves and 4–6 s per target, L1 error < 1e-3; the simplex
-baseline needs 27–29 solves and 16–22 s for L1 0.007–0.07.
+quartered on a rejected one).  Inner solves are warm-started.
+
+Multi-start (``starts``)
+------------------------
+D(w) has local minima (an inner solve landing on another local solution; mixes near a vertex
+whose solution is not unique).  With ``start_grid_step`` the simplex grid of that step is
+ranked first (:func:`~reachlab.inverse.outer_search.grid_ranking`), and the Gauss-Newton search
+runs from its best ``starts − 1`` points and equal weights (``starts`` in all; ``w0`` replaces
+them); the lowest D is kept.  Each search may use ``max_inner_solves``.
+
+Duration (``duration``, :mod:`~reachlab.inverse.timing`)
+--------------------------------------------------------
+``"window"``: a reference cut at the speed events is compared with its simulation's own
+5 %-of-peak-speed window, the simulation lasting the measured movement time over that window's
+span; the window starts at the minimum-jerk one, and after each pass it is re-measured on the
+fitted simulation and the search re-run from the fitted weights until it agrees (to
+:data:`~reachlab.inverse.timing.WINDOW_TOL`, at most :data:`MAX_PASSES` passes).
+``"measured"``: the simulation lasts the measured window and is compared whole (before issue 23).
+
+Converged
+---------
+``converged`` holds when every part of :attr:`WeightFit.failures` is empty: the search ended on
+its tolerance, every inner solve at the fit converged, the projected hypergradient (the KKT
+residual of min D over the simplex, :func:`~reachlab.inverse.outer_search.simplex_kkt`) is at
+most ``kkt_tol``, D is not worse than the best single term of the start grid, and the window
+agreed.  The reasons otherwise are in ``failures``.
 
 Units
 -----
-Weights dimensionless; D as :mod:`reachlab.inverse.discrepancy`.
+Weights dimensionless; D as :mod:`reachlab.inverse.discrepancy`; the KKT residual D per unit weight.
 """
 from __future__ import annotations
 
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from itertools import product
 
 import numpy as np
-from scipy.optimize import minimize
 
 from reachlab.errors import ParameterError
-from reachlab.inverse.discrepancy import DiscrepancyModel, DiscrepancyWeights
-from reachlab.inverse.implicit import HESSIANS, InnerProblem
+from reachlab.inverse.discrepancy import DiscrepancyWeights
+from reachlab.inverse.implicit import HESSIANS
+from reachlab.inverse.outer_search import (Objective, gauss_newton_search, grid_ranking, project_simplex,
+                                           simplex_grid, simplex_search)
 from reachlab.inverse.reference import Reference
+from reachlab.inverse.timing import check_duration, first_window, own_window
 from reachlab.settings import SimulationSettings
-from reachlab.settings.fit import METHODS
+from reachlab.settings.fit import KKT_TOL, METHODS
 from reachlab.simulation.costspec import cost_of_terms
 
-#: smoothing of ‖r‖ in the Gauss-Newton model (rad or m): keeps it differentiable at an exact fit
-NORM_EPS = 1e-12
+__all__ = ["WeightFit", "check_terms", "fit_weights", "project_simplex", "simplex_grid"]
+
+#: window passes of a fit at most (:mod:`reachlab.inverse.timing`): measured 1–2 on ground truth
+MAX_PASSES = 3
+#: D within this (relative) of the best single term counts as not worse
+SINGLE_RTOL = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,16 +87,22 @@ class WeightFit:
     weights : ``{term: w}`` on the simplex.
     discrepancy : D at the fitted weights (summed over the references).
     components : per reference ``target`` the RMSEs ``{"angles_rad", "hand_m", "com_m"}``.
-    n_inner_solves : inner (constrained) simulations run.
-    converged : the outer search met its tolerance and the final inner solves converged.
+    n_inner_solves : inner (constrained) simulations run, the start grid's included.
+    converged : ``failures`` is empty (module docstring).
     method, message : how it was found.
     seconds : wall time of the fit.
     simulations : the :class:`~reachlab.simulation.outcome.SimulationResult` at the fitted weights,
         one per reference.
+    kkt_residual : the projected hypergradient at the fit (NaN for the ``simplex`` method).
+    failures : why the fit is not converged (empty when it is).
+    starts : per local search ``(w0, w, D)`` (tuples of weights in ``terms`` order).
+    single_terms : ``{term: D}`` at each vertex of the start grid (NaN: not unique or not tried).
+    windows : per reference the compared part of its simulation (:class:`~reachlab.inverse.timing.Window`).
+    n_passes : window passes run.
 
     Units
     -----
-    D dimensionless; RMSEs in rad and m; seconds s.
+    D dimensionless; RMSEs in rad and m; kkt_residual D per unit weight; seconds s.
     """
 
     terms: tuple
@@ -81,6 +115,12 @@ class WeightFit:
     message: str
     seconds: float = 0.0
     simulations: tuple = field(default=(), repr=False)
+    kkt_residual: float = float("nan")
+    failures: tuple = ()
+    starts: tuple = field(default=(), repr=False)
+    single_terms: dict = field(default_factory=dict, repr=False)
+    windows: tuple = field(default=(), repr=False)
+    n_passes: int = 1
 
     @property
     def simulation(self):
@@ -104,163 +144,80 @@ def check_terms(terms) -> tuple[str, ...]:
     return terms
 
 
-def project_simplex(v) -> np.ndarray:
-    """Euclidean projection of ``v`` onto the probability simplex (Duchi et al. 2008)."""
-    v = np.asarray(v, dtype=float)
-    u = np.sort(v)[::-1]
-    css = np.cumsum(u) - 1.0
-    k = np.flatnonzero(u - css / np.arange(1, v.size + 1) > 0)[-1]
-    return np.maximum(v - css[k] / (k + 1.0), 0.0)
-
-
-def simplex_grid(k: int, step: float) -> np.ndarray:
-    """All points of the simplex in ℝᵏ with coordinates multiples of ``step`` (1/step an integer)."""
-    n = int(round(1.0 / step))
-    if n < 1 or abs(n * step - 1.0) > 1e-9:
-        raise ParameterError(f"grid_step: expected 1/n for an integer n ≥ 1, got {step!r}")
-    pts = [c for c in product(range(n + 1), repeat=k - 1) if sum(c) <= n]
-    return np.array([[*c, n - sum(c)] for c in pts], dtype=float) / n
-
-
-class _Objective:
-    """D(w) summed over references, with warm starts and a count of inner solves.
-
-    ``solve_kw``: further keywords of :meth:`InnerProblem.solve` (e.g. ``max_iter``, ``fallback``).
-    """
-
-    def __init__(self, body, refs, terms, settings, weights, solve_kw=None):
-        self.terms, self.n_solves, self.n_flat, self.best = terms, 0, 0, (np.inf, None, None)
-        self.solve_kw = dict(solve_kw or {})
-        self.inner = [InnerProblem(body, r.target_spec(), terms, settings=settings, q0=r.q0_rad,
-                                   duration_s=r.duration_s) for r in refs]
-        self.models = [DiscrepancyModel(body, ip.ctrl, r, weights=weights) for ip, r in zip(self.inner, refs)]
-        self.warm = [None] * len(refs)
-        self.cache: dict = {}
-
-    def __call__(self, w, *, gradient: bool = False):
-        w = project_simplex(w)
-        key = (tuple(np.round(w, 12)), gradient)
-        if key in self.cache:
-            return self.cache[key]
-        total, grad, sols, parts = 0.0, np.zeros(w.size), [], []
-        for i, (ip, model) in enumerate(zip(self.inner, self.models)):
-            sol = ip.solve(dict(zip(self.terms, w)), x0=self.warm[i], polish=False, **self.solve_kw)
-            self.n_solves += 1
-            self.warm[i] = sol.x
-            d, g = model(sol.x, gradient=gradient)
-            flat = ip.flat_directions(sol) > 0  # x*(w) not unique: D is the start's, not the weights'
-            self.n_flat += flat
-            total += np.inf if flat else d.value
-            if gradient:
-                grad += ip.hypergradient(sol, g)
-            sols.append(sol)
-            parts.append(d)
-        if total < self.best[0]:
-            self.best = (total, w, (sols, parts))
-        self.cache[key] = (total, grad if gradient else None, sols, parts)
-        return self.cache[key]
-
-
-def grid_start(body, refs, terms, /, *, settings: SimulationSettings, weights: DiscrepancyWeights, step: float,
-               max_iter: int) -> tuple[np.ndarray | None, int]:
-    """The best point of the simplex grid of ``step`` (D summed over ``refs``): ``(w0, inner solves used)``.
-
-    A start for the hypergradient search: D(w) has local minima (an inner solve that lands on
-    another local solution), and a coarse derivative-free pass keeps the local search out of
-    the poorer ones.  The grid's solves only rank its points, so each stops after ``max_iter``
-    SLSQP iterations and is not retried from the paper's start: vertices such as jerk alone
-    leave the posture undetermined (the hand path fixes 3 of 36 DoFs), and their solves wander
-    along the range bounds to the iteration limit (measured: 2–34 s each at 500 iterations;
-    the ranking unchanged at 100 on the ground-truth subjects).  Points whose solution is not
-    unique (:meth:`~reachlab.inverse.implicit.InnerProblem.flat_directions`) are not candidates;
-    if every point is such, ``w0`` is None (the search then starts from equal weights).
-    """
-    obj = _Objective(body, refs, terms, settings, weights, solve_kw={"max_iter": max_iter, "fallback": False})
-    for w in simplex_grid(len(terms), step):
-        obj(w)
-    return obj.best[1], obj.n_solves
-
-
-def _simplex_search(obj: _Objective, k: int, *, grid_step: float, max_solves: int):
-    for w in simplex_grid(k, grid_step):
-        obj(w)
-    w0 = obj.best[1] if obj.best[1] is not None else np.full(k, 1.0 / k)  # every grid point not unique
-    per = len(obj.inner)
-    budget = max(max_solves // per - len(obj.cache), 1)
-    res = minimize(lambda v: obj(np.append(v, 1.0 - v.sum()))[0], w0[:-1], method="Nelder-Mead",
-                   options={"maxfev": budget, "xatol": 1e-3, "fatol": 1e-6,
-                            "initial_simplex": _initial_simplex(w0[:-1], grid_step / 2)})
-    return res.nfev < budget or res.success, str(res.message)
-
-
-def _initial_simplex(v0, size):
-    pts = [v0] + [v0 + size * np.eye(v0.size)[i] * (-1 if v0[i] + size > 1 else 1) for i in range(v0.size)]
-    return np.array(pts)
-
-
-def _linearise(obj: _Objective, sols, hessian: str):
-    """Blocks ``(weight, JᵀJ, Jᵀr, rᵀr, count)`` of D with r linearised in w (J = ∂r/∂x · dx*/dw)."""
-    blocks = []
-    for ip, model, sol in zip(obj.inner, obj.models, sols):
-        dxdw = ip.sensitivity(sol, hessian=hessian)
-        for a, r, J, count in model.residuals(sol.x):
-            Jw = J @ dxdw
-            blocks.append((a, Jw.T @ Jw, Jw.T @ r, float(r @ r), count))
-    return blocks
-
-
-def _model_step(blocks, w, radius: float):
-    """argmin over the simplex ∩ {|δ|∞ ≤ radius} of Σ a‖r + Jδ‖/√count: (δ, predicted decrease)."""
-    def phi(d):
-        val, grad = 0.0, np.zeros(d.size)
-        for a, JJ, Jr, rr, count in blocks:
-            rms = np.sqrt(max(rr + 2.0 * d @ Jr + d @ JJ @ d, 0.0) / count + NORM_EPS ** 2)
-            val += a * rms
-            grad += a * (Jr + JJ @ d) / (count * rms)
-        return val, grad
-
-    bounds = [(max(0.0, wi - radius) - wi, min(1.0, wi + radius) - wi) for wi in w]
-    res = minimize(phi, np.zeros(w.size), jac=True, method="SLSQP", bounds=bounds,
-                   constraints=[{"type": "eq", "fun": lambda d: d.sum(), "jac": lambda d: np.ones_like(d)}],
-                   options={"maxiter": 200, "ftol": 1e-14})
-    d = res.x - res.x.sum() / w.size
-    return d, phi(np.zeros(w.size))[0] - phi(d)[0]
-
-
-def _gauss_newton_search(obj: _Objective, k: int, *, max_solves: int, w0=None, hessian: str = "gauss_newton",
-                         xtol: float = 1e-4):
-    """Trust-region Gauss-Newton on the simplex: r(x*(w)) linearised through dx*/dw (implicit differentiation)."""
-    per = len(obj.inner)
-    w = np.full(k, 1.0 / k) if w0 is None else project_simplex(w0)
-    d_w, _, sols, _ = obj(w)
-    while not np.isfinite(d_w) and obj.n_solves + per <= max_solves:  # a start with flat directions:
-        w = 0.5 * w + 0.5 / k                                          # halfway to equal weights
-        d_w, _, sols, _ = obj(w)
-    radius, steps = 0.5, 0
-    while obj.n_solves + per <= max_solves:
-        d, predicted = _model_step(_linearise(obj, sols, hessian), w, radius)
-        if np.abs(d).max() < xtol or predicted <= 1e-12 * max(d_w, 1e-12):
-            return True, f"converged after {steps} Gauss-Newton steps (|δw| {np.abs(d).max():.1e})"
-        w_new = project_simplex(w + d)
-        d_new, _, sols_new, _ = obj(w_new)
-        if d_new < d_w:
-            gain = (d_w - d_new) / predicted
-            w, d_w, sols, steps = w_new, d_new, sols_new, steps + 1
-            radius = min(1.0, 2.0 * np.abs(d).max()) if gain > 0.5 else radius
-        else:
-            radius = np.abs(d).max() / 4.0
-    return False, f"inner-solve budget {max_solves} reached after {steps} Gauss-Newton steps"
-
-
 def _flat_note(n_flat: int) -> str:
     return (f" ({n_flat} not used: not unique, the mix leaving part of the posture free; see "
             f"InnerProblem.flat_directions)") if n_flat else ""
 
 
+def _references(reference) -> tuple:
+    refs = (reference,) if isinstance(reference, Reference) else tuple(reference) if isinstance(
+        reference, Sequence) else ()
+    if not refs or not all(isinstance(r, Reference) for r in refs):
+        raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
+    return refs
+
+
+def _start_points(ranking, k: int, starts: int, w0) -> list[np.ndarray]:
+    """The searches' starts: ``w0`` alone, else the best ``starts − 1`` ranked points and equal weights (distinct)."""
+    if w0 is not None:
+        return [project_simplex(w0)]
+    out: list[np.ndarray] = []
+    for w in [p[1] for p in ranking[:max(starts - 1, 0)]] + [np.full(k, 1.0 / k)] + [p[1] for p in ranking]:
+        if len(out) < starts and not any(np.allclose(w, v, atol=1e-9) for v in out):
+            out.append(w)
+    return out
+
+
+def _single_terms(ranking, terms) -> dict:
+    out = dict.fromkeys(terms, float("nan"))
+    for d, w in ranking:
+        if np.isclose(w.max(), 1.0):
+            out[terms[int(np.argmax(w))]] = float(d)
+    return out
+
+
+@dataclass
+class _Pass:
+    """One window pass: its objective and the local searches' ends ``(ok, message, w0, w, D, kkt)``."""
+
+    obj: Objective
+    runs: list
+
+    def best(self):
+        finite = [r for r in self.runs if np.isfinite(r[4])]
+        return min(finite, key=lambda r: r[4]) if finite else (self.runs[-1] if self.runs else None)
+
+
+def _hypergradient_pass(obj: Objective, points, *, max_solves: int, hessian: str) -> _Pass:
+    runs = []
+    for w0 in points:
+        ok, msg, w, d, kkt = gauss_newton_search(obj, len(obj.terms), max_solves=obj.n_solves + max_solves, w0=w0,
+                                                 hessian=hessian)
+        runs.append((ok, msg, np.asarray(w0, dtype=float), w, d, kkt))
+    return _Pass(obj, runs)
+
+
+def _failures(run, sims, kkt: float, kkt_tol: float, total: float, single: dict, windows_agree: bool) -> tuple:
+    out = []
+    if run is not None and not run[0]:
+        out.append(f"search: {run[1]}")
+    if not all(s.converged for s in sims):
+        out.append("an inner solve at the fitted weights did not converge")
+    if np.isfinite(kkt) and kkt > kkt_tol:
+        out.append(f"projected hypergradient {kkt:.2g} > kkt_tol {kkt_tol:g}")
+    best = min(single, key=lambda t: single[t] if np.isfinite(single[t]) else np.inf, default=None)
+    if best is not None and np.isfinite(single[best]) and total > single[best] * (1 + SINGLE_RTOL):
+        out.append(f"D {total:.3g} worse than {best} alone ({single[best]:.3g})")
+    if not windows_agree:
+        out.append(f"the simulated speed window did not settle within {MAX_PASSES} passes")
+    return tuple(out)
+
+
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
-                max_inner_solves: int = 60, grid_step: float = 0.25, w0=None,
-                hessian: str = "gauss_newton") -> WeightFit:
+                max_inner_solves: int = 24, grid_step: float = 0.25, w0=None, hessian: str = "gauss_newton",
+                starts: int = 1, start_grid_step: float = 0.0, start_max_iter: int = 100,
+                kkt_tol: float = KKT_TOL, duration: str = "measured") -> WeightFit:
     """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
 
     Parameters
@@ -272,17 +229,21 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     settings : simulation settings (formulation forced to constrained).
     weights : the discrepancy's :class:`DiscrepancyWeights`.
     method : ``"hypergradient"`` or ``"simplex"`` (module docstring).
-    max_inner_solves : bound on inner simulations (over all references).
+    max_inner_solves : bound on the inner simulations of each local search (over all references).
     grid_step : the simplex grid of the ``"simplex"`` method.
-    w0 : start of the hypergradient search (default: equal weights).
+    w0 : the one start of the hypergradient search (default: ``starts`` starts, module docstring).
     hessian : Hessian of the inner Lagrangian in dx*/dw for the ``"hypergradient"`` search:
         ``"gauss_newton"`` (default, one Jacobian evaluation) or ``"exact"`` (finite differences,
         ~1.7 s per step); see :meth:`InnerProblem.hessian`.
+    starts, start_grid_step, start_max_iter : the multi-start (module docstring; step 0: no grid,
+        the starts are equal weights only).
+    kkt_tol : the largest projected hypergradient of a converged fit (D per unit weight).
+    duration : ``"window"`` or ``"measured"`` (module docstring).
 
     Raises
     ------
     ParameterError
-        An unknown term, fewer than two terms, an unknown method, or no reference.
+        An unknown term, fewer than two terms, an unknown method or duration, or no reference.
 
     Units
     -----
@@ -294,26 +255,48 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         raise ParameterError(f"method: expected one of {METHODS}, got {method!r}")
     if hessian not in HESSIANS:
         raise ParameterError(f"hessian: expected one of {HESSIANS}, got {hessian!r}")
-    refs = (reference,) if isinstance(reference, Reference) else tuple(reference) if isinstance(
-        reference, Sequence) else ()
-    if not refs or not all(isinstance(r, Reference) for r in refs):
-        raise ParameterError(f"reference: expected a Reference or a sequence of them, got {reference!r}")
-    settings = settings or SimulationSettings()
-    obj = _Objective(body, refs, terms, settings, weights)
-    if method == "simplex":
-        ok, msg = _simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
-    else:
-        ok, msg = _gauss_newton_search(obj, len(terms), max_solves=max_inner_solves, w0=w0, hessian=hessian)
+    refs, duration, settings = _references(reference), check_duration(duration), settings or SimulationSettings()
+    windows = tuple(first_window(r, duration) for r in refs)
+    ranking, n_grid, single, n_solves, n_flat = [], 0, dict.fromkeys(terms, float("nan")), 0, 0
+    if method == "hypergradient" and start_grid_step and w0 is None:
+        ranking, n_grid = grid_ranking(body, refs, terms, settings=settings, weights=weights, step=start_grid_step,
+                                       max_iter=start_max_iter, windows=windows)
+        single = _single_terms(ranking, terms)
+    points = _start_points(ranking, len(terms), max(int(starts), 1), w0)
+    agree, passes, runs = False, 0, []
+    while passes < MAX_PASSES and not agree:
+        obj = Objective(body, refs, terms, settings, weights, windows=windows)
+        if method == "simplex":
+            ok, msg = simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
+            best_w = obj.best[1]
+            run = (ok, msg, None, best_w, obj.best[0], float("nan"))
+            runs.append(run)
+        else:
+            p = _hypergradient_pass(obj, points, max_solves=max_inner_solves, hessian=hessian)
+            run = p.best()
+            runs += p.runs
+        passes, n_solves, n_flat = passes + 1, n_solves + obj.n_solves, n_flat + obj.n_flat
+        if obj.best[2] is None:
+            break
+        sims = tuple(ip.result(sol) for ip, sol in zip(obj.inner, obj.best[2][0]))
+        own = tuple(own_window(sim, r, duration) for sim, r in zip(sims, refs))
+        agree = not any(o.differs(w) for o, w in zip(own, windows))
+        used, windows, points = windows, own, [obj.best[1]]
     total, w, best = obj.best
     if best is None:
-        raise ParameterError(f"fit: none of the {obj.n_solves} inner solutions tried was unique (the cost mixes "
+        raise ParameterError(f"fit: none of the {n_solves} inner solutions tried was unique (the cost mixes "
                              f"left part of the posture free), so no weights are determined by the data")
     sols, parts = best
-    sims = tuple(ip.result(s) for ip, s in zip(obj.inner, sols))
-    converged = ok and all(s.converged for s in sims)
+    kkt = float(run[5]) if run is not None else float("nan")
+    failures = _failures(run, sims, kkt, kkt_tol, total, single, agree)
+    n_all = n_solves + n_grid
+    start = f"{len(runs)} local searches from {n_grid} grid solves; " if n_grid else ""
     return WeightFit(terms=terms, weights=dict(zip(terms, w.tolist())), discrepancy=float(total),
                      components={r.target: p.components() for r, p in zip(refs, parts)},
-                     n_inner_solves=obj.n_solves, converged=converged, method=method,
-                     message=f"{method}: {msg}; {obj.n_solves} inner solves{_flat_note(obj.n_flat)}",
-                     seconds=time.perf_counter() - t_start,
-                     simulations=sims)
+                     n_inner_solves=n_all, converged=not failures, method=method,
+                     message=f"{method}: {start}{run[1]}; {n_all} inner solves, {passes} window pass(es)"
+                             f"{_flat_note(n_flat)}",
+                     seconds=time.perf_counter() - t_start, simulations=sims, kkt_residual=kkt, failures=failures,
+                     starts=tuple((tuple(r[2].tolist()) if r[2] is not None else (), tuple(np.asarray(r[3]).tolist()),
+                                   float(r[4])) for r in runs),
+                     single_terms=single, windows=used, n_passes=passes)

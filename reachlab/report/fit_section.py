@@ -141,6 +141,20 @@ def _table(key: str, inputs: ReportInputs, numbers: Numbering) -> str:
     return out + table_markup(table, caption=cap, number=numbers.table(key), key=key, size=size)
 
 
+def failures_text(fit: pd.DataFrame, /) -> str:
+    """The fits that are not converged, one clause each with why (``quality``), or that none is."""
+    if "converged" not in fit.columns:
+        return "Convergence was not recorded in this fit.parquet."
+    ok = fit[fit["error"].astype(str) == ""] if "error" in fit.columns else fit
+    bad = ok[~ok["converged"].fillna(False).astype(bool)]
+    if not len(bad):
+        return f"All {len(ok)} fits converged (projected hypergradient within tolerance, no better single term)."
+    why = "; ".join(f"{r.subject} {r.target}: {getattr(r, 'quality', '') or 'not converged'}"
+                    for r in bad.itertuples(index=False))
+    return (f"Not converged ({len(bad)} of {len(ok)} fits; their weights are not a minimum of D and are not to be "
+            f"read as the subject's): {why}.")
+
+
 def fit_section(inputs: ReportInputs, figures: dict[str, VectorFigure], numbers: Numbering, /) -> str:
     """The section "Which cost explains the data" ('' when no fit is reported)."""
     if not inputs.has_fit:
@@ -152,6 +166,7 @@ def fit_section(inputs: ReportInputs, figures: dict[str, VectorFigure], numbers:
         terms = ", ".join(term_label(t) for t in weight_terms(fit))
         out.append(text_block(f"Inverse optimal control (reachlab fit): weights of {terms} fitted per subject "
                               f"({n_sub} subjects) and target. {fit_summary_line(inputs)}", size=8.5))
+        out.append(text_block(failures_text(fit), size=8.5))
     for name, section in FIT_FIGURE_SECTIONS.items():
         title, caption = REGISTRY[name].title, REGISTRY[name].caption
         out.append(heading(f"{section}: {title}", level=2, key=section))
@@ -162,5 +177,5 @@ def fit_section(inputs: ReportInputs, figures: dict[str, VectorFigure], numbers:
     return "".join(out)
 
 
-__all__ = ["fit_section", "fit_summary_line", "mean_weights", "best_single_tests",
+__all__ = ["fit_section", "fit_summary_line", "failures_text", "mean_weights", "best_single_tests",
            "beats_best_single"]

@@ -15,6 +15,10 @@ from reachlab.settings.declare import Invalid, Settings, setting
 
 #: outer searches over the weight simplex
 METHODS = ("hypergradient", "simplex")
+#: the largest projected hypergradient (KKT residual on the simplex, D per unit weight) of a converged fit
+KKT_TOL = 0.2
+#: how long a fit's simulations last (reachlab.inverse.timing.DURATIONS)
+DURATIONS = ("window", "measured")
 
 
 def one_over_n(step: float) -> float:
@@ -34,13 +38,22 @@ class FitSettings(Settings, section="fit"):
     method: str = setting("hypergradient", "outer search over the weight simplex: 'hypergradient' (exact gradient "
                                            "through the inner KKT conditions) or 'simplex' (derivative-free)",
                           choices=METHODS, flag="--method")
-    max_inner_solves: int = setting(60, "bound on the inner (constrained) simulations of one fit, over all its "
-                                        "references", ge=1)
+    max_inner_solves: int = setting(24, "bound on the inner (constrained) simulations of each local search of a "
+                                        "fit (one per start and window pass), over all its references", ge=1)
     grid_step: float = setting(0.25, "step of the simplex grid the 'simplex' method starts from (1/n for an "
                                      "integer n)", gt=0.0, check=one_over_n)
-    start_grid_step: float = setting(0.5, "the 'hypergradient' search starts from the best point of the simplex grid "
-                                          "of this step (vertices and edge midpoints at 0.5; counted in "
-                                          "max_inner_solves); 0: from equal weights", ge=0.0, check=one_over_n)
+    start_grid_step: float = setting(0.5, "the 'hypergradient' searches start from the best points of the simplex "
+                                          "grid of this step (vertices and edge midpoints at 0.5); 0: from equal "
+                                          "weights only", ge=0.0, check=one_over_n)
+    starts: int = setting(3, "local searches of the 'hypergradient' fit: from the start grid's best starts − 1 points "
+                             "and equal weights; the lowest D is kept", ge=1)
+    kkt_tol: float = setting(KKT_TOL, "a fit is converged only if its projected hypergradient (the KKT residual of "
+                                      "min D over the simplex) is at most this", unit="1/weight", gt=0.0)
+    duration: str = setting("measured", "'window': the simulation's own 5 %-of-peak-speed window matched to the "
+                                      "measured onset → contact; 'measured': the simulation lasts the measured "
+                                      "window and is compared whole (biased)", choices=DURATIONS)
+    quality_ratio: float = setting(3.0, "a unit whose D exceeds this × the median D of the other subjects at its target "
+                                        "is flagged", gt=1.0)
     start_max_iter: int = setting(100, "SLSQP iteration limit of each grid-start solve (the start only ranks grid "
                                        "points; a solve cut short is not retried from the paper's start)", ge=1)
     angles_per_rad: float = setting(1.0, "discrepancy weight of the joint-angle RMSE", unit="1/rad", ge=0.0)

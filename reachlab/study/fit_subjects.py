@@ -49,7 +49,8 @@ from reachlab.settings import FitSettings, SimulationSettings
 from reachlab.stats.tables import synthetic_reference, write_table
 from reachlab.study.cluster import dask_map
 from reachlab.study.fit_tables import fit_tables
-from reachlab.study.fit_units import FitUnit, comparators, run_units, slug, trial_digests
+from reachlab.study.fit_quality import QUALITY_COLUMNS, best_single, check_quality, failures
+from reachlab.study.fit_units import TERM_PREFIX, FitUnit, comparators, run_units, slug, trial_digests
 from reachlab.study.workspace import TABLES_DIR
 from reachlab.trajectory.metadata import SYNTHETIC_KEY, VERSION_KEY
 from reachlab.vocabulary import TARGETS
@@ -58,7 +59,7 @@ FIT_FILE = "fit.parquet"
 KIND_KEY, TERMS_KEY, TESTS_KEY = b"reachlab.kind", b"reachlab.terms", b"reachlab.tests"
 #: the columns of ``fit.parquet`` that do not depend on the terms (see :func:`fit_columns` for the order)
 ID_COLUMNS = ("subject", "target", "n_trials")
-STATUS_COLUMNS = ("converged", "method", "n_inner", "error")
+STATUS_COLUMNS = ("converged", *QUALITY_COLUMNS, "method", "n_inner", "error")
 FIT_COLUMNS = (*ID_COLUMNS, "n_bootstrap", "discrepancy", "heldout_fitted", "lotrial_fitted", *STATUS_COLUMNS)
 
 
@@ -85,6 +86,7 @@ class FitResult:
     table : one row per subject × target (:func:`fit_columns`).
     tables : ``{"fit_weights", "fit_summary", "fit_heldout"}`` DataFrames.
     failed : the rows of ``table`` with an ``error`` (subject, target, error).
+    flagged : the fitted rows that are not converged, with why (:func:`reachlab.study.fit_quality.failures`).
     terms : the fitted terms; out_dir : where everything is; computed, cached : units run / reused.
     """
 
@@ -95,11 +97,12 @@ class FitResult:
     out_dir: Path = Path(".")
     computed: int = 0
     cached: int = 0
+    flagged: pd.DataFrame = field(default_factory=pd.DataFrame, repr=False)
 
     def __repr__(self) -> str:
         ok = self.table[self.table["error"] == ""]
         return (f"FitResult({ok['subject'].nunique()} subjects × {self.table['target'].nunique()} targets fitted, "
-                f"terms {', '.join(self.terms)}; {len(self.failed)} failed; {self.computed} units computed, "
+                f"terms {', '.join(self.terms)}; {len(self.failed)} failed, {len(self.flagged)} not converged; {self.computed} units computed, "
                 f"{self.cached} reused → {self.out_dir})")
 
     def _repr_html_(self) -> str:
@@ -171,7 +174,7 @@ def plan_fit(processed_dir, subjects: pd.DataFrame, /, *, terms, targets="all", 
     chosen = _select_targets(ok, targets, processed_dir)
     base = {"body": None, "terms": tuple(terms), "method": settings.method,
             "search": (settings.max_inner_solves, settings.grid_step, settings.start_grid_step,
-                       settings.start_max_iter),
+                       settings.start_max_iter, settings.starts, settings.kkt_tol, settings.duration),
             "weights": (settings.angles_per_rad, settings.hand_per_m, settings.com_per_m),
             "simulation": simulation or SimulationSettings(), "processed_dir": str(processed_dir)}
     units, cells = [], {}
@@ -209,7 +212,7 @@ def _row(subject, target, ids, reason, recs, terms, settings: FitSettings) -> di
     """One ``fit.parquet`` row from the unit records of that subject × target."""
     row = dict.fromkeys(fit_columns(terms), np.nan)
     row.update(subject=subject, target=target, n_trials=len(ids), n_bootstrap=0, converged=pd.NA,
-               method=settings.method, n_inner=0, error=reason)
+               method=settings.method, n_inner=0, error=reason, quality="")
     by_kind: dict = {}
     for rec in recs:
         by_kind.setdefault(rec["kind"], []).append(rec)
@@ -217,7 +220,8 @@ def _row(subject, target, ids, reason, recs, terms, settings: FitSettings) -> di
     fit = (by_kind.get("fit") or [None])[0]
     if fit is not None and not fit.get("error"):
         row.update({weight_column(t): _num(fit["weights"][t]) for t in terms})
-        row.update(discrepancy=_num(fit["discrepancy"]), converged=bool(fit["converged"]), n_inner=int(fit["n_inner"]))
+        row.update(discrepancy=_num(fit["discrepancy"]), converged=bool(fit["converged"]), n_inner=int(fit["n_inner"]),
+                   kkt_residual=_num(fit.get("kkt_residual")), quality="; ".join(fit.get("failures", [])))
     boots = [r for r in by_kind.get("bootstrap", []) if not r.get("error")]
     row["n_bootstrap"] = len(boots)
     for t in terms:
@@ -237,6 +241,8 @@ def _row(subject, target, ids, reason, recs, terms, settings: FitSettings) -> di
                 row[f"lotrial_{c}"] = float(np.mean([_num(per[r["fold"]]) for r in folds]))
     if not row["error"] and errors:
         row["error"] = "; ".join(errors)
+    singles = [f"heldout_{TERM_PREFIX}{slug(t)}" for t in terms]
+    row["best_single"] = best_single(row, singles, fit.get("single_terms") if fit else None)
     return row
 
 
@@ -249,9 +255,10 @@ def assemble(cells: dict, units, records: dict, terms, settings: FitSettings) ->
             for (s, t), (ids, reason) in cells.items()]
     df = pd.DataFrame(rows, columns=fit_columns(terms))
     df["converged"] = df["converged"].astype("boolean")
+    df = check_quality(df, quality_ratio=settings.quality_ratio)
     for c in ("n_trials", "n_bootstrap", "n_inner"):
         df[c] = df[c].astype("int64")
-    for c in ("subject", "target", "method", "error"):
+    for c in ("subject", "target", "method", "error", "quality"):
         df[c] = df[c].astype(str)
     return df
 
@@ -348,4 +355,4 @@ def run_fit(processed_dir, subjects_csv, /, *, terms, targets="all", out_dir, se
     _write_all(writes, out_dir)
     cached = sum(bool(r.get("cached")) for r in records.values())
     return FitResult(table, tables, table.loc[table["error"] != "", ["subject", "target", "error"]].reset_index(
-        drop=True), terms, out_dir, len(records) - cached, cached)
+        drop=True), terms, out_dir, len(records) - cached, cached, failures(table))

@@ -34,11 +34,14 @@ def _w(term: str) -> str:
 def weights_table(fit: pd.DataFrame, terms, /) -> pd.DataFrame:
     """``fit_weights``: subject, target, the weights and CIs, D, held-out D, converged, error."""
     cols = ["subject", "target", "n_trials", *(c for t in terms for c in (_w(t), f"{_w(t)}_lo", f"{_w(t)}_hi")),
-            "discrepancy", "heldout_fitted", "lotrial_fitted", "converged", "error"]
-    out = fit[cols].copy()
+            "discrepancy", "heldout_fitted", "lotrial_fitted", "kkt_residual", "best_single", "d_ratio", "converged",
+            "quality", "error"]
+    out = fit[[c for c in cols if c in fit.columns]].copy()
     out.attrs["caption"] = ("Fitted cost weights per subject and target (w on the simplex; _lo/_hi bootstrap "
                             "percentile CI, NaN when not run); D the discrepancy at the fit, heldout_fitted "
-                            "leave-one-target-out, lotrial_fitted leave-one-trial-out.")
+                            "leave-one-target-out, lotrial_fitted leave-one-trial-out; kkt_residual the projected "
+                            "hypergradient at the fit, best_single D of the best single term, d_ratio D over the "
+                            "median of the subject's other targets; converged false with the reasons in quality.")
     return out
 
 

@@ -43,12 +43,12 @@ from reachlab.errors import ParameterError
 from reachlab.ingest.layout import trajectory_path
 from reachlab.inverse import validate
 from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
-from reachlab.inverse.weight_fit import fit_weights, grid_start
-from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.predict import predicted_discrepancy, simulate_reference
+from reachlab.inverse.weight_fit import fit_weights
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.resumable import jsonable, local_map, read_record, run_missing, write_record
 from reachlab.settings import SimulationSettings
-from reachlab.simulation.simulate import simulate
+from reachlab.settings.fit import KKT_TOL
 from reachlab.vocabulary import DOF_NAMES
 
 UNITS_DIR = "units"
@@ -106,7 +106,9 @@ class FitUnit:
     body : ``(mass_kg, height_m, sex)``.
     terms : the cost terms.
     method : the outer search; ``weights`` the discrepancy's (angles, hand, com); ``search``
-        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter)`` (:class:`~reachlab.settings.FitSettings`).
+        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter, starts, kkt_tol, duration)``
+        (:class:`~reachlab.settings.FitSettings`; the last three default to 1, the default kkt_tol and
+        ``"measured"`` when left out).
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
     processed_dir : where the trials are read (not part of the key: moving the folder keeps the cache).
@@ -122,7 +124,7 @@ class FitUnit:
     terms: tuple
     method: str
     weights: tuple
-    search: tuple = (60, 0.25, 0.5)
+    search: tuple = (24, 0.25, 0.5, 100, 3, KKT_TOL, "measured")
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     digests: tuple = ()
     processed_dir: str = field(default="", compare=False)
@@ -132,7 +134,7 @@ class FitUnit:
         d = {"kind": self.kind, "subject": self.subject, "target": self.target, "fold": self.fold,
              "train": self.train, "heldout": self.heldout, "body": self.body, "terms": self.terms,
              "method": self.method if self.kind != "comparators" else "", "weights": self.weights,
-             "search": self.search if self.kind != "comparators" else (),
+             "search": self.search if self.kind != "comparators" else tuple(self.search[6:]),
              "simulation": self.simulation.run_fields(0), "digests": self.digests, "version": __version__}
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
 
@@ -164,49 +166,33 @@ def _reference(unit: FitUnit, target: str, ids):
     return dataclasses.replace(ref, q0_rad=inside_limits(ref.q0_rad, margin_rad=START_MARGIN_RAD))
 
 
-def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
-    """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``."""
-    return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
-                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
-
-
 def _fit(unit: FitUnit, refs):
-    """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point."""
-    max_solves, grid_step, start_step, start_iter = unit.search
-    kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method)
+    """fit_weights on ``refs`` (jointly when several): the multi-start hypergradient search from the start grid."""
+    max_solves, grid_step, start_step, start_iter, *more = unit.search
+    starts, kkt_tol, duration = (more + [1, KKT_TOL, "measured"][len(more):])[:3]
     ref = refs if len(refs) > 1 else refs[0]
-    if unit.method != "hypergradient" or not start_step:
-        return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
-                           **kw), 0
-    w0, used = _start_point(unit, refs, float(start_step), int(start_iter))
-    fit = fit_weights(_body(unit), ref, unit.terms, max_inner_solves=max(int(max_solves) - used, len(refs)), w0=w0,
-                      **kw)
-    return fit, used
+    return fit_weights(_body(unit), ref, unit.terms, settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights),
+                       method=unit.method, max_inner_solves=int(max_solves), grid_step=float(grid_step),
+                       start_grid_step=float(start_step), start_max_iter=int(start_iter), starts=int(starts),
+                       kkt_tol=float(kkt_tol), duration=str(duration))
 
 
-def _fit_record(fit, start_solves: int = 0) -> dict:
-    start = f"started from the best of {start_solves} grid solves; " if start_solves else ""
+def _fit_record(fit) -> dict:
     return {"weights": dict(fit.weights), "discrepancy": float(fit.discrepancy), "converged": bool(fit.converged),
-            "n_inner": int(fit.n_inner_solves) + start_solves, "method": fit.method, "message": start + fit.message}
+            "n_inner": int(fit.n_inner_solves), "method": fit.method, "message": fit.message,
+            "kkt_residual": float(fit.kkt_residual), "failures": list(fit.failures),
+            "single_terms": dict(fit.single_terms), "windows": [[w.start, w.end] for w in fit.windows],
+            "starts": [list(s) for s in fit.starts]}
+
+
+def _duration(unit: FitUnit) -> str:
+    return str(unit.search[6]) if len(unit.search) > 6 else "measured"
 
 
 def _predict(unit: FitUnit, weights: dict, ref) -> float:
     """D against ``ref`` of the constrained simulation with ``weights`` from ``ref``'s start."""
-    inner = InnerProblem(_body(unit), ref.target_spec(), unit.terms, settings=unit.simulation, q0=ref.q0_rad,
-                         duration_s=ref.duration_s)
-    sim = inner.result(inner.solve(weights, polish=False))
-    return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
-
-
-def _comparator_simulation(unit: FitUnit, weights: dict | None, ref, cache: dict):
-    if weights is None:
-        return simulate(_body(unit), ref.target_spec(), "error", settings=unit.simulation, initial_posture=ref.q0_rad,
-                        duration_s=ref.duration_s)
-    key = tuple(sorted(weights))
-    if key not in cache:
-        cache[key] = InnerProblem(_body(unit), ref.target_spec(), key, settings=unit.simulation, q0=ref.q0_rad,
-                                  duration_s=ref.duration_s)
-    return cache[key].result(cache[key].solve(weights, polish=False))
+    return predicted_discrepancy(_body(unit), ref, weights, unit.terms, settings=unit.simulation,
+                                 dweights=DiscrepancyWeights(*unit.weights), duration=_duration(unit))[0]
 
 
 def _comparators(unit: FitUnit) -> dict:
@@ -214,12 +200,13 @@ def _comparators(unit: FitUnit) -> dict:
     (target, ids), = unit.train
     full = _reference(unit, target, ids)
     singles = {tid: _reference(unit, target, (tid,)) for tid in ids}
-    dw = DiscrepancyWeights(*unit.weights)
+    dw, body = DiscrepancyWeights(*unit.weights), _body(unit)
     heldout, per_trial, converged, cache = {}, {}, {}, {}
     for name, w in comparators(unit.terms).items():
-        sim = _comparator_simulation(unit, w, full, cache)
-        heldout[name] = discrepancy(sim, full, weights=dw, body=_body(unit))
-        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=_body(unit)) for tid, ref in singles.items()}
+        sim, win = simulate_reference(body, full, w, settings=unit.simulation, duration=_duration(unit), cache=cache)
+        heldout[name] = discrepancy(sim, full, weights=dw, body=body, window=win)
+        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=body, window=win)
+                           for tid, ref in singles.items()}
         converged[name] = bool(sim.converged)
     return {"heldout": heldout, "per_trial": per_trial, "comparator_converged": converged}
 
@@ -228,12 +215,13 @@ def _compute(unit: FitUnit) -> dict:
     if unit.kind == "comparators":
         return _comparators(unit)
     refs = [_reference(unit, t, ids) for t, ids in unit.train]
-    fit, start_solves = _fit(unit, refs)
-    rec = _fit_record(fit, start_solves)
+    fit = _fit(unit, refs)
+    rec = _fit_record(fit)
     if unit.kind == "trial":
         (target, ids), = unit.heldout
         rec["heldout"] = discrepancy(fit.simulation, _reference(unit, target, ids),
-                                     weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
+                                     weights=DiscrepancyWeights(*unit.weights), body=_body(unit),
+                                     window=fit.windows[0])
     elif unit.kind == "loto":
         (target, ids), = unit.heldout
         rec["heldout"] = _predict(unit, fit.weights, _reference(unit, target, ids))
