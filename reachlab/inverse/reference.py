@@ -178,14 +178,44 @@ def _rows(trials, processed_dir, subject: str, target: str):
     return sel
 
 
+def _crossing_times(df, onset: int, contact: int, threshold: float) -> tuple[float, float]:
+    """Onset and contact between samples: where the hand speed crosses ``threshold`` × the reach's peak, by linear
+    interpolation between the event sample and the one before it (the event rule's samples are the first above and
+    the first below)."""
+    t, v = df["time_s"].to_numpy(dtype=float), df["hand_speed_m_s"].to_numpy(dtype=float)
+    level = threshold * float(v[onset:contact + 1].max())
+
+    def cross(i):
+        if i <= 0 or v[i] == v[i - 1]:
+            return float(t[i])
+        return float(t[i - 1] + np.clip((level - v[i - 1]) / (v[i] - v[i - 1]), 0.0, 1.0) * (t[i] - t[i - 1]))
+    return cross(onset), cross(contact)
+
+
+def _subsample_cut(df, onset: int, contact: int, n_points: int, threshold: float):
+    """(q, hand, com) on ``n_points`` nodes between the interpolated crossings, and (t_on, t_off)."""
+    t_on, t_off = _crossing_times(df, onset, contact, threshold)
+    t, nodes = df["time_s"].to_numpy(dtype=float), np.linspace(t_on, t_off, n_points)
+    out = [np.column_stack([np.interp(nodes, t, a[:, k]) for k in range(a.shape[1])])
+           for a in (columns(df, "q"), vector(df, "hand"), vector(df, "com"))]
+    return out, (t_on, t_off)
+
+
 def reference_from_processed(processed_dir, subject, target: str, /, *, trial_ids=None,
-                             n_points: int = N_POINTS) -> Reference:
+                             n_points: int = N_POINTS, subsample: bool = False,
+                             threshold: float = 0.05) -> Reference:
     """The mean of ``subject``'s ok reach trials at ``target`` (or of ``trial_ids`` among them).
 
     Each trial is cut onset → contact (``onset_idx``, ``contact_idx``), time-normalised onto
     ``n_points`` nodes and averaged; q0 is the mean ``q0_*`` (onset posture) and the duration
     the mean ``contact_s − onset_s``.  The joints any of the trials held at 0 for want of a sensor
     (``zero_joints``) are unmeasured (:attr:`Reference.measured`).
+
+    ``subsample``: cut each trial where its hand speed crosses ``threshold`` × its peak, placed
+    between samples by linear interpolation, rather than at the event samples (at 120 Hz a
+    sample is 1.3 % of a reach, and the window-matched fit, :mod:`reachlab.inverse.timing`, needs
+    the window to a few 0.1 %); q0 is then the posture at that onset and the duration the mean
+    time between the crossings.
 
     Raises
     ------
@@ -206,14 +236,22 @@ def reference_from_processed(processed_dir, subject, target: str, /, *, trial_id
             raise ParameterError(f"trial_ids: expected ok reach trials of subject {subject!r} at {target!r} "
                                  f"({sorted(sel['trial_id'].astype(str))}), got {unknown or wanted}")
         sel = sel.set_index(sel["trial_id"].astype(str)).loc[wanted].reset_index(drop=True)
-    curves = []
+    curves, spans = [], []
     for row in sel.itertuples(index=False):
         df = load_trajectory(processed_dir, str(row.trial_id))
-        cut = df.iloc[int(row.onset_idx): int(row.contact_idx) + 1].reset_index(drop=True)
-        curves.append(_normalised(cut, n_points))
+        if subsample:
+            curve, span = _subsample_cut(df, int(row.onset_idx), int(row.contact_idx), n_points, threshold)
+            curves.append(curve)
+            spans.append(span[1] - span[0])
+        else:
+            cut = df.iloc[int(row.onset_idx): int(row.contact_idx) + 1].reset_index(drop=True)
+            curves.append(_normalised(cut, n_points))
     q, hand, com = (np.mean([c[k] for c in curves], axis=0) for k in range(3))
-    q0 = sel[[f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)
-    duration = float((sel["contact_s"] - sel["onset_s"]).to_numpy(dtype=float).mean())
+    if subsample:
+        q0, duration = np.mean([c[0][0] for c in curves], axis=0), float(np.mean(spans))
+    else:
+        q0 = sel[[f"q0_{n}" for n in DOF_NAMES]].to_numpy(dtype=float).mean(axis=0)
+        duration = float((sel["contact_s"] - sel["onset_s"]).to_numpy(dtype=float).mean())
     zero = ",".join(str(z) for z in sel["zero_joints"].fillna("")) if "zero_joints" in sel else ""
     return Reference(subject=subject, target=target, q_rad=q, hand_m=hand, com_m=com, q0_rad=q0,
                      duration_s=duration, trial_ids=tuple(sel["trial_id"].astype(str)), measured=measured_mask(zero))

@@ -166,6 +166,15 @@ def first_window(ref, duration: str) -> Window:
     return min_jerk_window(ref.duration_s) if matched(ref, duration) else WHOLE
 
 
-def own_window(sim, ref, duration: str) -> Window:
-    """The window of ``sim`` its comparison with ``ref`` uses: :func:`speed_window` when :func:`matched`."""
-    return speed_window(sim) if matched(ref, duration) else WHOLE
+def own_window(sim, ref, duration: str, body=None) -> Window:
+    """The window of ``sim`` its comparison with ``ref`` uses: :func:`speed_window` when :func:`matched`, of the hand
+    path the data's sensors would have seen (the reference's unmeasured DoFs held at 0, as ingest does; needs
+    ``body`` when some are)."""
+    if not matched(ref, duration):
+        return WHOLE
+    if ref.measured.all() or body is None:
+        return speed_window(sim)
+    from reachlab.inverse.discrepancy import seen_hand_path  # discrepancy imports this module
+
+    t = np.linspace(0.0, sim.controller.duration_s, int(round(sim.controller.duration_s * 1000)) + 1)
+    return path_window(t, seen_hand_path(body, sim.controller, ref, sim.x, t))

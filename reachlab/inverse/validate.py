@@ -24,10 +24,9 @@ import pandas as pd
 from reachlab.errors import ParameterError
 from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
 from reachlab.inverse.weight_fit import check_terms, fit_weights
-from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.predict import predicted_discrepancy
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.settings import SimulationSettings
-from reachlab.simulation.simulate import simulate
 from reachlab.vocabulary import PAPER_STRATEGIES, STRATEGY_TERMS
 
 
@@ -41,8 +40,10 @@ def comparators(terms) -> dict[str, dict | None]:
 
 
 def held_out_table(body, fitted_weights: dict, refs, /, *, settings: SimulationSettings | None = None,
-                   weights: DiscrepancyWeights = DiscrepancyWeights()) -> pd.DataFrame:
+                   weights: DiscrepancyWeights = DiscrepancyWeights(), duration: str = "window") -> pd.DataFrame:
     """Held-out D of the fitted mix and of every comparator on each reference in ``refs``.
+
+    ``duration``: as :func:`~reachlab.inverse.weight_fit.fit_weights` (:func:`reachlab.inverse.predict.simulate_reference`).
 
     Returns
     -------
@@ -59,18 +60,9 @@ def held_out_table(body, fitted_weights: dict, refs, /, *, settings: SimulationS
     for ref in refs:
         cache: dict = {}
         for name, w in models.items():
-            if w is None:
-                sim = simulate(body, ref.target_spec(), "error", settings=settings, initial_posture=ref.q0_rad,
-                               duration_s=ref.duration_s)
-            else:
-                key = tuple(sorted(w))
-                if key not in cache:
-                    cache[key] = InnerProblem(body, ref.target_spec(), key, settings=settings, q0=ref.q0_rad,
-                                              duration_s=ref.duration_s)
-                ip = cache[key]
-                sim = ip.result(ip.solve(w, polish=False))
-            rows.append({"subject": ref.subject, "target": ref.target, "model": name,
-                         "discrepancy": discrepancy(sim, ref, weights=weights, body=body),
+            d, sim = predicted_discrepancy(body, ref, w, settings=settings, dweights=weights,
+                                           duration=duration, cache=cache)
+            rows.append({"subject": ref.subject, "target": ref.target, "model": name, "discrepancy": d,
                          "converged": bool(sim.converged)})
     return pd.DataFrame(rows, columns=["subject", "target", "model", "discrepancy", "converged"])
 
@@ -89,7 +81,8 @@ def leave_one_target_out(body, refs, terms, /, **fit_options) -> pd.DataFrame:
     for i, ref in enumerate(refs):
         fit = fit_weights(body, refs[:i] + refs[i + 1:], terms, **fit_options)
         table = held_out_table(body, fit.weights, [ref], settings=fit_options.get("settings"),
-                               weights=fit_options.get("weights", DiscrepancyWeights()))
+                               weights=fit_options.get("weights", DiscrepancyWeights()),
+                               duration=fit_options.get("duration", "window"))
         out.append(table.assign(**{f"w_{t}": fit.weights[t] for t in terms}))
     return pd.concat(out, ignore_index=True)
 
@@ -110,7 +103,8 @@ def leave_one_trial_out(body, processed_dir, subject, target: str, terms, /, **f
         test = reference_from_processed(processed_dir, subject, target, trial_ids=[held])
         fit = fit_weights(body, train, terms, **fit_options)
         table = held_out_table(body, fit.weights, [test], settings=fit_options.get("settings"),
-                               weights=fit_options.get("weights", DiscrepancyWeights()))
+                               weights=fit_options.get("weights", DiscrepancyWeights()),
+                               duration=fit_options.get("duration", "window"))
         out.append(table.assign(trial_id=held, **{f"w_{t}": fit.weights[t] for t in terms}))
     return pd.concat(out, ignore_index=True)
 

@@ -217,7 +217,7 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
                 max_inner_solves: int = 24, grid_step: float = 0.25, w0=None, hessian: str = "gauss_newton",
                 starts: int = 1, start_grid_step: float = 0.0, start_max_iter: int = 100,
-                kkt_tol: float = KKT_TOL, duration: str = "measured") -> WeightFit:
+                kkt_tol: float = KKT_TOL, duration: str = "window") -> WeightFit:
     """Fit the weights of ``terms`` so that the constrained simulation matches ``reference``.
 
     Parameters
@@ -263,9 +263,11 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
                                        max_iter=start_max_iter, windows=windows)
         single = _single_terms(ranking, terms)
     points = _start_points(ranking, len(terms), max(int(starts), 1), w0)
-    agree, passes, runs = False, 0, []
+    agree, passes, runs, warm = False, 0, [], None
     while passes < MAX_PASSES and not agree:
         obj = Objective(body, refs, terms, settings, weights, windows=windows)
+        if warm is not None:  # x is θ_f and excursions in rad: the last pass's solution is a start for this one
+            obj.warm = list(warm)
         if method == "simplex":
             ok, msg = simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
             best_w = obj.best[1]
@@ -279,9 +281,9 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
         if obj.best[2] is None:
             break
         sims = tuple(ip.result(sol) for ip, sol in zip(obj.inner, obj.best[2][0]))
-        own = tuple(own_window(sim, r, duration) for sim, r in zip(sims, refs))
+        own = tuple(own_window(sim, r, duration, body) for sim, r in zip(sims, refs))
         agree = not any(o.differs(w) for o, w in zip(own, windows))
-        used, windows, points = windows, own, [obj.best[1]]
+        used, windows, points, warm = windows, own, [obj.best[1]], [sol.x for sol in obj.best[2][0]]
     total, w, best = obj.best
     if best is None:
         raise ParameterError(f"fit: none of the {n_solves} inner solutions tried was unique (the cost mixes "

@@ -49,7 +49,7 @@ class FitSettings(Settings, section="fit"):
                              "and equal weights; the lowest D is kept", ge=1)
     kkt_tol: float = setting(KKT_TOL, "a fit is converged only if its projected hypergradient (the KKT residual of "
                                       "min D over the simplex) is at most this", unit="1/weight", gt=0.0)
-    duration: str = setting("measured", "'window': the simulation's own 5 %-of-peak-speed window matched to the "
+    duration: str = setting("window", "'window': the simulation's own 5 %-of-peak-speed window matched to the "
                                       "measured onset → contact; 'measured': the simulation lasts the measured "
                                       "window and is compared whole (biased)", choices=DURATIONS)
     quality_ratio: float = setting(3.0, "a unit whose D exceeds this × the median D of the other subjects at its target "

@@ -124,7 +124,7 @@ class FitUnit:
     terms: tuple
     method: str
     weights: tuple
-    search: tuple = (24, 0.25, 0.5, 100, 3, KKT_TOL, "measured")
+    search: tuple = (24, 0.25, 0.5, 100, 3, KKT_TOL, "window")
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     digests: tuple = ()
     processed_dir: str = field(default="", compare=False)
@@ -162,7 +162,8 @@ def _reference(unit: FitUnit, target: str, ids):
     ~1e-3 rad); the simulation cannot start outside the ranges (its t = 0 range rows would be
     violated whatever the parameters), so the start is clipped to START_MARGIN_RAD inside them.
     """
-    ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids))
+    ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids),
+                                   subsample=_duration(unit) == "window")
     return dataclasses.replace(ref, q0_rad=inside_limits(ref.q0_rad, margin_rad=START_MARGIN_RAD))
 
 
