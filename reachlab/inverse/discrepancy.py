@@ -215,12 +215,3 @@ class DiscrepancyModel:
                 (w.hand_per_m, dh.ravel(), np.where(m, ev.d_hand.reshape(n * 3, -1), 0.0), n),
                 (w.com_per_m, dc.ravel(), np.where(m, ev.d_com.reshape(n * 3, -1), 0.0), n)]
 
-
-def seen_hand_path(body, controller, ref, x, t, /) -> np.ndarray:
-    """The hand path (len(t), 3) at times ``t`` with ``ref``'s unmeasured DoFs held at 0 (as ingest saw it), m."""
-    seen = ref.measured
-    ctrl = dataclasses.replace(controller, q0=np.where(seen, controller.q0, 0.0))
-    grid = Grid(np.asarray(t, dtype=float), np.ones(len(t)), "path")
-    problem = Problem.create(body, ctrl, np.zeros(3), [], [], grid)
-    xm = np.where(np.tile(seen, controller.n_basis), np.asarray(x, dtype=float), 0.0)
-    return Evaluation(problem, xm, grid, jacobian=False).hand

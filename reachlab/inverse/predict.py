@@ -22,7 +22,7 @@ from reachlab.inverse.timing import first_window, matched, own_window
 from reachlab.simulation.simulate import simulate
 
 
-def simulate_reference(body, ref, weights: dict | None, terms=None, /, *, settings, duration: str = "window",
+def simulate_reference(body, ref, weights: dict | None, terms=None, /, *, settings=None, duration: str = "window",
                        cache: dict | None = None):
     """``(SimulationResult, Window)``: the constrained simulation of ``ref`` with ``weights`` (None: min Error).
 
@@ -48,7 +48,7 @@ def _simulate(body, ref, weights, terms, duration_s: float, settings, cache: dic
     return cache[key].result(cache[key].solve(weights, polish=False, x0=x0))
 
 
-def predicted_discrepancy(body, ref, weights: dict | None, terms=None, /, *, settings,
+def predicted_discrepancy(body, ref, weights: dict | None, terms=None, /, *, settings=None,
                           dweights: DiscrepancyWeights = DiscrepancyWeights(), duration: str = "window",
                           cache: dict | None = None) -> tuple[float, object]:
     """``(D, SimulationResult)`` of :func:`simulate_reference` against ``ref`` over the simulation's own window."""

@@ -4,7 +4,7 @@ A trial's onset and contact are where its hand speed crosses 5 % of the reach's 
 :func:`reachlab.signals.events.detect_events`), so a :class:`~reachlab.inverse.reference.Reference`
 covers that measured window, not the whole movement.  A simulated reach starts and ends at
 rest and spends a few % of its duration below the threshold at each end (a minimum-jerk
-profile: 5.9 % at each end, the window 88.1 % of the duration: :data:`MIN_JERK`).  Simulating
+profile: 5.9 % at each end, the window 88.1 % of the duration: :data:`MIN_JERK_WINDOW`).  Simulating
 for the measured movement time and comparing the whole simulation with the window (what the
 fit did before) biases the recovered weights: the simulated reach is too short and its ends are
 stretched over the reference's.
@@ -22,6 +22,7 @@ Window bounds are fractions of the simulation's duration (dimensionless); times 
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -31,7 +32,9 @@ from reachlab.settings.fit import DURATIONS
 from reachlab.settings.ingest import PAPER_WINDOW_S, IngestSettings
 from reachlab.signals.events import EventError, detect_events
 from reachlab.signals.smoothing import savgol
-from reachlab.synth.motion import min_jerk
+from reachlab.simulation.evaluate import Evaluation
+from reachlab.simulation.problem import Problem
+from reachlab.simulation.quadrature import Grid
 from reachlab.trajectory.schema import vector
 
 #: the ingest event rule's defaults (``[ingest] speed_threshold``, ``peak_fraction``)
@@ -89,7 +92,7 @@ def _min_jerk_window(threshold: float = THRESHOLD) -> Window:
 #: the whole simulation (the comparison before the duration bias was removed)
 WHOLE = Window(0.0, 1.0)
 #: the window of a minimum-jerk reach by its exact speed (0.0593 … 0.9407)
-MIN_JERK = _min_jerk_window()
+MIN_JERK_WINDOW = _min_jerk_window()
 
 
 def _crossing(t, v, i: int, level: float) -> float:
@@ -156,7 +159,8 @@ def min_jerk_window(measured_s: float, /) -> Window:
     for _ in range(3):
         T = window.duration_s(measured_s)
         t = np.linspace(0.0, T, max(int(T * 1000), 50) + 1)
-        window = path_window(t, np.outer(min_jerk(t / T)[0], [1.0, 0.0, 0.0]))
+        tau = t / T
+        window = path_window(t, np.outer(tau**3 * (10 - 15 * tau + 6 * tau**2), [1.0, 0.0, 0.0]))  # min jerk
     return window
 
 
@@ -174,7 +178,15 @@ def own_window(sim, ref, duration: str, body=None) -> Window:
         return WHOLE
     if ref.measured.all() or body is None:
         return speed_window(sim)
-    from reachlab.inverse.discrepancy import seen_hand_path  # discrepancy imports this module
-
     t = np.linspace(0.0, sim.controller.duration_s, int(round(sim.controller.duration_s * 1000)) + 1)
     return path_window(t, seen_hand_path(body, sim.controller, ref, sim.x, t))
+
+
+def seen_hand_path(body, controller, ref, x, t, /) -> np.ndarray:
+    """The hand path (len(t), 3) at times ``t`` with ``ref``'s unmeasured DoFs held at 0 (as ingest saw it), m."""
+    seen = ref.measured
+    ctrl = dataclasses.replace(controller, q0=np.where(seen, controller.q0, 0.0))
+    grid = Grid(np.asarray(t, dtype=float), np.ones(len(t)), "path")
+    problem = Problem.create(body, ctrl, np.zeros(3), [], [], grid)
+    xm = np.where(np.tile(seen, controller.n_basis), np.asarray(x, dtype=float), 0.0)
+    return Evaluation(problem, xm, grid, jacobian=False).hand

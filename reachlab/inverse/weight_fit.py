@@ -158,11 +158,12 @@ def _references(reference) -> tuple:
 
 
 def _start_points(ranking, k: int, starts: int, w0) -> list[np.ndarray]:
-    """The searches' starts: ``w0`` alone, else the best ``starts − 1`` ranked points and equal weights (distinct)."""
+    """The searches' starts: ``w0`` alone, else the best ``starts − 1`` ranked points and equal weights (distinct;
+    one start: the best ranked point, as the single search did before multi-start)."""
     if w0 is not None:
         return [project_simplex(w0)]
     out: list[np.ndarray] = []
-    for w in [p[1] for p in ranking[:max(starts - 1, 0)]] + [np.full(k, 1.0 / k)] + [p[1] for p in ranking]:
+    for w in [p[1] for p in ranking[:max(starts - 1, 1)]] + [np.full(k, 1.0 / k)] + [p[1] for p in ranking]:
         if len(out) < starts and not any(np.allclose(w, v, atol=1e-9) for v in out):
             out.append(w)
     return out
