@@ -41,11 +41,13 @@ def test_fit_piped_lists_failures_and_exits_1(study):
     assert r.exit_code == 1, r.output
     lines = r.stdout.splitlines()
     assert lines[0] == "# reachlab fit — weights of power, com"
-    assert lines[1] == "subject,target,w_power,w_com,discrepancy,heldout_fitted,lotrial_fitted,converged"
+    assert lines[1] == "subject,target,w_power,w_com,discrepancy,heldout_fitted,lotrial_fitted,kkt_residual,converged"
     row = lines[2].split(",")
     assert row[:2] == ["S01", "middle"] and abs(float(row[2]) + float(row[3]) - 1) < 2e-3
-    assert "1 subject × target fitted (1 units computed, 0 reused), 1 failed" in r.stdout
+    assert "1 subject × target fitted (1 units computed, 0 reused), 1 not converged, 1 failed" in r.stdout
     assert "FAILED S09 middle: subject 'S09' has no ok reach trials in" in r.stderr
+    # 3 inner solves cannot finish the search: listed with why, and "NO" in the table
+    assert "NOT CONVERGED S01 middle: search: " in r.stderr and row[-1] == "NO"
     table = pd.read_parquet(root / "out" / "fit.parquet")
     assert list(table["subject"]) == ["S01", "S09"] and table["error"].iloc[0] == ""
     assert (root / "out" / "tables" / "fit_weights.md").is_file()

@@ -35,7 +35,8 @@ def fit_frame(*, terms=TERMS3, subjects: int = 5, seed: int = 0, ci: bool = True
                 held = rng.uniform(0.2, 0.5, len(comps))
                 row[f"{prefix}_fitted"] = fitted_gain * held.min()
                 row.update({f"{prefix}_{c}": v for c, v in zip(comps, held)})
-            row.update(converged=True, method="hypergradient", n_inner=int(rng.integers(5, 30)), error="")
+            row.update(converged=True, kkt_residual=rng.uniform(0.0, 0.05), best_single=held.min(), d_ratio=1.0,
+                       quality="", method="hypergradient", n_inner=int(rng.integers(5, 30)), error="")
             rows.append(row)
     df = pd.DataFrame(rows)
     assert sorted(df.columns) == sorted(fit_columns(terms)), "the fit.parquet schema"

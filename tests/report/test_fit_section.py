@@ -103,3 +103,15 @@ def test_no_fit_no_section(tmp_path):
     titles = [t for t, _ in outline_titles(pypdf.PdfReader(path))]
     text = flat(pdf_texts(path))
     assert FIT_SECTION not in titles and FIT_SECTION not in text and "Figure 7" not in text
+
+
+def test_failures_text_lists_each_unconverged_fit_with_why():
+    from reachlab.report.fit_section import failures_text
+
+    fit = fit_frame(subjects=2)
+    assert failures_text(fit) == "All 6 fits converged (projected hypergradient within tolerance, no better single term)."
+    fit.loc[1, ["converged", "quality"]] = [False, "D 5.8× the median of the comparable units"]
+    fit.loc[5, "error"] = "fit: no trials"  # a failed row is listed as FAILED elsewhere, not here
+    fit.loc[5, "converged"] = False
+    text = failures_text(fit)
+    assert text.startswith("Not converged (1 of 5 fits;") and "S01 middle: D 5.8× the median" in text
