@@ -66,8 +66,11 @@ def main():
     for text in a.mixes.split(";"):
         for noise in noises:
             results.append(run(parse_weights(text), noise, a))
-            r = results[-1]
-            print(f"done {r['mix']} {r['noise']}: mean L1 {r['mean']:.4f}, max {r['max']:.4f}", flush=True)
+            report(results[-1:], a)  # each configuration as it finishes (a run cut short still reports)
+    report(results, a)
+
+
+def report(results, a) -> None:
     print(f"\n{a.subjects} subjects × 3 targets × 1 trial, terms {', '.join(TERMS)}, starts {a.starts}, duration "
           f"{a.duration}, jobs {a.jobs} (bounds: mean ≤ 0.03 noise-free, ≤ 0.06 noisy; worst ≤ {WORST} noise-free)")
     print(f"{'mix':32s} {'data':10s} {'units':>5s} {'mean L1':>8s} {'max L1':>7s} {'>0.15':>6s} {'flagged':>8s} "
@@ -78,7 +81,7 @@ def main():
     for r in results:
         for row in r["rows"].itertuples(index=False):
             print(f"  {r['mix']} {r['noise']} {row.subject} {row.target}: L1 {row.l1:.3f}, D {row.discrepancy:.4f}, "
-                  f"kkt {row.kkt_residual:.3g} — {row.quality or 'converged'}")
+                  f"kkt {row.kkt_residual:.3g} — {row.quality or 'converged'}", flush=True)
 
 
 if __name__ == "__main__":
