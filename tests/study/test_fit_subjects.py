@@ -293,8 +293,16 @@ def test_grid_start_ranks_capped_solves_and_skips_solutions_that_are_not_unique(
 
     monkeypatch.setattr(InnerProblem, "solve", recording_solve)
     monkeypatch.setattr(InnerProblem, "flat_directions", recording_flat)
-    w0, used = fit_units._start_point(unit, refs, 0.5, FAST.start_max_iter)
+    from reachlab.inverse.discrepancy import DiscrepancyWeights
+    from reachlab.inverse.outer_search import grid_ranking
+    from reachlab.inverse.timing import first_window
+
+    ranking, used = grid_ranking(fit_units._body(unit), refs, unit.terms, settings=unit.simulation,
+                                 weights=DiscrepancyWeights(*unit.weights), step=0.5, max_iter=FAST.start_max_iter,
+                                 windows=[first_window(r, FAST.duration) for r in refs])
+    w0 = ranking[0][1]
     assert used == 6 and len(calls) == 6
+    assert all(tuple(w) not in {(0.0, 1.0, 0.0), (0.0, 0.0, 1.0)} for _, w in ranking)  # not ranked
     assert all(c["max_iter"] == FAST.start_max_iter == 100 and c["fallback"] is False for c in calls)
     assert flat[(0.0, 1.0, 0.0)] > 0 and flat[(0.0, 0.0, 1.0)] > 0   # COM alone, jerk alone
     assert flat[tuple(w0)] == 0 and w0[0] > 0
