@@ -11,8 +11,13 @@ Optimality on the simplex
 w minimises D over {w ≥ 0, Σw = 1} only if (KKT) some μ has gₖ = μ where wₖ > 0 and gₖ ≥ μ where
 wₖ = 0, g = dD/dw the hypergradient.  :func:`simplex_kkt` returns the largest violation
 max(|gₖ − μ| on the support, (μ − gₖ)⁺ off it), μ the mean of g on the support: D per unit weight,
-0 exactly at a KKT point.  g is the Gauss-Newton model's gradient at δ = 0 (dx*/dw with the
-Gauss-Newton Hessian of the inner Lagrangian, a few % off the exact one: :mod:`reachlab.inverse.implicit`).
+0 exactly at a KKT point (weights below :data:`SUPPORT_TOL` count as at their bound).  g is the
+Gauss-Newton model's gradient at δ = 0 (dx*/dw with the Gauss-Newton Hessian of the inner
+Lagrangian, a few % off the exact one: :mod:`reachlab.inverse.implicit`).  Where x*(w) has a kink
+(the inner active set changes at w, :mod:`reachlab.inverse.implicit`) D is only directionally
+differentiable and this one-sided gradient can be large at a minimum: such a fit is reported not
+converged although its weights may be right (measured on ground truth: the residual 0.0005–0.02 at
+most converged units, 20–46 at two of 17 units whose L1 was 0.02).
 
 Units
 -----
@@ -32,8 +37,10 @@ from reachlab.inverse.timing import WHOLE
 
 #: smoothing of ‖r‖ in the Gauss-Newton model (rad or m): keeps it differentiable at an exact fit
 NORM_EPS = 1e-12
-#: a weight above this is on the support in :func:`simplex_kkt`
-SUPPORT_TOL = 1e-6
+#: a weight above this is on the support in :func:`simplex_kkt`.  Not 0: the Gauss-Newton search stops at
+#: |δw| < 1e-4, so a weight it drives to the bound can end a few 1e-4 short of it (measured: w_jerk 1e-4 … 2e-4 on
+#: ground truth with w_jerk = 0), and the equality gₖ = μ of an interior weight would then be demanded of it
+SUPPORT_TOL = 1e-3
 
 
 def project_simplex(v) -> np.ndarray:
