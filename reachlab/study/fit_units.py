@@ -25,9 +25,10 @@ of that subject then starts from their solution (:attr:`FitUnit.start`) instead 
 the folds' and resamples' searches from the fitted weights (no grid start), ``loto``'s from the
 mean of the other targets' fitted weights, and every inner solve warm-started from the fitted
 parameters x of its target (the comparators' too).  A unit whose fit failed fails with that
-reason (and is retried with it).  Within a worker, a simulation already run for the same body,
-target, start posture, duration, weights and warm start is reused (:func:`_simulated`; e.g. the
-``term_power`` and ``paper_power`` comparators are one simulation).
+reason (and is retried with it).  Within a unit, a simulation already run with the same terms,
+duration, weights, warm start and solver is reused (the cache of
+:func:`reachlab.inverse.predict.simulate_reference`; e.g. the ``term_power`` and ``paper_power``
+comparators are one simulation).
 
 Units
 -----
@@ -53,12 +54,12 @@ from reachlab.errors import ParameterError
 from reachlab.ingest.layout import trajectory_path
 from reachlab.inverse import validate
 from reachlab.inverse.discrepancy import DiscrepancyWeights, discrepancy
-from reachlab.inverse.weight_fit import fit_weights, grid_start
-from reachlab.inverse.implicit import InnerProblem
+from reachlab.inverse.predict import predicted_discrepancy, simulate_reference
+from reachlab.inverse.weight_fit import fit_weights
 from reachlab.inverse.reference import reference_from_processed
 from reachlab.io.resumable import jsonable, local_map, read_record, run_missing, write_record
 from reachlab.settings import SimulationSettings
-from reachlab.simulation.simulate import simulate
+from reachlab.settings.fit import KKT_TOL
 from reachlab.vocabulary import DOF_NAMES
 
 UNITS_DIR = "units"
@@ -118,7 +119,9 @@ class FitUnit:
     body : ``(mass_kg, height_m, sex)``.
     terms : the cost terms.
     method : the outer search; ``weights`` the discrepancy's (angles, hand, com); ``search``
-        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter)`` (:class:`~reachlab.settings.FitSettings`).
+        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter, starts, kkt_tol, duration)``
+        (:class:`~reachlab.settings.FitSettings`; the last three default to 1, the default kkt_tol and
+        ``"measured"`` when left out).
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).
     inner_solver : the warm-started inner solves' solver (:class:`~reachlab.settings.FitSettings`).
@@ -139,7 +142,7 @@ class FitUnit:
     terms: tuple
     method: str
     weights: tuple
-    search: tuple = (60, 0.25, 0.5)
+    search: tuple = (24, 0.25, 0.5, 100, 3, KKT_TOL, "window")
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     digests: tuple = ()
     inner_solver: str = "newton"
@@ -151,7 +154,7 @@ class FitUnit:
         d = {"kind": self.kind, "subject": self.subject, "target": self.target, "fold": self.fold,
              "train": self.train, "heldout": self.heldout, "body": self.body, "terms": self.terms,
              "method": self.method if self.kind != "comparators" else "", "weights": self.weights,
-             "search": self.search if self.kind != "comparators" else (),
+             "search": self.search if self.kind != "comparators" else tuple(self.search[6:]),
              "simulation": self.simulation.run_fields(0), "digests": self.digests, "inner_solver": self.inner_solver,
              "starts_from_fit": self.kind in DEPENDENT, "version": __version__}
         return hashlib.sha256(json.dumps(d, sort_keys=True, default=repr).encode()).hexdigest()
@@ -180,19 +183,9 @@ def _reference(unit: FitUnit, target: str, ids):
     ~1e-3 rad); the simulation cannot start outside the ranges (its t = 0 range rows would be
     violated whatever the parameters), so the start is clipped to START_MARGIN_RAD inside them.
     """
-    ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids))
+    ref = reference_from_processed(unit.processed_dir, unit.subject, target, trial_ids=list(ids),
+                                   subsample=_duration(unit) == "window")
     return dataclasses.replace(ref, q0_rad=inside_limits(ref.q0_rad, margin_rad=START_MARGIN_RAD))
-
-
-def _start_point(unit: FitUnit, refs, step: float, max_iter: int):
-    """:func:`~reachlab.inverse.weight_fit.grid_start` for ``unit``: ``(w0, inner solves used)``.
-
-    Its solves stay SLSQP's whatever ``unit.inner_solver``: they are capped at a few SLSQP iterations
-    and only rank the grid points, and from the far-apart grid points a Newton-KKT finish seldom
-    succeeds (measured: benchmarks/bench_inner_solve.py, the ``limit`` rows).
-    """
-    return grid_start(_body(unit), refs, unit.terms, settings=unit.simulation,
-                      weights=DiscrepancyWeights(*unit.weights), step=step, max_iter=max_iter)
 
 
 def _start_x(unit: FitUnit, target: str):
@@ -204,65 +197,39 @@ def _start_x(unit: FitUnit, target: str):
 
 
 def _fit(unit: FitUnit, refs):
-    """fit_weights on ``refs`` (jointly when several); the hypergradient search from the best grid point, or
-    from :attr:`FitUnit.start` (its weights, and the fitted x per reference as warm starts)."""
-    max_solves, grid_step, start_step, start_iter = unit.search
-    kw = dict(settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights), method=unit.method,
-              inner_solver=unit.inner_solver)
+    """fit_weights on ``refs`` (jointly when several): the multi-start hypergradient search from the start grid, or
+    from :attr:`FitUnit.start` (its weights the one start, the fitted x per reference the warm starts)."""
+    max_solves, grid_step, start_step, start_iter, *more = unit.search
+    starts, kkt_tol, duration = (more + [1, KKT_TOL, "measured"][len(more):])[:3]
     ref = refs if len(refs) > 1 else refs[0]
+    start = {}
     if unit.start:
-        kw["x0"] = [_start_x(unit, r.target) for r in refs]
-    if unit.method != "hypergradient" or not (start_step or unit.start):
-        return fit_weights(_body(unit), ref, unit.terms, max_inner_solves=int(max_solves), grid_step=float(grid_step),
-                           **kw), 0
-    if unit.start:
-        w0, used = np.array([dict(unit.start[0])[t] for t in unit.terms]), 0
-    else:
-        w0, used = _start_point(unit, refs, float(start_step), int(start_iter))
-    fit = fit_weights(_body(unit), ref, unit.terms, max_inner_solves=max(int(max_solves) - used, len(refs)), w0=w0,
-                      **kw)
-    return fit, used
+        start = dict(w0=np.array([dict(unit.start[0])[t] for t in unit.terms]),
+                     x0=[_start_x(unit, r.target) for r in refs])
+    return fit_weights(_body(unit), ref, unit.terms, settings=unit.simulation, weights=DiscrepancyWeights(*unit.weights),
+                       method=unit.method, max_inner_solves=int(max_solves), grid_step=float(grid_step),
+                       start_grid_step=float(start_step), start_max_iter=int(start_iter), starts=int(starts),
+                       kkt_tol=float(kkt_tol), duration=str(duration), inner_solver=unit.inner_solver, **start)
 
 
-def _fit_record(fit, refs, start_solves: int = 0) -> dict:
-    start = f"started from the best of {start_solves} grid solves; " if start_solves else ""
+def _fit_record(fit, refs) -> dict:
     return {"weights": dict(fit.weights), "discrepancy": float(fit.discrepancy), "converged": bool(fit.converged),
-            "n_inner": int(fit.n_inner_solves) + start_solves, "method": fit.method, "message": start + fit.message,
+            "n_inner": int(fit.n_inner_solves), "method": fit.method, "message": fit.message,
+            "kkt_residual": float(fit.kkt_residual), "failures": list(fit.failures),
+            "single_terms": dict(fit.single_terms), "windows": [[w.start, w.end] for w in fit.windows],
+            "starts": [list(s) for s in fit.starts],
             "x": {r.target: [float(v) for v in sim.x] for r, sim in zip(refs, fit.simulations)}}
 
 
-_SIMS: dict = {}
-#: simulations a worker keeps for reuse (:func:`_simulated`)
-MEMO_SIZE = 256
-
-
-def _simulated(unit: FitUnit, weights: dict, ref, x0=None):
-    """The constrained simulation with ``weights`` from ``ref``'s start (warm-started from ``x0``), memoised per
-    worker by everything it depends on: body, target, start posture, duration, weights, warm start, settings."""
-    terms = tuple(sorted(weights))
-    key = (unit.body, ref.target, tuple(np.round(ref.q0_rad, 12)), float(ref.duration_s), terms,
-           tuple(float(weights[t]) for t in terms), None if x0 is None else np.asarray(x0, dtype=float).tobytes(),
-           json.dumps(unit.simulation.run_fields(0), sort_keys=True, default=repr), unit.inner_solver)
-    if key not in _SIMS:
-        inner = InnerProblem(_body(unit), ref.target_spec(), terms, settings=unit.simulation, q0=ref.q0_rad,
-                             duration_s=ref.duration_s)
-        if len(_SIMS) >= MEMO_SIZE:
-            _SIMS.pop(next(iter(_SIMS)))
-        _SIMS[key] = inner.result(inner.solve(weights, x0=x0, polish=False, solver=unit.inner_solver))
-    return _SIMS[key]
+def _duration(unit: FitUnit) -> str:
+    return str(unit.search[6]) if len(unit.search) > 6 else "measured"
 
 
 def _predict(unit: FitUnit, weights: dict, ref) -> float:
     """D against ``ref`` of the constrained simulation with ``weights`` from ``ref``'s start."""
-    sim = _simulated(unit, weights, ref, _start_x(unit, ref.target))
-    return discrepancy(sim, ref, weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
-
-
-def _comparator_simulation(unit: FitUnit, weights: dict | None, ref):
-    if weights is None:
-        return simulate(_body(unit), ref.target_spec(), "error", settings=unit.simulation, initial_posture=ref.q0_rad,
-                        duration_s=ref.duration_s)
-    return _simulated(unit, weights, ref, _start_x(unit, ref.target))
+    return predicted_discrepancy(_body(unit), ref, weights, unit.terms, settings=unit.simulation,
+                                 dweights=DiscrepancyWeights(*unit.weights), duration=_duration(unit),
+                                 x0=_start_x(unit, ref.target), solver=unit.inner_solver)[0]
 
 
 def _comparators(unit: FitUnit) -> dict:
@@ -270,12 +237,14 @@ def _comparators(unit: FitUnit) -> dict:
     (target, ids), = unit.train
     full = _reference(unit, target, ids)
     singles = {tid: _reference(unit, target, (tid,)) for tid in ids}
-    dw = DiscrepancyWeights(*unit.weights)
-    heldout, per_trial, converged = {}, {}, {}
+    dw, body, x0 = DiscrepancyWeights(*unit.weights), _body(unit), _start_x(unit, target)
+    heldout, per_trial, converged, cache = {}, {}, {}, {}
     for name, w in comparators(unit.terms).items():
-        sim = _comparator_simulation(unit, w, full)
-        heldout[name] = discrepancy(sim, full, weights=dw, body=_body(unit))
-        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=_body(unit)) for tid, ref in singles.items()}
+        sim, win = simulate_reference(body, full, w, settings=unit.simulation, duration=_duration(unit), cache=cache,
+                                      x0=x0, solver=unit.inner_solver)
+        heldout[name] = discrepancy(sim, full, weights=dw, body=body, window=win)
+        per_trial[name] = {tid: discrepancy(sim, ref, weights=dw, body=body, window=win)
+                           for tid, ref in singles.items()}
         converged[name] = bool(sim.converged)
     return {"heldout": heldout, "per_trial": per_trial, "comparator_converged": converged}
 
@@ -284,12 +253,13 @@ def _compute(unit: FitUnit) -> dict:
     if unit.kind == "comparators":
         return _comparators(unit)
     refs = [_reference(unit, t, ids) for t, ids in unit.train]
-    fit, start_solves = _fit(unit, refs)
-    rec = _fit_record(fit, refs, start_solves)
+    fit = _fit(unit, refs)
+    rec = _fit_record(fit, refs)
     if unit.kind == "trial":
         (target, ids), = unit.heldout
         rec["heldout"] = discrepancy(fit.simulation, _reference(unit, target, ids),
-                                     weights=DiscrepancyWeights(*unit.weights), body=_body(unit))
+                                     weights=DiscrepancyWeights(*unit.weights), body=_body(unit),
+                                     window=fit.windows[0])
     elif unit.kind == "loto":
         (target, ids), = unit.heldout
         rec["heldout"] = _predict(unit, fit.weights, _reference(unit, target, ids))
