@@ -27,3 +27,35 @@ def test_an_events_reference_is_simulated_for_its_window(body, true_reference):
     assert sim.controller.duration_s != pytest.approx(first.duration_s(ref.duration_s), rel=1e-3)
     measured, _ = simulate_reference(body, ref, TRUE_WEIGHTS, settings=None, duration="measured")
     assert measured.controller.duration_s == pytest.approx(ref.duration_s)
+
+
+def test_a_solution_is_reused_from_the_cache_for_the_same_inputs_only(body, true_reference, monkeypatch):
+    """term_power and paper_power are one simulation; another warm start, weight or solver is another."""
+    import numpy as np
+
+    from reachlab.inverse import predict
+
+    solved = []
+
+    class Inner:
+        def __init__(self, body, target, terms, **kw):
+            self.terms = terms
+
+        def wvec(self, weights):
+            return np.array([weights.get(t, 0.0) for t in self.terms])
+
+        def solve(self, weights, **kw):
+            solved.append((self.terms, tuple(weights.values()), kw["x0"] is None, kw["solver"]))
+            return "sol"
+
+        def result(self, sol):
+            return ("sim", len(solved))
+    monkeypatch.setattr(predict, "InnerProblem", Inner)
+    cache, args = {}, (body, true_reference)
+    first = predict._simulate(*args, {"power": 1.0}, None, 0.6, None, cache, None, "newton")
+    assert predict._simulate(*args, {"power": 1.0}, None, 0.6, None, cache, None, "newton") is first
+    predict._simulate(*args, {"power": 1.0}, None, 0.6, None, cache, np.ones(72), "newton")   # another warm start
+    predict._simulate(*args, {"power": 1.0}, None, 0.6, None, cache, None, "slsqp")           # another solver
+    predict._simulate(*args, {"power": 0.5, "com": 0.5}, None, 0.6, None, cache, None, "newton")
+    assert solved == [(("power",), (1.0,), True, "newton"), (("power",), (1.0,), False, "newton"),
+                      (("power",), (1.0,), True, "slsqp"), (("com", "power"), (0.5, 0.5), True, "newton")]

@@ -135,28 +135,3 @@ def test_loto_start_weights_are_the_mean_of_the_other_targets(tmp_path, starts):
     assert started.start[0] == (("power", pytest.approx(0.4)), ("com", pytest.approx(0.6)))
     assert dict(started.start[1]) == {"high": (1.0,), "low": (2.0,), "middle": (3.0,)}
     assert started.key() == loto.key()  # the start follows from the unit's own inputs: not in the key
-
-
-def test_a_simulation_is_run_once_per_worker_for_the_same_inputs(monkeypatch):
-    solved = []
-
-    class Inner:
-        def __init__(self, body, target, terms, **kw):
-            self.terms = terms
-
-        def solve(self, weights, **kw):
-            solved.append((self.terms, tuple(weights.values()), kw["x0"] is None))
-            return "sol"
-
-        def result(self, sol):
-            return ("sim", len(solved))
-    monkeypatch.setattr(fit_units, "InnerProblem", Inner)
-    monkeypatch.setattr(fit_units, "_body", lambda unit: None)
-    monkeypatch.setattr(fit_units, "_SIMS", {})
-    ref = types.SimpleNamespace(target="middle", q0_rad=np.zeros(36), duration_s=0.575, target_spec=lambda: "middle")
-    unit = _family("comparators")
-    first = fit_units._simulated(unit, {"power": 1.0}, ref)
-    assert fit_units._simulated(unit, {"power": 1.0}, ref) is first  # term_power and paper_power: one simulation
-    fit_units._simulated(unit, {"power": 1.0}, ref, x0=np.ones(72))  # another warm start: another simulation
-    fit_units._simulated(unit, {"power": 0.5, "com": 0.5}, ref)
-    assert solved == [(("power",), (1.0,), True), (("power",), (1.0,), False), (("com", "power"), (0.5, 0.5), True)]
