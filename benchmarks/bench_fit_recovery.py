@@ -30,7 +30,7 @@ WORST = 0.15
 
 
 def run(mix: dict, noise: bool, a) -> dict:
-    settings = FitSettings(terms=TERMS, cross_validation=False, starts=a.starts, duration=a.duration)
+    settings = FitSettings(terms=TERMS, cross_validation=False, outer_starts=a.starts, duration=a.duration)
     with tempfile.TemporaryDirectory() as d:
         root = Path(d)
         synth_cohort(root / "raw", subjects=a.subjects, seed=11, trials=1, weights=mix, weight_sd=0.1, terms=TERMS,
@@ -58,7 +58,7 @@ def main():
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--noise", default="both", choices=("both", "on", "off"))
     ap.add_argument("--mixes", default=MIXES)
-    ap.add_argument("--starts", type=int, default=FitSettings.starts)
+    ap.add_argument("--starts", type=int, default=FitSettings.outer_starts)
     ap.add_argument("--duration", default=FitSettings.duration, choices=("measured", "window"))
     a = ap.parse_args()
     noises = {"both": (False, True), "on": (True,), "off": (False,)}[a.noise]

@@ -205,7 +205,7 @@ def _failures(run, sims, kkt: float, kkt_tol: float, total: float, single: dict,
     if not all(s.converged for s in sims):
         out.append("an inner solve at the fitted weights did not converge")
     if np.isfinite(kkt) and kkt > kkt_tol:
-        out.append(f"projected hypergradient {kkt:.2g} > kkt_tol {kkt_tol:g}")
+        out.append(f"projected hypergradient {kkt:.2g} > tolerance {kkt_tol:g}")
     best = min(single, key=lambda t: single[t] if np.isfinite(single[t]) else np.inf, default=None)
     if best is not None and np.isfinite(single[best]) and total > single[best] * (1 + SINGLE_RTOL):
         out.append(f"D {total:.3g} worse than {best} alone ({single[best]:.3g})")

@@ -45,9 +45,9 @@ class FitSettings(Settings, section="fit"):
     start_grid_step: float = setting(0.5, "the 'hypergradient' searches start from the best points of the simplex "
                                           "grid of this step (vertices and edge midpoints at 0.5); 0: from equal "
                                           "weights only", ge=0.0, check=one_over_n)
-    starts: int = setting(3, "local searches of the 'hypergradient' fit: from the start grid's best starts − 1 points "
-                             "and equal weights; the lowest D is kept", ge=1)
-    kkt_tol: float = setting(KKT_TOL, "a fit is converged only if its projected hypergradient (the KKT residual of "
+    outer_starts: int = setting(3, "local searches of the 'hypergradient' fit: from the start grid's best n − 1 points "
+                                   "and equal weights; the lowest D is kept", ge=1)
+    hypergradient_tol: float = setting(KKT_TOL, "a fit is converged only if its projected hypergradient (the KKT residual of "
                                       "min D over the simplex) is at most this", unit="1/weight", gt=0.0)
     duration: str = setting("window", "'window': the simulation's own 5 %-of-peak-speed window matched to the "
                                       "measured onset → contact; 'measured': the simulation lasts the measured "

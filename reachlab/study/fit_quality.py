@@ -4,7 +4,7 @@ Each subject × target row of ``fit.parquet`` is checked against what else the f
 (:func:`check_quality`, after :func:`reachlab.study.fit_subjects.assemble` has built the rows):
 
 * the search's own conditions (:attr:`reachlab.inverse.weight_fit.WeightFit.failures`: search
-  tolerance, inner convergence, the projected hypergradient ``kkt_residual`` ≤ ``kkt_tol``);
+  tolerance, inner convergence, the projected hypergradient ``kkt_residual`` ≤ ``hypergradient_tol``);
 * ``best_single``: D of the best single term at that target — the ``comparators`` unit's full
   solves when cross-validation ran, else the start grid's vertices — a fit worse than a single
   term is not at the minimum over the simplex (the vertex is in it);

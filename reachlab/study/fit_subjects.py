@@ -174,7 +174,7 @@ def plan_fit(processed_dir, subjects: pd.DataFrame, /, *, terms, targets="all", 
     chosen = _select_targets(ok, targets, processed_dir)
     base = {"body": None, "terms": tuple(terms), "method": settings.method,
             "search": (settings.max_inner_solves, settings.grid_step, settings.start_grid_step,
-                       settings.start_max_iter, settings.starts, settings.kkt_tol, settings.duration),
+                       settings.start_max_iter, settings.outer_starts, settings.hypergradient_tol, settings.duration),
             "weights": (settings.angles_per_rad, settings.hand_per_m, settings.com_per_m),
             "simulation": simulation or SimulationSettings(), "processed_dir": str(processed_dir)}
     units, cells = [], {}

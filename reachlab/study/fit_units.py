@@ -106,8 +106,8 @@ class FitUnit:
     body : ``(mass_kg, height_m, sex)``.
     terms : the cost terms.
     method : the outer search; ``weights`` the discrepancy's (angles, hand, com); ``search``
-        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter, starts, kkt_tol, duration)``
-        (:class:`~reachlab.settings.FitSettings`; the last three default to 1, the default kkt_tol and
+        ``(max_inner_solves, grid_step, start_grid_step, start_max_iter, outer_starts, hypergradient_tol, duration)``
+        (:class:`~reachlab.settings.FitSettings`; the last three default to 1, the default hypergradient_tol and
         ``"measured"`` when left out).
     simulation : the inner problems' settings.
     digests : ``((trial_id, sha256), …)`` of every trial used (:func:`trial_digests`).

@@ -83,14 +83,14 @@ def test_issue_reproduction_is_found(issue_cohort):
     root, truth = issue_cohort
     res, t = _fit(root, truth, "default")
     assert t.loc["S01", "l1"] <= 0.03 and bool(t.loc["S01", "converged"]), t[["w_power", "w_power_true", "quality"]]
-    assert (t["l1"] <= 0.05).all() and t["converged"].all() and (t["kkt_residual"] <= FitSettings.kkt_tol).all()
+    assert (t["l1"] <= 0.05).all() and t["converged"].all() and (t["kkt_residual"] <= FitSettings.hypergradient_tol).all()
 
 
 def test_issue_reproduction_planted_failure_is_flagged(issue_cohort):
     """The pre-issue search (one start, the measured duration) lands S01 high near com alone: it must be flagged,
     with its reason on the result (what the terminal and the report list), never converged."""
     root, truth = issue_cohort
-    res, t = _fit(root, truth, "single", starts=1, duration="measured")
+    res, t = _fit(root, truth, "single", outer_starts=1, duration="measured")
     s01 = t.loc["S01"]
     assert s01["l1"] > 0.15, "the planted failure no longer fails: choose another"
     assert not bool(s01["converged"]) and "median of the comparable units" in s01["quality"]
