@@ -2,7 +2,9 @@
 
 Collects the problems: one subject × 3 targets × 3 terms (power, com, jerk; a noise-free
 reference made with known weights at each target), the fit unit's path — the grid start (step
-0.5, 100 SLSQP iterations per solve) then the hypergradient search — with today's SLSQP,
+0.5, 100 SLSQP iterations per solve) then one hypergradient search over the measured duration
+(``starts=1, duration="measured"``: the problems of the fit before multi-start and window
+matching, which only repeat such solves) — with SLSQP,
 recording every inner solve's (target, weights, warm start x0, iteration limit, cold retry).
 Then solves each recorded problem with both solvers (``InnerProblem.solve(solver=…)``) and
 prints per problem and in total: seconds, converged, KKT residual, the relative difference of
@@ -27,7 +29,7 @@ from reachlab.body.targets import movement_duration_s
 from reachlab.inverse.discrepancy import DiscrepancyWeights
 from reachlab.inverse.implicit import InnerProblem
 from reachlab.inverse.reference import reference_from_simulation
-from reachlab.inverse.weight_fit import fit_weights, grid_start
+from reachlab.inverse.weight_fit import fit_weights
 
 TERMS = ("power", "com", "jerk")
 SOLVERS = ("slsqp", "newton")
@@ -47,9 +49,8 @@ def collect(body, truth: dict) -> list[dict]:
         ref = reference_from_simulation(ip.result(ip.solve(truth, polish=False)))
         InnerProblem.solve = recording
         try:
-            w0, used = grid_start(body, [ref], TERMS, settings=rl.SimulationSettings(), weights=DiscrepancyWeights(),
-                                  step=0.5, max_iter=100)
-            fit_weights(body, ref, TERMS, max_inner_solves=60 - used, w0=w0, inner_solver="slsqp")
+            fit_weights(body, ref, TERMS, max_inner_solves=60, start_grid_step=0.5, start_max_iter=100, starts=1,
+                        duration="measured", inner_solver="slsqp", weights=DiscrepancyWeights())
         finally:
             InnerProblem.solve = original
     return [r for r in records if r["x0"] is not None]  # the warm-started ones
