@@ -220,7 +220,7 @@ class InnerProblem:
         """Hessian of the Lagrangian f + ν h (n, n).
 
         ``kind="exact"``: forward differences of the analytic gradient (n gradient evaluations,
-        ~1.7 s at n = 72); ``"gauss_newton"``: Σₖ wₖ 2SₖᵀSₖ + 2ν EᵀE from one Jacobian
+        ~0.14 s at n = 72); ``"gauss_newton"``: Σₖ wₖ 2SₖᵀSₖ + 2ν EᵀE from one Jacobian
         evaluation (~25 ms; drops the terms' second derivatives, so its hypergradient is a few %
         off — enough for the outer Gauss-Newton steps, not for the exactness check).
         """

@@ -55,6 +55,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import partial
 
 import numpy as np
 
@@ -214,6 +215,56 @@ def _failures(run, sims, kkt: float, kkt_tol: float, total: float, single: dict,
     return tuple(out)
 
 
+def _check_choices(*, method: str, hessian: str, inner_solver: str) -> None:
+    for name, value, allowed in (("method", method, METHODS), ("hessian", hessian, HESSIANS),
+                                 ("inner_solver", inner_solver, INNER_SOLVERS)):
+        if value not in allowed:
+            raise ParameterError(f"{name}: expected one of {allowed}, got {value!r}")
+
+
+@dataclass
+class _Passes:
+    """The window passes of a fit: the last pass's objective, its best local search ``run`` and all ``runs``, the
+    simulations at its best point, the windows they were compared over (``used``), and the counts."""
+
+    obj: Objective | None = None
+    run: tuple | None = None
+    runs: list = field(default_factory=list)
+    sims: tuple = ()
+    used: tuple = ()
+    passes: int = 0
+    n_solves: int = 0
+    n_flat: int = 0
+    agree: bool = False
+
+
+def _window_passes(make, body, refs, windows, points, warm, duration: str, search: dict) -> _Passes:
+    """Search, re-measure the simulations' own windows, and search again (warm-started from the last pass's
+    solution) until the windows agree or :data:`MAX_PASSES` passes (module docstring)."""
+    out = _Passes()
+    while out.passes < MAX_PASSES and not out.agree:
+        obj = out.obj = make(windows=windows)
+        if warm is not None:  # x is θ_f and excursions in rad: the last pass's (or x0) is a start for this one
+            obj.warm = list(warm)
+        if search["method"] == "simplex":
+            ok, msg = simplex_search(obj, len(obj.terms), grid_step=search["grid_step"],
+                                     max_solves=search["max_solves"])
+            out.run = (ok, msg, None, obj.best[1], obj.best[0], float("nan"))
+            out.runs.append(out.run)
+        else:
+            p = _hypergradient_pass(obj, points, max_solves=search["max_solves"], hessian=search["hessian"])
+            out.run = p.best()
+            out.runs += p.runs
+        out.passes, out.n_solves, out.n_flat = out.passes + 1, out.n_solves + obj.n_solves, out.n_flat + obj.n_flat
+        if obj.best[2] is None:
+            break
+        out.sims = tuple(ip.result(sol) for ip, sol in zip(obj.inner, obj.best[2][0]))
+        own = tuple(own_window(sim, r, duration, body) for sim, r in zip(out.sims, refs))
+        out.agree = not any(o.differs(w) for o, w in zip(own, windows))
+        out.used, windows, points, warm = windows, own, [obj.best[1]], [sol.x for sol in obj.best[2][0]]
+    return out
+
+
 def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | None = None,
                 weights: DiscrepancyWeights = DiscrepancyWeights(), method: str = "hypergradient",
                 max_inner_solves: int = 24, grid_step: float = 0.25, w0=None, hessian: str = "gauss_newton",
@@ -236,7 +287,7 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     w0 : the one start of the hypergradient search (default: ``starts`` starts, module docstring).
     hessian : Hessian of the inner Lagrangian in dx*/dw for the ``"hypergradient"`` search:
         ``"gauss_newton"`` (default, one Jacobian evaluation) or ``"exact"`` (finite differences,
-        ~1.7 s per step); see :meth:`InnerProblem.hessian`.
+        ~0.14 s per step); see :meth:`InnerProblem.hessian`.
     starts, start_grid_step, start_max_iter : the multi-start (module docstring; step 0: no grid,
         the starts are equal weights only).
     kkt_tol : the largest projected hypergradient of a converged fit (D per unit weight).
@@ -257,43 +308,22 @@ def fit_weights(body, reference, terms, /, *, settings: SimulationSettings | Non
     """
     t_start = time.perf_counter()
     terms = check_terms(terms)
-    if method not in METHODS:
-        raise ParameterError(f"method: expected one of {METHODS}, got {method!r}")
-    if hessian not in HESSIANS:
-        raise ParameterError(f"hessian: expected one of {HESSIANS}, got {hessian!r}")
-    if inner_solver not in INNER_SOLVERS:
-        raise ParameterError(f"inner_solver: expected one of {INNER_SOLVERS}, got {inner_solver!r}")
+    _check_choices(method=method, hessian=hessian, inner_solver=inner_solver)
     refs, duration, settings = _references(reference), check_duration(duration), settings or SimulationSettings()
     if x0 is not None and len(x0) != len(refs):
         raise ParameterError(f"x0: expected one warm start per reference ({len(refs)}), got {len(x0)}")
     windows = tuple(first_window(r, duration) for r in refs)
-    ranking, n_grid, single, n_solves, n_flat = [], 0, dict.fromkeys(terms, float("nan")), 0, 0
+    ranking, n_grid, single = [], 0, dict.fromkeys(terms, float("nan"))
     if method == "hypergradient" and start_grid_step and w0 is None:
         ranking, n_grid = grid_ranking(body, refs, terms, settings=settings, weights=weights, step=start_grid_step,
                                        max_iter=start_max_iter, windows=windows)
         single = _single_terms(ranking, terms)
     points = _start_points(ranking, len(terms), max(int(starts), 1), w0)
-    agree, passes, runs, warm = False, 0, [], None if x0 is None else list(x0)
-    while passes < MAX_PASSES and not agree:
-        obj = Objective(body, refs, terms, settings, weights, windows=windows, solve_kw={"solver": inner_solver})
-        if warm is not None:  # x is θ_f and excursions in rad: the last pass's (or x0) is a start for this one
-            obj.warm = list(warm)
-        if method == "simplex":
-            ok, msg = simplex_search(obj, len(terms), grid_step=grid_step, max_solves=max_inner_solves)
-            best_w = obj.best[1]
-            run = (ok, msg, None, best_w, obj.best[0], float("nan"))
-            runs.append(run)
-        else:
-            p = _hypergradient_pass(obj, points, max_solves=max_inner_solves, hessian=hessian)
-            run = p.best()
-            runs += p.runs
-        passes, n_solves, n_flat = passes + 1, n_solves + obj.n_solves, n_flat + obj.n_flat
-        if obj.best[2] is None:
-            break
-        sims = tuple(ip.result(sol) for ip, sol in zip(obj.inner, obj.best[2][0]))
-        own = tuple(own_window(sim, r, duration, body) for sim, r in zip(sims, refs))
-        agree = not any(o.differs(w) for o, w in zip(own, windows))
-        used, windows, points, warm = windows, own, [obj.best[1]], [sol.x for sol in obj.best[2][0]]
+    make = partial(Objective, body, refs, terms, settings, weights, solve_kw={"solver": inner_solver})
+    search = dict(method=method, grid_step=grid_step, max_solves=max_inner_solves, hessian=hessian)
+    ps = _window_passes(make, body, refs, windows, points, None if x0 is None else list(x0), duration, search)
+    obj, run, runs, sims, used = ps.obj, ps.run, ps.runs, ps.sims, ps.used
+    passes, n_solves, n_flat, agree = ps.passes, ps.n_solves, ps.n_flat, ps.agree
     total, w, best = obj.best
     if best is None:
         raise ParameterError(f"fit: none of the {n_solves} inner solutions tried was unique (the cost mixes "

@@ -66,3 +66,17 @@ def test_a_start_whose_solution_is_not_unique_is_not_taken_as_the_fit(body, true
     assert "1 not used: not unique" in fit.message, fit.message
     l1 = sum(abs(fit.weights[t] - TRUE_WEIGHTS[t]) for t in TRUE_WEIGHTS)
     assert l1 <= 0.05 and fit.weights["com"] < 1.0, fit
+
+
+def test_an_events_reference_is_fitted_until_the_simulated_window_agrees(body, true_reference):
+    """Cut at the measured events, the fit re-measures its simulation's own speed window and searches again until
+    the window it compared over is the one its final simulation has (issue 23 item 5)."""
+    import dataclasses
+
+    from reachlab.inverse.timing import own_window
+
+    ref = dataclasses.replace(true_reference, cut="events")
+    fit = fit_weights(body, ref, ("power", "com"), w0=[0.5, 0.5], max_inner_solves=12)
+    assert 2 <= fit.n_passes <= 3 and "window pass(es)" in fit.message
+    final = own_window(fit.simulation, ref, "window", body)
+    assert not final.differs(fit.windows[0]), (final, fit.windows)
