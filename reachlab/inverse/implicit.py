@@ -70,7 +70,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.linalg import qr
 from scipy.optimize import nnls
-from threadpoolctl import threadpool_limits
 
 from reachlab.body.targets import target_position
 from reachlab.errors import ParameterError
@@ -78,6 +77,7 @@ from reachlab.inverse.newton_kkt import INNER_SOLVERS, slsqp_then_newton
 from reachlab.inverse.polish import orthonormal_rows, polish_solution
 from reachlab.settings import SimulationSettings
 from reachlab.simulation.constrained import ConstrainedOptions, solve_constrained
+from reachlab.simulation.threads import one_blas_thread
 from reachlab.simulation.constraints import RangeProjector
 from reachlab.simulation.controller import PolynomialController
 from reachlab.simulation.evaluate import Evaluation
@@ -264,7 +264,7 @@ class InnerProblem:
         w = self.wvec(weights)
         start = self.ctrl.initial_params() if x0 is None else self.projector.project(np.asarray(x0, dtype=float))
         limit = self.options.max_iter if max_iter is None else max_iter
-        with threadpool_limits(limits=1, user_api="blas"):
+        with one_blas_thread():
             if solver == "newton":
                 sol = slsqp_then_newton(self, w, start, limit=limit, fallback=fallback and x0 is not None)
             else:
