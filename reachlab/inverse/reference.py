@@ -21,6 +21,7 @@ import numpy as np
 from reachlab.body.targets import check_target
 from reachlab.errors import ParameterError
 from reachlab.ingest.layout import TRIALS_FILE, load_trajectory, load_trials, reaches
+from reachlab.signals.events import crossing_time
 from reachlab.signals.resample import check_n_points, time_normalise
 from reachlab.trajectory.schema import columns, vector
 from reachlab.vocabulary import AXES, DOF_NAMES, JOINTS
@@ -179,17 +180,11 @@ def _rows(trials, processed_dir, subject: str, target: str):
 
 
 def _crossing_times(df, onset: int, contact: int, threshold: float) -> tuple[float, float]:
-    """Onset and contact between samples: where the hand speed crosses ``threshold`` × the reach's peak, by linear
-    interpolation between the event sample and the one before it (the event rule's samples are the first above and
-    the first below)."""
+    """Onset and contact between samples: where the hand speed crosses ``threshold`` × the reach's peak
+    (:func:`reachlab.signals.events.crossing_time`)."""
     t, v = df["time_s"].to_numpy(dtype=float), df["hand_speed_m_s"].to_numpy(dtype=float)
     level = threshold * float(v[onset:contact + 1].max())
-
-    def cross(i):
-        if i <= 0 or v[i] == v[i - 1]:
-            return float(t[i])
-        return float(t[i - 1] + np.clip((level - v[i - 1]) / (v[i] - v[i - 1]), 0.0, 1.0) * (t[i] - t[i - 1]))
-    return cross(onset), cross(contact)
+    return crossing_time(t, v, onset, level), crossing_time(t, v, contact, level)
 
 
 def _subsample_cut(df, onset: int, contact: int, n_points: int, threshold: float):

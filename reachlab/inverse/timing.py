@@ -30,7 +30,7 @@ import numpy as np
 from reachlab.errors import ParameterError
 from reachlab.settings.fit import DURATIONS
 from reachlab.settings.ingest import PAPER_WINDOW_S, IngestSettings
-from reachlab.signals.events import EventError, detect_events
+from reachlab.signals.events import EventError, crossing_time, detect_events
 from reachlab.signals.smoothing import savgol
 from reachlab.simulation.evaluate import Evaluation
 from reachlab.simulation.problem import Problem
@@ -95,13 +95,6 @@ WHOLE = Window(0.0, 1.0)
 MIN_JERK_WINDOW = _min_jerk_window()
 
 
-def _crossing(t, v, i: int, level: float) -> float:
-    """The time between samples i − 1 and i where ``v`` crosses ``level`` (linear interpolation)."""
-    if i <= 0 or v[i] == v[i - 1]:
-        return float(t[i])
-    return float(t[i - 1] + (level - v[i - 1]) / (v[i] - v[i - 1]) * (t[i] - t[i - 1]))
-
-
 def speed_window(sim, /, *, rate_hz: float = RATE_HZ, window_s: float = PAPER_WINDOW_S, order: int = ORDER,
                  threshold: float = THRESHOLD, peak_fraction: float = PEAK_FRACTION) -> Window:
     """The window of a simulation (:class:`~reachlab.simulation.outcome.SimulationResult`) as ingest would find it.
@@ -136,7 +129,7 @@ def path_window(t, hand, /, *, rate_hz: float = RATE_HZ, window_s: float = PAPER
     except EventError:
         return WHOLE
     level = threshold * float(v[ev.peak])
-    on, off = _crossing(ts, v, ev.onset, level), _crossing(ts, v, ev.contact, level)
+    on, off = crossing_time(ts, v, ev.onset, level), crossing_time(ts, v, ev.contact, level)
     return Window(float(on / T), float(off / T))
 
 

@@ -87,3 +87,17 @@ def detect_events(speed, /, *, threshold: float = 0.05, peak_fraction: float = 0
         raise EventError(f"{where}no target contact: hand speed stays above {threshold:.0%} of the peak "
                          f"({level:.4g} m/s) from the peak (sample {peak}) to the end of the trial")
     return Events(int(before[-1]) + 1, peak, peak + int(after[0]), float(v[peak]))
+
+
+def crossing_time(t, v, i: int, level: float, /) -> float:
+    """The time between samples ``i − 1`` and ``i`` where ``v`` crosses ``level`` (linear interpolation, clipped to
+    that interval; ``t[i]`` at the first sample or on a flat step): an event of :func:`detect_events` (the first
+    sample at or above the level, or the first below it) placed between samples.
+
+    Units
+    -----
+    As ``t``.
+    """
+    if i <= 0 or v[i] == v[i - 1]:
+        return float(t[i])
+    return float(t[i - 1] + np.clip((level - v[i - 1]) / (v[i] - v[i - 1]), 0.0, 1.0) * (t[i] - t[i - 1]))

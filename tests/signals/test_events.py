@@ -95,3 +95,16 @@ def test_a_speed_exactly_at_the_threshold_is_still_moving():
     assert detect_events(v * 0.05).peak == 3          # a peak of exactly the floor is a movement
     with pytest.raises(NoMovement):
         detect_events(v * 0.0499)
+
+
+def test_crossing_time_places_an_event_between_samples():
+    from reachlab.signals.events import crossing_time
+
+    t = np.arange(6) * 0.01
+    v = np.array([0.0, 0.1, 0.3, 1.0, 0.4, 0.02])
+    ev = detect_events(v, threshold=0.2, peak_fraction=0.5)      # level 0.2: onset sample 2, contact sample 5
+    assert (ev.onset, ev.contact) == (2, 5)
+    assert crossing_time(t, v, ev.onset, 0.2) == pytest.approx(0.015)          # halfway from 0.1 to 0.3
+    assert crossing_time(t, v, ev.contact, 0.2) == pytest.approx(0.04 + 0.01 * 0.2 / 0.38)
+    assert crossing_time(t, v, 0, 0.2) == 0.0 and crossing_time(t, np.ones(6), 3, 0.5) == pytest.approx(0.03)
+    assert crossing_time(t, v, 3, 0.2) == pytest.approx(0.02)                  # level below both: clipped to t[i-1]
