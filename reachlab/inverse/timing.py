@@ -29,7 +29,7 @@ import numpy as np
 
 from reachlab.errors import ParameterError
 from reachlab.settings.fit import DURATIONS
-from reachlab.settings.ingest import PAPER_WINDOW_S, IngestSettings
+from reachlab.settings.ingest import PAPER_WINDOW_S, IngestSettings, window_samples
 from reachlab.signals.events import EventError, crossing_time, detect_events
 from reachlab.signals.smoothing import savgol
 from reachlab.simulation.evaluate import Evaluation
@@ -122,7 +122,7 @@ def path_window(t, hand, /, *, rate_hz: float = RATE_HZ, window_s: float = PAPER
     T = float(t[-1] - t[0])
     ts = np.arange(-PAD_S, T + PAD_S, 1.0 / rate_hz)
     path = np.column_stack([np.interp(np.clip(ts, 0.0, T), t - t[0], hand[:, k]) for k in range(3)])
-    n = int(round(window_s * rate_hz)) // 2 * 2 + 1
+    n = window_samples(window_s, rate_hz)
     v = np.linalg.norm(savgol(path, window=n, order=order, deriv=1, rate_hz=rate_hz), axis=1)
     try:
         ev = detect_events(v, threshold=threshold, peak_fraction=peak_fraction, source="simulation")

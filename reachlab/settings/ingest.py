@@ -65,6 +65,13 @@ RANGE_CHECKS = ("warn", "error", "off")
 MAX_STATIC_S = 30.0
 
 
+def window_samples(window_s: float, rate_hz: float) -> int:
+    """A Savitzky-Golay window of ``window_s`` seconds at ``rate_hz`` as the nearest odd number of samples (an even
+    count rounded up)."""
+    n = int(round(window_s * rate_hz))
+    return n + 1 if n % 2 == 0 else n
+
+
 class IngestSettings(Settings, section="ingest"):
     """Settings of ``reachlab ingest`` (section ``[ingest]``); see the module docstring."""
 
@@ -155,10 +162,7 @@ class IngestSettings(Settings, section="ingest"):
     def window_samples(self, rate_hz: float) -> int:
         """The Savitzky-Golay window at ``rate_hz``: ``window`` if given, else ``window_s`` as the nearest odd number
         of samples (rounded up to odd)."""
-        if self.window is not None:
-            return self.window
-        n = int(round(self.window_s * rate_hz))
-        return n + 1 if n % 2 == 0 else n
+        return self.window if self.window is not None else window_samples(self.window_s, rate_hz)
 
     @property
     def patterns(self) -> tuple[str, ...]:
