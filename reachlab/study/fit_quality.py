@@ -28,10 +28,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from reachlab.inverse.weight_fit import SINGLE_RTOL  # D above the best single term by more than this: worse
+
 #: D lower than this fraction of the unit's own D, from the other targets' weights, marks a missed minimum
 HELDOUT_MARGIN = 0.95
-#: D above the best single term by more than this (relative) is worse than it
-SINGLE_RTOL = 1e-6
 #: the columns this check adds to ``fit.parquet`` (before ``method``)
 QUALITY_COLUMNS = ("kkt_residual", "best_single", "d_ratio", "quality")
 

@@ -102,8 +102,8 @@ class FitResult:
     def __repr__(self) -> str:
         ok = self.table[self.table["error"] == ""]
         return (f"FitResult({ok['subject'].nunique()} subjects × {self.table['target'].nunique()} targets fitted, "
-                f"terms {', '.join(self.terms)}; {len(self.failed)} failed, {len(self.flagged)} not converged; {self.computed} units computed, "
-                f"{self.cached} reused → {self.out_dir})")
+                f"terms {', '.join(self.terms)}; {len(self.failed)} failed, {len(self.flagged)} not converged; "
+                f"{self.computed} units computed, {self.cached} reused → {self.out_dir})")
 
     def _repr_html_(self) -> str:
         cols = ["subject", "target", *(weight_column(t) for t in self.terms), "discrepancy", "heldout_fitted", "error"]
