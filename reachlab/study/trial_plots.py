@@ -51,17 +51,23 @@ class PlotReport:
     failed: list = field(default_factory=list)
 
 
-def _trial_body(row: dict, raw_dir, cfg: dict, subjects):
-    """The body the ingest processed the trial with (module docstring)."""
+def _trial_body(row: dict, raw_dir, cfg: dict, subjects, cache: dict | None = None):
+    """The body the ingest processed the trial with (module docstring); ``cache`` keeps a marker folder's solver
+    (and so each subject's calibration) across the pages of one run."""
     s = lookup_subject(subjects, row["subject"], source=row["source"])
     if cfg.get("kind") == MARKER_KIND:
-        return MarkerSolver(raw_dir, cfg).worker.marker_subject(str(row["subject"]), s).body
+        cache = {} if cache is None else cache
+        if "solver" not in cache:
+            cache["solver"] = MarkerSolver(raw_dir, cfg)
+        return cache["solver"].worker.marker_subject(str(row["subject"]), s).body
     return build_body(Subject(float(s["mass_kg"]), float(s["height_m"]), str(s["sex"])))
 
 
-def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects, *, lab=None) -> dict | None:
+def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects, *, lab=None,
+                  cache: dict | None = None) -> dict | None:
     """The ankle flexion moment bottom-up and top-down, ``(T,)`` N·m each, or None without a plate file;
-    ``lab``: the trial's :class:`~reachlab.kinematics.lab.LabFrame` for lab-frame plates.
+    ``lab``: the trial's :class:`~reachlab.kinematics.lab.LabFrame` for lab-frame plates; ``cache``: as
+    :func:`_trial_body` (one per processed and raw folder).
 
     Raises
     ------
@@ -73,7 +79,7 @@ def plate_moments(table, row: dict, raw_dir, cfg: dict, subjects, *, lab=None) -
     plates = trial_plates(raw_dir, str(row["source"]), t, cfg, lab=lab)
     if plates is None:
         return None
-    body = _trial_body(row, raw_dir, cfg, subjects)
+    body = _trial_body(row, raw_dir, cfg, subjects, cache)
     m_f, c_f = feet_mass_properties(body)
     bottom_up = bottom_up_ankle_moment(plates, ankle_position_m(body), foot_mass_kg=m_f, foot_com_m=c_f,
                                        gravity_m_s2=body.gravity_m_s2)
@@ -86,8 +92,9 @@ def _row_dict(row) -> dict:
     return {k: (None if isinstance(v, float) and np.isnan(v) else v) for k, v in row.items()}
 
 
-def trial_figure(processed_dir, trial_id: str, /, *, raw_dir=None):
-    """The quality page (a matplotlib Figure) of ``trial_id`` in ``processed_dir``; ``raw_dir`` for its plates."""
+def trial_figure(processed_dir, trial_id: str, /, *, raw_dir=None, cache: dict | None = None):
+    """The quality page (a matplotlib Figure) of ``trial_id`` in ``processed_dir``; ``raw_dir`` for its plates;
+    ``cache``: shared by the pages of one processed and raw folder (:func:`plate_moments`)."""
     processed = Path(processed_dir)
     trials = load_trials(processed)
     match = trials[trials["trial_id"].astype(str) == str(trial_id)]
@@ -102,7 +109,8 @@ def trial_figure(processed_dir, trial_id: str, /, *, raw_dir=None):
     if raw_dir is not None:
         try:
             subjects = read_subjects(Path(raw_dir) / (cfg.get("subjects_file") or "subjects.csv"))
-            plate = plate_moments(table, row, raw_dir, cfg, subjects, lab=trial_lab_frame(processed, str(trial_id)))
+            plate = plate_moments(table, row, raw_dir, cfg, subjects, lab=trial_lab_frame(processed, str(trial_id)),
+                                  cache=cache)
         except ReachlabError as exc:
             note = f"plates not drawn: {exc}"
     if note:
@@ -120,10 +128,10 @@ def write_trial_plots(processed_dir, /, *, raw_dir=None, trial_ids=None, out_dir
         trials = load_trials(processed)
         trial_ids = trials.loc[trials["ok"].astype(bool), "trial_id"].astype(str).tolist()
     out = Path(out_dir) if out_dir is not None else processed / PLOTS_DIR
-    report = PlotReport()
+    report, cache = PlotReport(), {}
     for trial_id in trial_ids:
         try:
-            fig = trial_figure(processed, trial_id, raw_dir=raw_dir)
+            fig = trial_figure(processed, trial_id, raw_dir=raw_dir, cache=cache)
             report.written[trial_id] = save_figure(fig, out, str(trial_id), formats=tuple(formats))
         except ReachlabError as exc:
             report.failed.append((str(trial_id), str(exc)))

@@ -86,3 +86,20 @@ def test_the_real_standing_trials_page_draws_its_lab_plates_as_the_ingest_checke
     assert 0.02 < lever_m < 0.15                        # quiet standing: the COP a few cm in front of the ankles
     r = np.corrcoef(got["bottom_up_Nm"], got["top_down_Nm"])[0, 1]
     assert r == pytest.approx(row["ankle_moment_r"], abs=1e-6)
+
+
+def test_the_pages_of_one_run_calibrate_a_marker_subject_once(marker_study, monkeypatch):
+    from reachlab.study import trial_plots
+
+    raw, processed = marker_study
+    made = []
+
+    class Counting(MarkerSolver):
+        def __init__(self, *a):
+            made.append(a)
+            super().__init__(*a)
+    monkeypatch.setattr(trial_plots, "MarkerSolver", Counting)
+    row = load_trials(processed).iloc[0].to_dict()
+    cfg, subjects, cache = _ingest_config(processed), read_subjects(raw / "subjects.csv"), {}
+    bodies = [_trial_body(row, raw, cfg, subjects, cache) for _ in range(3)]
+    assert len(made) == 1 and bodies[0] is bodies[1] is bodies[2]
