@@ -202,6 +202,15 @@ def pieces(problem, x, grid, jacobian: bool):
     return e, E, rows, jacs
 
 
+def stacked_pieces(problem, x):
+    """(e, E, s, S): :func:`pieces` with Jacobians on the problem's grid, the term rows stacked into one vector s
+    and their Jacobians into S ``(len(s), n)``."""
+    e, E, rows, jacs = pieces(problem, x, None, True)
+    s = np.concatenate(rows) if rows else np.zeros(0)
+    S = np.vstack(jacs) if jacs else np.zeros((0, np.size(x)))
+    return e, E, s, S
+
+
 def residual(problem, x, *, jacobian: bool = True, grid=None):
     """Residual vector r = e ⊗ s (and Jacobian J, or None) with ‖r‖² the paper's objective (Eq. 2)."""
     e, E, rows, jacs = pieces(problem, x, grid, jacobian)
@@ -220,9 +229,7 @@ def normal_equations(problem, x):
     For the paper's form JᵀJ = (EᵀE)(sᵀs) + (eᵀe)(SᵀS) + (Eᵀe)(Sᵀs)ᵀ + (Sᵀs)(Eᵀe)ᵀ and
     Jᵀr = (Eᵀe)(sᵀs) + (eᵀe)(Sᵀs), with E = ∂e/∂x and S = ∂s/∂x.
     """
-    e, E, rows, jacs = pieces(problem, x, None, True)
-    s = np.concatenate(rows) if rows else np.zeros(0)
-    S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
+    e, E, s, S = stacked_pieces(problem, x)
     ee, ss = float(e @ e), float(s @ s)
     Ee, Ss = E.T @ e, S.T @ s
     ss1 = 1.0 + ss  # the leading 1 of s
@@ -321,9 +328,7 @@ class _ConstrainedObjective:
         x = np.asarray(x, dtype=float)
         key = x.tobytes()
         if key != self._key:
-            e, E, rows, jacs = pieces(self.problem, x, None, True)
-            s = np.concatenate(rows) if rows else np.zeros(0)
-            S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
+            e, E, s, S = stacked_pieces(self.problem, x)
             self._key, self._last = key, (float(s @ s), 2.0 * (S.T @ s), e, E, S)
         return self._last
 

@@ -41,8 +41,7 @@ import numpy as np
 from scipy.linalg import qr
 
 from reachlab.simulation.kkt import kkt_residual
-from reachlab.simulation.problem import pieces as problem_pieces
-from reachlab.simulation.problem import range_rows
+from reachlab.simulation.problem import range_rows, stacked_pieces
 
 #: an eigenvalue of the reduced Hessian at or below this × the largest is a flat direction
 FLAT_RTOL = 1e-12
@@ -75,13 +74,6 @@ class Uniqueness:
     def unique(self) -> bool:
         """No flat direction: the answer is locally determined by the question."""
         return self.n_flat == 0
-
-
-def _pieces(problem, x):
-    e, E, rows, jacs = problem_pieces(problem, x, None, True)   # the solver's last evaluation, usually
-    s = np.concatenate(rows) if rows else np.zeros(0)
-    S = np.vstack(jacs) if jacs else np.zeros((0, x.size))
-    return s, S, e, E
 
 
 def _null_space(active: np.ndarray, n: int) -> np.ndarray:
@@ -125,7 +117,7 @@ def assess(problem, projector, x, /, *, rtol: float = FLAT_RTOL) -> Uniqueness:
     x rad; the result's ratios dimensionless.
     """
     x = np.asarray(x, dtype=float)
-    s, S, e, E = _pieces(problem, x)
+    e, E, s, S = stacked_pieces(problem, x)   # the solver's last evaluation, usually
     rows = range_rows(projector)
     if problem.terms:
         grad, with_error = 2.0 * (S.T @ s), True
